@@ -1,0 +1,199 @@
+// dembreak-calc: the model's functions on the command line, one JSON object out (README).
+//
+// Exit status 0 with JSON on stdout; on bad input a message on stderr, nothing on stdout, and 2.
+#include <dembreak/dembreak.hpp>
+#include <dembreak/io/json.hpp>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <functional>
+#include <iostream>
+#include <optional>
+#include <string>
+#include <vector>
+
+using namespace dembreak;
+using nlohmann::json;
+
+namespace {
+
+// A subcommand and what it computes: one JSON object, printed only when nothing threw.
+struct subcommand {
+  CLI::App* app;
+  std::function<json()> run;
+};
+
+material load(const std::string& file) { return io::read_material(file); }
+
+const elastic_params& elastic_of(const material& m) {
+  if (!m.elastic)
+    throw parse_error("material '" + m.name + "': this command needs the 'elastic' block");
+  return *m.elastic;
+}
+
+void add_material(CLI::App* sub, std::string& file) {
+  sub->add_option("--material", file, "material file (JSON)")->required();
+}
+
+void positive_size(CLI::App* sub, double& d) {
+  sub->add_option("--size", d, "particle diameter (m)")
+      ->required()
+      ->check(CLI::PositiveNumber);
+}
+
+struct options {
+  std::string material, other;
+  double size = 0, e_spec = 0, p = 0, gamma = 0, ratio = 0, t10 = 0;
+  double e_norm = 0, e_tang = 0, c_n = 1, c_t = 1;
+  bool has_e_spec = false, has_p = false, steel = false;
+  std::vector<double> relative_sizes;
+  std::string policy = "thesis";
+  std::size_t count = 0;
+  std::uint64_t seed = 0;
+};
+
+subcommand fracture_energy_command(CLI::App& app, options& o) {
+  auto* sub = app.add_subcommand("fracture-energy", "E50, sigma, e_max; cdf at E; quantile at P");
+  add_material(sub, o.material);
+  positive_size(sub, o.size);
+  auto* e = sub->add_option("--specific-energy", o.e_spec, "E (J/kg) for cdf")
+                ->check(CLI::PositiveNumber);
+  auto* p = sub->add_option("--probability", o.p, "P in (0, 1) for quantile");
+  return {sub, [&o, e, p] {
+    const fracture_energy::lognormal model(load(o.material).fracture_energy);
+    const auto at = model.at(o.size);
+    json out{{"e50", at.e50}, {"sigma", at.sigma}, {"e_max", at.e_max}};
+    if (e->count() > 0) {
+      out["specific_energy"] = o.e_spec;
+      out["cdf"] = at.cdf(o.e_spec);
+    }
+    if (p->count() > 0) {
+      out["probability"] = o.p;
+      out["quantile"] = model.quantile(o.p, o.size);
+    }
+    return out;
+  }};
+}
+
+subcommand sample_command(CLI::App& app, options& o) {
+  auto* sub = app.add_subcommand("sample", "N truncated-lognormal Ef (J/kg); sample i uses the "
+                                           "random stream (seed, uid = i, counter = 0)");
+  add_material(sub, o.material);
+  positive_size(sub, o.size);
+  sub->add_option("--count", o.count, "number of samples")->required();
+  sub->add_option("--seed", o.seed, "seed")->required();
+  return {sub, [&o] {
+    const auto at = fracture_energy::lognormal(load(o.material).fracture_energy).at(o.size);
+    std::vector<double> samples(o.count);
+    for (std::size_t i = 0; i < o.count; ++i)
+      samples[i] = at.sample(random::stream(o.seed, i, 0).uniform());
+    return json{{"samples", samples}};
+  }};
+}
+
+subcommand damage_command(CLI::App& app, options& o) {
+  auto* sub = app.add_subcommand("damage", "damage D of eq. III.5 for x = E_ef/(Ef m_p)");
+  sub->add_option("--gamma", o.gamma, "damage exponent gamma")->required();
+  sub->add_option("--ratio", o.ratio, "x = E_ef/(Ef m_p) > 0")->required()->check(
+      CLI::PositiveNumber);
+  return {sub, [&o] {
+    const damage::tavares model({.gamma = o.gamma});
+    if (o.ratio >= 1.0) return json{{"broken", true}};
+    return json{{"broken", false}, {"damage", model.solve(o.ratio)}};
+  }};
+}
+
+subcommand t10_command(CLI::App& app, options& o) {
+  auto* sub = app.add_subcommand("t10", "E50b (J/kg) and t10 (%) of eqs. III.6-III.7");
+  add_material(sub, o.material);
+  positive_size(sub, o.size);
+  sub->add_option("--specific-energy", o.e_spec, "E_ef/m_p (J/kg)")
+      ->required()
+      ->check(CLI::PositiveNumber);
+  return {sub, [&o] {
+    const material m = load(o.material);
+    const auto at = fracture_energy::lognormal(m.fracture_energy).at(o.size);
+    return json{{"e50b", t10::e50b(o.e_spec, at)},
+                {"t10", t10::tavares(m.t10).t10(o.e_spec, at)}};
+  }};
+}
+
+subcommand appearance_command(CLI::App& app, options& o) {
+  auto* sub = app.add_subcommand("appearance", "t2..t75 (%) and P(x) (%) for a t10 (%)");
+  add_material(sub, o.material);
+  sub->add_option("--t10", o.t10, "t10 (%)")->required();
+  sub->add_option("--relative-sizes", o.relative_sizes, "x1,x2,...: fragment/parent size")
+      ->delimiter(',');
+  return {sub, [&o] {
+    const appearance::incomplete_beta model(load(o.material).appearance);
+    const auto t = model.t_n(o.t10);
+    json out{{"t2", t.t_n[0]},  {"t4", t.t_n[1]},  {"t10", t.t10},
+             {"t25", t.t_n[2]}, {"t50", t.t_n[3]}, {"t75", t.t_n[4]}};
+    const appearance::passing_curve passing(t);
+    std::vector<double> p;
+    for (double x : o.relative_sizes) p.push_back(passing(x));
+    out["passing"] = p;
+    return out;
+  }};
+}
+
+subcommand energy_split_command(CLI::App& app, options& o) {
+  auto* sub = app.add_subcommand("energy-split", "factor e and E_ef (J) of eqs. III.1-III.4");
+  add_material(sub, o.material);
+  auto* other = sub->add_option("--other", o.other, "material file of the other body");
+  auto* steel = sub->add_flag("--steel", o.steel, "the other body is steel");
+  other->excludes(steel);
+  sub->add_option("--e-norm", o.e_norm, "normal dissipated energy (J)")->required()->check(
+      CLI::NonNegativeNumber);
+  sub->add_option("--e-tang", o.e_tang, "tangential dissipated energy (J)")->required()->check(
+      CLI::NonNegativeNumber);
+  sub->add_option("--c-n", o.c_n, "weight of E_norm")->capture_default_str();
+  sub->add_option("--c-t", o.c_t, "weight of E_tang")->capture_default_str();
+  sub->add_option("--policy", o.policy, "thesis (III.1 + III.3) or stiffness (III.3 always)")
+      ->check(CLI::IsMember({"thesis", "stiffness"}))
+      ->capture_default_str();
+  return {sub, [&o] {
+    if (o.other.empty() == !o.steel)
+      throw parse_error("energy-split: give exactly one of --other F2 or --steel");
+    const material m = load(o.material);
+    const energy_split::params p{.c_n = o.c_n, .c_t = o.c_t};
+    energy_split::other_body body{.stiffness = p.k_steel, .same_material = false};
+    if (!o.steel) {
+      const material other = load(o.other);
+      body = {.stiffness = elastic_of(other).stiffness(), .same_material = other.name == m.name};
+    }
+    const double k_p = elastic_of(m).stiffness();
+    const double factor = o.policy == "thesis" ? energy_split::thesis(p).factor(k_p, body)
+                                               : energy_split::stiffness(p).factor(k_p, body);
+    return json{{"factor", factor},
+                {"e_ef", energy_split::thesis(p).e_ef(factor, o.e_norm, o.e_tang)}};
+  }};
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app("dembreak-calc: the UFRJ/Tavares breakage model, one function at a time");
+  app.require_subcommand(1);
+  options o;
+  const subcommand commands[] = {fracture_energy_command(app, o), sample_command(app, o),
+                                 damage_command(app, o),          t10_command(app, o),
+                                 appearance_command(app, o),      energy_split_command(app, o)};
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "dembreak-calc: " << e.what() << "\n";
+    return 2;
+  }
+  try {
+    for (const auto& c : commands)
+      if (c.app->parsed()) std::cout << c.run().dump() << "\n";
+  } catch (const std::exception& e) {
+    std::cerr << "dembreak-calc: " << e.what() << "\n";
+    return 2;
+  }
+  return 0;
+}
