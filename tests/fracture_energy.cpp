@@ -32,13 +32,13 @@ TEST_CASE("truncated samples are never above truncation·E50, even for u → 1")
   const auto model = test::lognormal_of(reference::materials[1]);
   for (double d : {1e-4, 1e-3, 1e-2, 1e-1}) {
     const auto at = model.at(d);
-    for (double u : {0.5, 0.999, 1.0 - 1e-12, std::nextafter(1.0, 0.0)}) CHECK(at.sample(u) <= at.e_max);
+    for (double u : {0.5, 0.999, 1.0 - 1e-12, std::nextafter(1.0, 0.0)})
+      CHECK(at.sample(u) <= at.e_max);
   }
 }
 
 // One-sample Kolmogorov–Smirnov statistic of `x` against the CDF `cdf`.
-template <class Cdf>
-double ks_statistic(std::vector<double> x, Cdf cdf) {
+template <class Cdf> double ks_statistic(std::vector<double> x, Cdf cdf) {
   std::sort(x.begin(), x.end());
   const double n = double(x.size());
   double d = 0.0;

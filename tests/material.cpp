@@ -33,9 +33,11 @@ struct bad_case {
   std::function<void(material&)> spoil;
 };
 
-}  // namespace
+} // namespace
 
-TEST_CASE("a valid material passes") { CHECK_NOTHROW(copper_ore().validate()); }
+TEST_CASE("a valid material passes") {
+  CHECK_NOTHROW(copper_ore().validate());
+}
 
 TEST_CASE("invalid material parameters throw invalid_parameter naming the parameter") {
   const bad_case cases[] = {
@@ -88,16 +90,17 @@ TEST_CASE("the message gives the value and the valid range") {
 }
 
 TEST_CASE("models validate their parameters at construction") {
-  CHECK_THROWS_AS(fracture_energy::lognormal({.e_inf = -1, .d0 = 0.4, .phi = 0.45, .sigma_inf = 0.8}),
-                  invalid_parameter);
+  CHECK_THROWS_AS(
+      fracture_energy::lognormal({.e_inf = -1, .d0 = 0.4, .phi = 0.45, .sigma_inf = 0.8}),
+      invalid_parameter);
   CHECK_THROWS_AS(damage::tavares({.gamma = not_a_number}), invalid_parameter);
   CHECK_THROWS_AS(t10::tavares({.A = 67.7, .b_prime = -1}), invalid_parameter);
   CHECK_THROWS_WITH_AS(energy_split::thesis({.c_n = -1}), doctest::Contains("energy_split.c_n"),
                        invalid_parameter);
   CHECK_THROWS_WITH_AS(energy_split::thesis({.c_t = -1}), doctest::Contains("energy_split.c_t"),
                        invalid_parameter);
-  CHECK_THROWS_WITH_AS(energy_split::thesis({.e_min = -1}),
-                       doctest::Contains("energy_split.e_min"), invalid_parameter);
+  CHECK_THROWS_WITH_AS(energy_split::thesis({.e_min = -1}), doctest::Contains("energy_split.e_min"),
+                       invalid_parameter);
 }
 
 TEST_CASE("invalid_parameter is a dembreak::error and a std::invalid_argument") {

@@ -13,10 +13,11 @@ using dembreak::random::stream;
 namespace {
 std::vector<std::uint64_t> draw(stream s, int n) {
   std::vector<std::uint64_t> v(static_cast<std::size_t>(n));
-  for (auto& x : v) x = s.bits();
+  for (auto& x : v)
+    x = s.bits();
   return v;
 }
-}  // namespace
+} // namespace
 
 TEST_CASE("the same key gives the same numbers, another key other numbers") {
   CHECK(draw(stream(7, 42, 3), 11) == draw(stream(7, 42, 3), 11));
@@ -39,9 +40,11 @@ TEST_CASE("uniform is uniform: chi-square over 100 bins at alpha = 0.01") {
   constexpr int n = 100000;
   std::array<int, bins> count{};
   stream s(2026, 1, 0);
-  for (int k = 0; k < n; ++k) ++count[static_cast<std::size_t>(s.uniform() * bins)];
+  for (int k = 0; k < n; ++k)
+    ++count[static_cast<std::size_t>(s.uniform() * bins)];
   double chi2 = 0.0;
-  for (int c : count) chi2 += (c - n / bins) * (c - n / bins) / double(n / bins);
+  for (int c : count)
+    chi2 += (c - n / bins) * (c - n / bins) / double(n / bins);
   CHECK(chi2 < dembreak::reference::chi2[0].critical);
 }
 
@@ -57,6 +60,7 @@ TEST_CASE("streams of neighbouring uids are independent: 10x10 chi-square at alp
   }
   const double expected = double(n) / (bins * bins);
   double chi2 = 0.0;
-  for (int c : count) chi2 += (c - expected) * (c - expected) / expected;
+  for (int c : count)
+    chi2 += (c - expected) * (c - expected) / expected;
   CHECK(chi2 < dembreak::reference::chi2[0].critical);
 }

@@ -23,4 +23,4 @@ inline fracture_energy::lognormal lognormal_of(const reference::material_ref& m)
   return fracture_energy::lognormal(params_of(m));
 }
 
-}  // namespace dembreak::test
+} // namespace dembreak::test

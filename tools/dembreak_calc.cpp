@@ -24,7 +24,9 @@ struct subcommand {
   std::function<json()> run;
 };
 
-material load(const std::string& file) { return io::read_material(file); }
+material load(const std::string& file) {
+  return io::read_material(file);
+}
 
 const elastic_params& elastic_of(const material& m) {
   if (!m.elastic)
@@ -37,9 +39,7 @@ void add_material(CLI::App* sub, std::string& file) {
 }
 
 void positive_size(CLI::App* sub, double& d) {
-  sub->add_option("--size", d, "particle diameter (m)")
-      ->required()
-      ->check(CLI::PositiveNumber);
+  sub->add_option("--size", d, "particle diameter (m)")->required()->check(CLI::PositiveNumber);
 }
 
 struct options {
@@ -61,19 +61,19 @@ subcommand fracture_energy_command(CLI::App& app, options& o) {
                 ->check(CLI::PositiveNumber);
   auto* p = sub->add_option("--probability", o.p, "P in (0, 1) for quantile");
   return {sub, [&o, e, p] {
-    const fracture_energy::lognormal model(load(o.material).fracture_energy);
-    const auto at = model.at(o.size);
-    json out{{"e50", at.e50}, {"sigma", at.sigma}, {"e_max", at.e_max}};
-    if (e->count() > 0) {
-      out["specific_energy"] = o.e_spec;
-      out["cdf"] = at.cdf(o.e_spec);
-    }
-    if (p->count() > 0) {
-      out["probability"] = o.p;
-      out["quantile"] = model.quantile(o.p, o.size);
-    }
-    return out;
-  }};
+            const fracture_energy::lognormal model(load(o.material).fracture_energy);
+            const auto at = model.at(o.size);
+            json out{{"e50", at.e50}, {"sigma", at.sigma}, {"e_max", at.e_max}};
+            if (e->count() > 0) {
+              out["specific_energy"] = o.e_spec;
+              out["cdf"] = at.cdf(o.e_spec);
+            }
+            if (p->count() > 0) {
+              out["probability"] = o.p;
+              out["quantile"] = model.quantile(o.p, o.size);
+            }
+            return out;
+          }};
 }
 
 subcommand sample_command(CLI::App& app, options& o) {
@@ -84,24 +84,26 @@ subcommand sample_command(CLI::App& app, options& o) {
   sub->add_option("--count", o.count, "number of samples")->required();
   sub->add_option("--seed", o.seed, "seed")->required();
   return {sub, [&o] {
-    const auto at = fracture_energy::lognormal(load(o.material).fracture_energy).at(o.size);
-    std::vector<double> samples(o.count);
-    for (std::size_t i = 0; i < o.count; ++i)
-      samples[i] = at.sample(random::stream(o.seed, i, 0).uniform());
-    return json{{"samples", samples}};
-  }};
+            const auto at = fracture_energy::lognormal(load(o.material).fracture_energy).at(o.size);
+            std::vector<double> samples(o.count);
+            for (std::size_t i = 0; i < o.count; ++i)
+              samples[i] = at.sample(random::stream(o.seed, i, 0).uniform());
+            return json{{"samples", samples}};
+          }};
 }
 
 subcommand damage_command(CLI::App& app, options& o) {
   auto* sub = app.add_subcommand("damage", "damage D of eq. III.5 for x = E_ef/(Ef m_p)");
   sub->add_option("--gamma", o.gamma, "damage exponent gamma")->required();
-  sub->add_option("--ratio", o.ratio, "x = E_ef/(Ef m_p) > 0")->required()->check(
-      CLI::PositiveNumber);
+  sub->add_option("--ratio", o.ratio, "x = E_ef/(Ef m_p) > 0")
+      ->required()
+      ->check(CLI::PositiveNumber);
   return {sub, [&o] {
-    const damage::tavares model({.gamma = o.gamma});
-    if (o.ratio >= 1.0) return json{{"broken", true}};
-    return json{{"broken", false}, {"damage", model.solve(o.ratio)}};
-  }};
+            const damage::tavares model({.gamma = o.gamma});
+            if (o.ratio >= 1.0)
+              return json{{"broken", true}};
+            return json{{"broken", false}, {"damage", model.solve(o.ratio)}};
+          }};
 }
 
 subcommand t10_command(CLI::App& app, options& o) {
@@ -112,11 +114,11 @@ subcommand t10_command(CLI::App& app, options& o) {
       ->required()
       ->check(CLI::PositiveNumber);
   return {sub, [&o] {
-    const material m = load(o.material);
-    const auto at = fracture_energy::lognormal(m.fracture_energy).at(o.size);
-    return json{{"e50b", t10::e50b(o.e_spec, at)},
-                {"t10", t10::tavares(m.t10).t10(o.e_spec, at)}};
-  }};
+            const material m = load(o.material);
+            const auto at = fracture_energy::lognormal(m.fracture_energy).at(o.size);
+            return json{{"e50b", t10::e50b(o.e_spec, at)},
+                        {"t10", t10::tavares(m.t10).t10(o.e_spec, at)}};
+          }};
 }
 
 subcommand appearance_command(CLI::App& app, options& o) {
@@ -126,16 +128,17 @@ subcommand appearance_command(CLI::App& app, options& o) {
   sub->add_option("--relative-sizes", o.relative_sizes, "x1,x2,...: fragment/parent size")
       ->delimiter(',');
   return {sub, [&o] {
-    const appearance::incomplete_beta model(load(o.material).appearance);
-    const auto t = model.t_n(o.t10);
-    json out{{"t2", t.t_n[0]},  {"t4", t.t_n[1]},  {"t10", t.t10},
-             {"t25", t.t_n[2]}, {"t50", t.t_n[3]}, {"t75", t.t_n[4]}};
-    const appearance::passing_curve passing(t);
-    std::vector<double> p;
-    for (double x : o.relative_sizes) p.push_back(passing(x));
-    out["passing"] = p;
-    return out;
-  }};
+            const appearance::incomplete_beta model(load(o.material).appearance);
+            const auto t = model.t_n(o.t10);
+            json out{{"t2", t.t_n[0]},  {"t4", t.t_n[1]},  {"t10", t.t10},
+                     {"t25", t.t_n[2]}, {"t50", t.t_n[3]}, {"t75", t.t_n[4]}};
+            const appearance::passing_curve passing(t);
+            std::vector<double> p;
+            for (double x : o.relative_sizes)
+              p.push_back(passing(x));
+            out["passing"] = p;
+            return out;
+          }};
 }
 
 subcommand energy_split_command(CLI::App& app, options& o) {
@@ -144,34 +147,38 @@ subcommand energy_split_command(CLI::App& app, options& o) {
   auto* other = sub->add_option("--other", o.other, "material file of the other body");
   auto* steel = sub->add_flag("--steel", o.steel, "the other body is steel");
   other->excludes(steel);
-  sub->add_option("--e-norm", o.e_norm, "normal dissipated energy (J)")->required()->check(
-      CLI::NonNegativeNumber);
-  sub->add_option("--e-tang", o.e_tang, "tangential dissipated energy (J)")->required()->check(
-      CLI::NonNegativeNumber);
+  sub->add_option("--e-norm", o.e_norm, "normal dissipated energy (J)")
+      ->required()
+      ->check(CLI::NonNegativeNumber);
+  sub->add_option("--e-tang", o.e_tang, "tangential dissipated energy (J)")
+      ->required()
+      ->check(CLI::NonNegativeNumber);
   sub->add_option("--c-n", o.c_n, "weight of E_norm")->capture_default_str();
   sub->add_option("--c-t", o.c_t, "weight of E_tang")->capture_default_str();
   sub->add_option("--policy", o.policy, "thesis (III.1 + III.3) or stiffness (III.3 always)")
       ->check(CLI::IsMember({"thesis", "stiffness"}))
       ->capture_default_str();
   return {sub, [&o] {
-    if (o.other.empty() == !o.steel)
-      throw parse_error("energy-split: give exactly one of --other F2 or --steel");
-    const material m = load(o.material);
-    const energy_split::params p{.c_n = o.c_n, .c_t = o.c_t};
-    energy_split::other_body body{.stiffness = p.k_steel, .same_material = false};
-    if (!o.steel) {
-      const material other = load(o.other);
-      body = {.stiffness = elastic_of(other).stiffness(), .same_material = other.name == m.name};
-    }
-    const double k_p = elastic_of(m).stiffness();
-    const double factor = o.policy == "thesis" ? energy_split::thesis(p).factor(k_p, body)
-                                               : energy_split::stiffness(p).factor(k_p, body);
-    return json{{"factor", factor},
-                {"e_ef", energy_split::thesis(p).e_ef(factor, o.e_norm, o.e_tang)}};
-  }};
+            if (o.other.empty() == !o.steel)
+              throw parse_error("energy-split: give exactly one of --other F2 or --steel");
+            const material m = load(o.material);
+            const energy_split::params p{.c_n = o.c_n, .c_t = o.c_t};
+            energy_split::other_body body{.stiffness = p.k_steel, .same_material = false};
+            if (!o.steel) {
+              const material other = load(o.other);
+              body = {.stiffness = elastic_of(other).stiffness(),
+                      .same_material = other.name == m.name};
+            }
+            const double k_p = elastic_of(m).stiffness();
+            const double factor = o.policy == "thesis"
+                                      ? energy_split::thesis(p).factor(k_p, body)
+                                      : energy_split::stiffness(p).factor(k_p, body);
+            return json{{"factor", factor},
+                        {"e_ef", energy_split::thesis(p).e_ef(factor, o.e_norm, o.e_tang)}};
+          }};
 }
 
-}  // namespace
+} // namespace
 
 int main(int argc, char** argv) {
   CLI::App app("dembreak-calc: the UFRJ/Tavares breakage model, one function at a time");
@@ -190,7 +197,8 @@ int main(int argc, char** argv) {
   }
   try {
     for (const auto& c : commands)
-      if (c.app->parsed()) std::cout << c.run().dump() << "\n";
+      if (c.app->parsed())
+        std::cout << c.run().dump() << "\n";
   } catch (const std::exception& e) {
     std::cerr << "dembreak-calc: " << e.what() << "\n";
     return 2;

@@ -8,13 +8,13 @@
 #pragma once
 
 // Boost 1.74's pchip.hpp calls unqualified isnan(double); <math.h> declares ::isnan for it.
-#include <math.h>  // NOLINT(modernize-deprecated-headers)
+#include <math.h> // NOLINT(modernize-deprecated-headers)
 
 #include <boost/math/interpolators/pchip.hpp>
 #include <boost/math/special_functions/beta.hpp>
 
-#include <array>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <memory>
 #include <string>
@@ -55,10 +55,13 @@ public:
 
   /// Cumulative mass percent passing x·(parent size).
   [[nodiscard]] double operator()(double x) const {
-    if (!(x > 0.0)) return 0.0;
-    if (x >= 1.0) return 100.0;
+    if (!(x > 0.0))
+      return 0.0;
+    if (x >= 1.0)
+      return 100.0;
     const double ln_x = std::log(x);
-    if (ln_x <= ln_x_min_) return std::exp(ln_p_min_ + tail_slope_ * (ln_x - ln_x_min_));
+    if (ln_x <= ln_x_min_)
+      return std::exp(ln_p_min_ + tail_slope_ * (ln_x - ln_x_min_));
     return std::min(100.0, std::exp((*curve_)(ln_x)));
   }
 
@@ -84,8 +87,8 @@ public:
     require(std::isfinite(t10) && t10 > 0.0 && t10 <= 100.0, "t10", t10, "in (0, 100] (%)");
     t_values t{t10, {}};
     for (std::size_t k = 0; k < t.t_n.size(); ++k)
-      t.t_n[k] = 100.0 * boost::math::ibeta(p_.t_n[k].z, p_.t_n[k].w, t10 / 100.0,
-                                            detail::math_policy{});
+      t.t_n[k] =
+          100.0 * boost::math::ibeta(p_.t_n[k].z, p_.t_n[k].w, t10 / 100.0, detail::math_policy{});
     return t;
   }
 
@@ -96,4 +99,4 @@ private:
   params p_;
 };
 
-}  // namespace dembreak::appearance
+} // namespace dembreak::appearance

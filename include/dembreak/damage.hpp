@@ -19,7 +19,7 @@ class tavares {
 public:
   using params = damage_params;
 
-  static constexpr int digits = 44;                  // binary digits: relative tolerance ~1e-13
+  static constexpr int digits = 44; // binary digits: relative tolerance ~1e-13
   static constexpr std::uintmax_t max_iterations = 100;
 
   explicit tavares(const params& p) : p_(p) { p_.validate(); }
@@ -53,8 +53,8 @@ public:
       }
     }
     std::uintmax_t iterations = max_iterations;
-    const double d = boost::math::tools::newton_raphson_iterate(f, guess, lo, hi, digits,
-                                                                iterations);
+    const double d =
+        boost::math::tools::newton_raphson_iterate(f, guess, lo, hi, digits, iterations);
     if (iterations >= max_iterations)
       throw convergence_error("damage::tavares::solve did not converge for x = " +
                               std::to_string(x));
@@ -68,4 +68,4 @@ private:
   params p_;
 };
 
-}  // namespace dembreak::damage
+} // namespace dembreak::damage

@@ -80,4 +80,4 @@ public:
   }
 };
 
-}  // namespace dembreak::energy_split
+} // namespace dembreak::energy_split

@@ -23,9 +23,7 @@ public:
 class invalid_parameter : public std::invalid_argument, public error {
 public:
   using std::invalid_argument::invalid_argument;
-  [[nodiscard]] const char* what() const noexcept override {
-    return std::invalid_argument::what();
-  }
+  [[nodiscard]] const char* what() const noexcept override { return std::invalid_argument::what(); }
 };
 
 /// An iterative method (root finder, rejection sampler) that did not converge.
@@ -45,11 +43,12 @@ public:
 /// Throws invalid_parameter "<name> = <value> is invalid: must be <range>" unless `ok`.
 /// Values print with 17 significant digits so the message shows exactly what was passed.
 inline void require(bool ok, std::string_view name, double value, std::string_view range) {
-  if (ok) return;
+  if (ok)
+    return;
   std::ostringstream message;
   message.precision(17);
   message << name << " = " << value << " is invalid: must be " << range;
   throw invalid_parameter(message.str());
 }
 
-}  // namespace dembreak
+} // namespace dembreak

@@ -22,7 +22,8 @@ struct at_size {
 
   /// Untruncated lognormal CDF F(E; d), eq. II.1.
   [[nodiscard]] double cdf(double e_spec) const {
-    if (e_spec <= 0.0) return 0.0;
+    if (e_spec <= 0.0)
+      return 0.0;
     return boost::math::cdf(detail::standard_normal, std::log(e_spec / e50) / sigma);
   }
 
@@ -74,9 +75,11 @@ public:
   [[nodiscard]] double sample(double u, double d) const { return at(d).sample(u); }
 
 private:
-  static void check_size(double d) { require(detail::positive(d), "size", d, "finite and > 0 (m)"); }
+  static void check_size(double d) {
+    require(detail::positive(d), "size", d, "finite and > 0 (m)");
+  }
 
   params p_;
 };
 
-}  // namespace dembreak::fracture_energy
+} // namespace dembreak::fracture_energy

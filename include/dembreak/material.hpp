@@ -15,9 +15,13 @@
 namespace dembreak {
 
 namespace detail {
-[[nodiscard]] inline bool positive(double v) { return std::isfinite(v) && v > 0.0; }
-[[nodiscard]] inline bool non_negative(double v) { return std::isfinite(v) && v >= 0.0; }
-}  // namespace detail
+[[nodiscard]] inline bool positive(double v) {
+  return std::isfinite(v) && v > 0.0;
+}
+[[nodiscard]] inline bool non_negative(double v) {
+  return std::isfinite(v) && v >= 0.0;
+}
+} // namespace detail
 
 /// Fracture-energy distribution, eqs. II.1, II.2, II.4, III.1 (SPEC §2).
 struct fracture_energy_params {
@@ -33,17 +37,16 @@ struct fracture_energy_params {
     require(detail::positive(e_inf), "fracture_energy.e_inf", e_inf, "finite and > 0 (J/kg)");
     require(detail::non_negative(d0), "fracture_energy.d0", d0, "finite and >= 0 (m)");
     require(detail::non_negative(phi), "fracture_energy.phi", phi, "finite and >= 0");
-    require(detail::positive(sigma_inf), "fracture_energy.sigma_inf", sigma_inf,
-            "finite and > 0");
-    require(d_star.has_value() == theta.has_value(), "fracture_energy.d_star",
-            d_star.value_or(NAN), "given together with fracture_energy.theta");
+    require(detail::positive(sigma_inf), "fracture_energy.sigma_inf", sigma_inf, "finite and > 0");
+    require(d_star.has_value() == theta.has_value(), "fracture_energy.d_star", d_star.value_or(NAN),
+            "given together with fracture_energy.theta");
     if (d_star) {
       require(detail::non_negative(*d_star), "fracture_energy.d_star", *d_star,
               "finite and >= 0 (m)");
       require(detail::non_negative(*theta), "fracture_energy.theta", *theta, "finite and >= 0");
     }
-    require(std::isfinite(truncation) && truncation > 1.0, "fracture_energy.truncation",
-            truncation, "finite and > 1");
+    require(std::isfinite(truncation) && truncation > 1.0, "fracture_energy.truncation", truncation,
+            "finite and > 1");
   }
 };
 
@@ -77,11 +80,8 @@ struct beta_pair {
 struct appearance_params {
   static constexpr std::array<int, 5> n{2, 4, 25, 50, 75};
   // Table IV.4: material-independent fit over the UFRJ drop-weight database.
-  std::array<beta_pair, 5> t_n{{{0.9592, 5.7796},
-                                {1.1048, 2.6186},
-                                {0.9809, 0.5235},
-                                {0.9555, 0.3389},
-                                {0.9338, 0.2547}}};
+  std::array<beta_pair, 5> t_n{
+      {{0.9592, 5.7796}, {1.1048, 2.6186}, {0.9809, 0.5235}, {0.9555, 0.3389}, {0.9338, 0.2547}}};
 
   void validate() const {
     for (std::size_t k = 0; k < t_n.size(); ++k) {
@@ -125,9 +125,11 @@ struct material {
     damage.validate();
     t10.validate();
     appearance.validate();
-    if (elastic) elastic->validate();
-    if (density) require(detail::positive(*density), "density", *density, "finite and > 0 (kg/m³)");
+    if (elastic)
+      elastic->validate();
+    if (density)
+      require(detail::positive(*density), "density", *density, "finite and > 0 (kg/m³)");
   }
 };
 
-}  // namespace dembreak
+} // namespace dembreak

@@ -23,7 +23,8 @@ public:
 
   /// Next 64 random bits.
   [[nodiscard]] std::uint64_t bits() noexcept {
-    if (next_ == block_.size()) refill();
+    if (next_ == block_.size())
+      refill();
     return block_[next_++];
   }
 
@@ -50,4 +51,4 @@ private:
   std::size_t next_ = block_.size();
 };
 
-}  // namespace dembreak::random
+} // namespace dembreak::random

@@ -36,12 +36,13 @@ namespace detail {
 
 /// z − w with Φ(w) = Φ(z)/2, for every z (the standard-normal form of III.7).
 [[nodiscard]] inline double half_probability_shift(double z) {
-  if (z <= -36.0) return half_tail_shift(z);
+  if (z <= -36.0)
+    return half_tail_shift(z);
   const double half = 0.5 * boost::math::cdf(dembreak::detail::standard_normal, z);
   return z - boost::math::quantile(dembreak::detail::standard_normal, half);
 }
 
-}  // namespace detail
+} // namespace detail
 
 /// E_spec/E50b = exp(σ·(z − w)), z = ln(E_spec/E50)/σ, Φ(w) = Φ(z)/2: the ratio III.6 needs,
 /// computed without forming F(E_spec) − 1 (which loses all digits when F is small).
@@ -73,4 +74,4 @@ private:
   params p_;
 };
 
-}  // namespace dembreak::t10
+} // namespace dembreak::t10

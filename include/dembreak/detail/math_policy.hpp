@@ -15,4 +15,4 @@ using math_policy = boost::math::policies::policy<boost::math::policies::promote
 /// accurate in the tails (Boost computes Φ(z) as erfc(−z/√2)/2 and Φ⁻¹(p) as −√2·erfc⁻¹(2p)).
 inline const boost::math::normal_distribution<double, math_policy> standard_normal{};
 
-}  // namespace dembreak::detail
+} // namespace dembreak::detail

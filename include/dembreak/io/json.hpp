@@ -13,6 +13,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "../errors.hpp"
 #include "../material.hpp"
@@ -24,15 +25,19 @@ class json_object {
 public:
   json_object(const nlohmann::json& j, std::string source, std::string path)
       : j_(j), source_(std::move(source)), path_(std::move(path)) {
-    if (!j_.is_object()) fail(path_.empty() ? "top level" : path_, "an object");
+    if (!j_.is_object())
+      fail_at(path_.empty() ? "top level" : path_, "an object");
   }
 
   /// Throws unless every key of the object is one of `known`.
   void allow_only(std::initializer_list<std::string_view> known) const {
     for (const auto& item : j_.items()) {
       bool found = false;
-      for (auto k : known) found = found || item.key() == k;
-      if (!found) fail(key_path(item.key()), "no such key (allowed: " + list(known) + ")");
+      for (auto k : known)
+        found = found || item.key() == k;
+      if (!found)
+        throw parse_error(source_ + ": unknown key '" + key_path(item.key()) +
+                          "' (allowed: " + list(known) + ")");
     }
   }
 
@@ -41,9 +46,11 @@ public:
   }
 
   [[nodiscard]] double number(std::string_view key) const {
-    if (!j_.contains(key)) fail(key_path(key), "a number (the key is missing)");
+    if (!j_.contains(key))
+      fail(key, "a number (the key is missing)");
     const auto& v = j_.at(std::string(key));
-    if (!v.is_number()) fail(key_path(key), "a number");
+    if (!v.is_number())
+      fail(key, "a number");
     return v.get<double>();
   }
   [[nodiscard]] double number(std::string_view key, double fallback) const {
@@ -54,33 +61,60 @@ public:
   }
   [[nodiscard]] std::string string(std::string_view key) const {
     if (!j_.contains(key) || !j_.at(std::string(key)).is_string())
-      fail(key_path(key), "a string");
+      fail(key, "a string");
     return j_.at(std::string(key)).get<std::string>();
   }
   [[nodiscard]] json_object object(std::string_view key) const {
-    if (!j_.contains(key)) fail(key_path(key), "an object (the key is missing)");
+    if (!j_.contains(key))
+      fail(key, "an object (the key is missing)");
     return {j_.at(std::string(key)), source_, key_path(key)};
   }
   /// A [a, b] pair of numbers.
   [[nodiscard]] std::pair<double, double> pair(std::string_view key) const {
     const auto& v = j_.contains(key) ? j_.at(std::string(key)) : nlohmann::json();
     if (!v.is_array() || v.size() != 2 || !v[0].is_number() || !v[1].is_number())
-      fail(key_path(key), "an array of two numbers");
+      fail(key, "an array of two numbers");
     return {v[0].get<double>(), v[1].get<double>()};
   }
 
+  /// The member `key`, or null when it is absent.
+  [[nodiscard]] const nlohmann::json& member(std::string_view key) const {
+    static const nlohmann::json absent;
+    return j_.contains(key) ? j_.at(std::string(key)) : absent;
+  }
+
+  /// Member `key` as an array of T.
+  template <class T> [[nodiscard]] std::vector<T> array(std::string_view key) const {
+    return array_of<T>(member(key), key);
+  }
+  /// `value` (found under `key`) as an array of T.
+  template <class T>
+  [[nodiscard]] std::vector<T> array_of(const nlohmann::json& value, std::string_view key) const {
+    if (!value.is_array())
+      fail(key, "an array");
+    try {
+      return value.get<std::vector<T>>();
+    } catch (const nlohmann::json::exception&) {
+      fail(key, "an array of numbers");
+    }
+  }
+
+  /// Throws parse_error naming the file and the key path of `key` in this object.
   [[noreturn]] void fail(std::string_view key, std::string_view expected) const {
-    throw parse_error(source_ + ": key '" + std::string(key) + "': expected " +
-                      std::string(expected));
+    fail_at(key_path(key), expected);
   }
 
 private:
+  [[noreturn]] void fail_at(const std::string& path, std::string_view expected) const {
+    throw parse_error(source_ + ": key '" + path + "': expected " + std::string(expected));
+  }
   [[nodiscard]] std::string key_path(std::string_view key) const {
     return path_.empty() ? std::string(key) : path_ + "." + std::string(key);
   }
   static std::string list(std::initializer_list<std::string_view> keys) {
     std::string s;
-    for (auto k : keys) s += (s.empty() ? "" : ", ") + std::string(k);
+    for (auto k : keys)
+      s += (s.empty() ? "" : ", ") + std::string(k);
     return s;
   }
 
@@ -92,7 +126,8 @@ private:
 /// Parses a whole file as JSON; syntax errors name the file.
 [[nodiscard]] inline nlohmann::json read_json(const std::filesystem::path& file) {
   std::ifstream in(file);
-  if (!in) throw parse_error(file.string() + ": cannot open the file");
+  if (!in)
+    throw parse_error(file.string() + ": cannot open the file");
   try {
     return nlohmann::json::parse(in);
   } catch (const nlohmann::json::parse_error& e) {
@@ -152,4 +187,4 @@ private:
   return material_from_json(read_json(file), file.string());
 }
 
-}  // namespace dembreak::io
+} // namespace dembreak::io

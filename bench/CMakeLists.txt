@@ -1,0 +1,13 @@
+find_package(benchmark REQUIRED)
+
+# dembreak_add_benchmark(<name>): builds bench/<name>.cpp into bench_<name>.
+# Each file provides its own main (end it with BENCHMARK_MAIN();). Not run by ctest.
+function(dembreak_add_benchmark name)
+  add_executable(bench_${name} ${name}.cpp)
+  target_link_libraries(bench_${name} PRIVATE
+    dembreak::dembreak dembreak_warnings benchmark::benchmark)
+endfunction()
+
+foreach(name IN ITEMS core)
+  dembreak_add_benchmark(${name})
+endforeach()

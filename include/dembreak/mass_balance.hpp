@@ -1,0 +1,223 @@
+// Minimum fragment size and the mass balance of a breakage (SPEC §8; das Chagas 2019, IV.3.2, VI).
+//
+// A family drawn for a parent of mass m_p and size d rarely holds exactly m_p, and fragments
+// below the minimum size (relative: families::params::min_relative_size; absolute: `min_size`
+// in metres) are not simulated. A policy decides where the difference goes:
+// - discard:    it leaves the simulation and is counted as lost (Barrios et al. 2015);
+// - to_finest:  extra fragments of the finest allowed size (the dissertation's DWT choice);
+// - fines_bank: it is kept in a mass-by-size bank per material (the dissertation's future work).
+// Every policy records a ledger entry: parent = fragments + banked + lost, a surplus as negative
+// loss. The ledger's totals are compensated sums, exact to rounding over any number of events.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "errors.hpp"
+#include "families.hpp"
+
+namespace dembreak::mass_balance {
+
+/// Neumaier's compensated summation: the total of many terms, correct to rounding.
+class exact_sum {
+public:
+  void add(double x) noexcept {
+    const double t = sum_ + x;
+    compensation_ += std::abs(sum_) >= std::abs(x) ? (sum_ - t) + x : (x - t) + sum_;
+    sum_ = t;
+  }
+  [[nodiscard]] double value() const noexcept { return sum_ + compensation_; }
+
+private:
+  double sum_ = 0.0;
+  double compensation_ = 0.0;
+};
+
+/// Where the mass of one breakage went (kg).
+struct entry {
+  double parent = 0.0;
+  double fragments = 0.0;
+  double banked = 0.0;
+  double lost = 0.0; // negative: the fragments hold more than the parent (a surplus)
+
+  /// |parent − fragments − banked − lost| / parent.
+  [[nodiscard]] double relative_error() const noexcept {
+    return std::abs(parent - fragments - banked - lost) / parent;
+  }
+};
+
+/// Totals over all breakages.
+class ledger {
+public:
+  void record(const entry& e) noexcept {
+    parent_.add(e.parent);
+    fragments_.add(e.fragments);
+    banked_.add(e.banked);
+    lost_.add(e.lost);
+    ++events_;
+  }
+  [[nodiscard]] entry totals() const noexcept {
+    return {parent_.value(), fragments_.value(), banked_.value(), lost_.value()};
+  }
+  [[nodiscard]] std::uint64_t events() const noexcept { return events_; }
+
+private:
+  exact_sum parent_, fragments_, banked_, lost_;
+  std::uint64_t events_ = 0;
+};
+
+/// The fines bank: mass below the minimum size, per material and absolute size class. Class k holds
+/// sizes in [top·r^(k+1), top·r^k) with r the families' ratio; sizes ≥ top go to class 0, and a
+/// last class ("pan") holds everything below top·r^classes.
+class bank {
+public:
+  struct params {
+    double top_size = 0.1; // m, upper edge of class 0
+    int classes = 60;      // number of classes above the pan
+
+    void validate() const {
+      require(detail::positive(top_size), "bank.top_size", top_size, "finite and > 0 (m)");
+      require(classes >= 1, "bank.classes", classes, ">= 1");
+    }
+  };
+
+  bank(std::size_t materials, double ratio, const params& p)
+      : params_(p), ratio_(ratio), mass_(materials * (std::size_t(p.classes) + 1), 0.0) {
+    p.validate();
+    require(ratio > 0.0 && ratio < 1.0, "bank ratio", ratio, "in (0, 1)");
+  }
+
+  /// Position b of a parent size d on the class grid: a size d·r^i lies in class ⌈i + b⌉ − 1.
+  [[nodiscard]] double offset(double d) const noexcept {
+    return std::log(params_.top_size / d) / std::log(1.0 / ratio_);
+  }
+  /// Adds `mass` (kg) of material `m` at the size d·r^i, given b = offset(d).
+  void deposit(std::size_t m, double b, double i, double mass) noexcept {
+    const double k = std::ceil(i + b) - 1.0;
+    const auto last = double(params_.classes);
+    const auto index = static_cast<std::size_t>(std::clamp(k, 0.0, last));
+    mass_[m * (std::size_t(params_.classes) + 1) + index] += mass;
+  }
+
+  [[nodiscard]] const params& parameters() const noexcept { return params_; }
+  [[nodiscard]] double ratio() const noexcept { return ratio_; }
+  [[nodiscard]] std::size_t materials() const noexcept {
+    return mass_.size() / (std::size_t(params_.classes) + 1);
+  }
+  /// Mass per class of material m, class 0 the coarsest, the last the pan (kg).
+  [[nodiscard]] std::span<const double> mass(std::size_t m) const noexcept {
+    const std::size_t n = std::size_t(params_.classes) + 1;
+    return {mass_.data() + m * n, n};
+  }
+  /// Upper edge of class k (m); the pan's is top·r^classes.
+  [[nodiscard]] double upper_edge(std::size_t k) const noexcept {
+    return params_.top_size * std::pow(ratio_, double(k));
+  }
+  /// Restores masses read back from a file (io/families_json.hpp).
+  void restore(std::size_t m, std::span<const double> masses) {
+    require(masses.size() == std::size_t(params_.classes) + 1, "bank classes",
+            double(masses.size()), "classes + 1 values");
+    std::copy(masses.begin(), masses.end(), mass_.begin() + std::ptrdiff_t(m * masses.size()));
+  }
+
+private:
+  params params_;
+  double ratio_;
+  std::vector<double> mass_;
+};
+
+/// One breakage as the mass balance sees it.
+struct breakage {
+  double parent_mass;                    // kg
+  double parent_size;                    // m
+  std::size_t material;                  // index into the model's materials
+  const families::classes* classes;      // D_i of the family
+  std::span<const std::uint32_t> counts; // c_i of the drawn family
+  double min_size = 0.0;                 // m, absolute minimum fragment size
+};
+
+/// Appends the fragments at or above the minimum size to `out` (relative sizes D_i) and returns
+/// their total mass; the index of the finest kept class is left in `finest` (−1: none).
+inline double keep_fragments(const breakage& b, std::vector<double>& out, int& finest) {
+  double kept = 0.0;
+  finest = -1;
+  const auto& size = b.classes->size;
+  for (std::size_t i = 0; i < size.size(); ++i) {
+    if (size[i] * b.parent_size < b.min_size)
+      break; // sizes descend: the rest are below too
+    const double mass = b.parent_mass * size[i] * size[i] * size[i];
+    for (std::uint32_t c = 0; c < b.counts[i]; ++c) {
+      out.push_back(size[i]);
+      kept += mass;
+    }
+    finest = int(i);
+  }
+  return kept;
+}
+
+/// The missing mass leaves the simulation: counted as lost.
+struct discard {
+  entry settle(const breakage& b, std::vector<double>& out, bank&) const {
+    int finest = 0;
+    const double kept = keep_fragments(b, out, finest);
+    return {b.parent_mass, kept, 0.0, b.parent_mass - kept};
+  }
+};
+
+/// The missing mass becomes extra fragments of the finest allowed size, as many as round to it;
+/// the remainder (less than half a fragment, either sign) is counted as lost.
+struct to_finest {
+  entry settle(const breakage& b, std::vector<double>& out, bank&) const {
+    int finest = 0;
+    double kept = keep_fragments(b, out, finest);
+    const double missing = b.parent_mass - kept;
+    if (finest >= 0 && missing > 0.0) {
+      const double size = b.classes->size[std::size_t(finest)];
+      const double mass = b.parent_mass * size * size * size;
+      for (double extra = std::round(missing / mass); extra > 0.0; extra -= 1.0) {
+        out.push_back(size);
+        kept += mass;
+      }
+    }
+    return {b.parent_mass, kept, 0.0, b.parent_mass - kept};
+  }
+};
+
+/// The missing mass goes to the fines bank: fragments below the minimum at their own size, the
+/// rest spread over the finer classes by the appearance curve. A surplus is negative loss.
+struct fines_bank {
+  entry settle(const breakage& b, std::vector<double>& out, bank& fines) const {
+    int finest = 0;
+    const double kept = keep_fragments(b, out, finest);
+    const double missing = b.parent_mass - kept;
+    if (missing <= 0.0)
+      return {b.parent_mass, kept, 0.0, missing};
+
+    const double offset = fines.offset(b.parent_size);
+    const auto& c = *b.classes;
+    double banked = 0.0;
+    // Dropped fragments (classes below the absolute minimum), at their own size.
+    for (std::size_t i = std::size_t(finest + 1); i < c.size.size() && banked < missing; ++i) {
+      const double mass = std::min(missing - banked,
+                                   b.counts[i] * b.parent_mass * c.size[i] * c.size[i] * c.size[i]);
+      fines.deposit(b.material, offset, double(i + 1), mass);
+      banked += mass;
+    }
+    // The rest by the appearance curve below the smallest class.
+    const double rest = missing - banked;
+    if (rest > 0.0) {
+      const double n = double(c.size.size());
+      for (std::size_t j = 0; j < c.fine_tail.size(); ++j) {
+        const double mass = rest * c.fine_tail[j];
+        fines.deposit(b.material, offset, n + double(j + 1), mass);
+        banked += mass;
+      }
+    }
+    return {b.parent_mass, kept, banked, missing - banked};
+  }
+};
+
+} // namespace dembreak::mass_balance

@@ -1,0 +1,54 @@
+find_package(doctest REQUIRED)
+
+# --- unit tests: tests/<name>.cpp tests include/dembreak/<name>.hpp ---------------------------
+
+add_library(dembreak_doctest_main STATIC doctest_main.cpp)
+target_link_libraries(dembreak_doctest_main PUBLIC doctest::doctest PRIVATE dembreak_warnings)
+target_compile_features(dembreak_doctest_main PUBLIC cxx_std_20)
+
+# dembreak_add_unit_test(<name>): builds tests/<name>.cpp into test_<name>, registered with
+# ctest as unit.<name> (label "unit"). Tests may #include "reference/....hpp".
+function(dembreak_add_unit_test name)
+  add_executable(test_${name} ${name}.cpp)
+  target_include_directories(test_${name} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+  target_link_libraries(test_${name} PRIVATE
+    dembreak::dembreak dembreak_warnings dembreak_doctest_main nlohmann_json::nlohmann_json)
+  add_test(NAME unit.${name} COMMAND test_${name})
+  set_tests_properties(unit.${name} PROPERTIES LABELS unit)
+endfunction()
+
+find_package(nlohmann_json 3 REQUIRED)
+
+foreach(name IN ITEMS material fracture_energy energy_split damage t10 appearance random families
+    mass_balance)
+  dembreak_add_unit_test(${name})
+endforeach()
+
+# --- packaging tests: small consumer projects, label "packaging" ------------------------------
+
+set(_dembreak_prefix "${CMAKE_BINARY_DIR}/packaging-prefix")
+set(_dembreak_consumer_args
+  "-DCXX_COMPILER=${CMAKE_CXX_COMPILER}"
+  "-DBUILD_TYPE=${CMAKE_BUILD_TYPE}")
+
+add_test(NAME packaging.install
+  COMMAND "${CMAKE_COMMAND}" --install "${CMAKE_BINARY_DIR}" --prefix "${_dembreak_prefix}")
+set_tests_properties(packaging.install PROPERTIES
+  LABELS packaging FIXTURES_SETUP dembreak_installed)
+
+add_test(NAME packaging.find_package
+  COMMAND "${CMAKE_COMMAND}" ${_dembreak_consumer_args}
+    "-DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/packaging/find_package"
+    "-DCONSUMER_BINARY_DIR=${CMAKE_CURRENT_BINARY_DIR}/packaging/find_package"
+    "-DPREFIX_PATH=${_dembreak_prefix}"
+    -P "${CMAKE_CURRENT_SOURCE_DIR}/packaging/run_consumer.cmake")
+set_tests_properties(packaging.find_package PROPERTIES
+  LABELS packaging FIXTURES_REQUIRED dembreak_installed)
+
+add_test(NAME packaging.add_subdirectory
+  COMMAND "${CMAKE_COMMAND}" ${_dembreak_consumer_args}
+    "-DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/packaging/add_subdirectory"
+    "-DCONSUMER_BINARY_DIR=${CMAKE_CURRENT_BINARY_DIR}/packaging/add_subdirectory"
+    "-DDEMBREAK_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+    -P "${CMAKE_CURRENT_SOURCE_DIR}/packaging/run_consumer.cmake")
+set_tests_properties(packaging.add_subdirectory PROPERTIES LABELS packaging)

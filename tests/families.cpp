@@ -1,0 +1,193 @@
+// Tests of families.hpp against SPEC §7 and §12 IV.3.1 (values: tests/reference/, Table III.1).
+#include <dembreak/families.hpp>
+#include <dembreak/io/families_json.hpp>
+
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "reference/families_values.hpp"
+
+using namespace dembreak;
+
+namespace {
+const appearance::incomplete_beta beta_model;
+
+families::family_set draw(double t10, std::size_t count, const families::params& p = {},
+                          std::uint64_t seed = 1) {
+  random::stream rng(seed, 0, 0);
+  return families::generate(t10, beta_model.passing(t10), p, count, rng);
+}
+
+// Combined cumulative passing (%) at each D_i of the fragments of the first n families, the
+// missing mass counted as fines: 100·(1 − Σ_f Σ_{j ≤ i} c_fj D_j³ / n).
+std::vector<double> combined_passing(const families::family_set& s, std::size_t n) {
+  const auto& size = s.size_classes().size;
+  std::vector<double> retained(size.size(), 0.0);
+  for (std::size_t f = 0; f < n; ++f)
+    for (std::size_t i = 0; i < size.size(); ++i)
+      retained[i] += s.counts(f)[i] * std::pow(size[i], 3) / double(n);
+  std::vector<double> passing(size.size());
+  double above = 0.0;
+  for (std::size_t i = 0; i < size.size(); ++i)
+    passing[i] = 100.0 * (1.0 - (above += retained[i]));
+  return passing;
+}
+} // namespace
+
+TEST_CASE("class sizes D_i = r^i and retained w_i from the passing curve") {
+  const auto s = draw(10.0, 10);
+  const auto& c = s.size_classes();
+  REQUIRE(c.size.size() == 10);
+  const auto& ref = reference::class_passing[1];
+  REQUIRE(ref.t10 == 10.0);
+  double above = 100.0;
+  for (std::size_t i = 0; i < 10; ++i) {
+    CHECK(c.size[i] == doctest::Approx(std::pow(2.0, -0.25 * double(i + 1))).epsilon(1e-15));
+    CHECK(100.0 * c.retained[i] == doctest::Approx(above - ref.passing[i]).epsilon(1e-10));
+    above = ref.passing[i];
+  }
+  CHECK(100.0 * c.fines == doctest::Approx(ref.passing[9]).epsilon(1e-10));
+  CHECK(std::accumulate(c.fine_tail.begin(), c.fine_tail.end(), 0.0) ==
+        doctest::Approx(1.0).epsilon(1e-12));
+}
+
+TEST_CASE("mass loss 1 − Σ c_i D_i³ reproduces Table III.1's last row (published values)") {
+  // Table III.1 (r = 0.8, t10 = 2 %): counts of families F1..F10, one row per size class.
+  const std::uint32_t table[10][10] = {
+      {1, 1, 1, 1, 1, 1, 1, 1, 1, 1}, {1, 1, 1, 1, 0, 1, 1, 1, 1, 1},
+      {1, 1, 1, 1, 2, 1, 0, 0, 1, 1}, {0, 0, 1, 0, 1, 0, 1, 2, 0, 0},
+      {0, 1, 1, 1, 3, 1, 2, 0, 1, 2}, {0, 2, 0, 2, 0, 0, 1, 2, 0, 0},
+      {2, 0, 0, 2, 2, 1, 0, 1, 0, 3}, {0, 1, 0, 2, 0, 0, 2, 0, 0, 0},
+      {3, 2, 1, 2, 1, 5, 3, 3, 2, 2}, {2, 4, 3, 3, 3, 2, 1, 0, 3, 3}};
+  const double published[10] = {6.3, 0.6, -1.8, -1.6, 2.1, 3.3, 5.1, 3.6, 4.8, -1.5};
+  std::vector<std::uint32_t> counts;
+  for (int f = 0; f < 10; ++f)
+    for (int i = 0; i < 10; ++i)
+      counts.push_back(table[i][f]);
+  const families::params p{.ratio = 0.8, .classes = 10};
+  const families::family_set s(2.0, families::classes(beta_model.passing(2.0), p), counts);
+  // Published to one decimal (±0.05), computed from sizes printed to four (a further ±0.01).
+  for (std::size_t f = 0; f < 10; ++f)
+    CHECK(std::abs(100.0 * s.mass_loss(f) - published[f]) <= 0.06);
+}
+
+TEST_CASE("r = 0.8, n_c = 10, t10 = 2 %: mean counts agree with μ_i within binomial bounds") {
+  // Bound: |mean − μ_i| ≤ z·√(N_i p_i (1 − p_i)/F), z = 3.29 (two-sided 0.001 per class, so
+  // 0.01 over the 10 classes by Bonferroni), F = 2000 families.
+  constexpr std::size_t families_count = 2000;
+  const auto s = draw(2.0, families_count, {.ratio = 0.8, .classes = 10}, 7);
+  for (std::size_t i = 0; i < 10; ++i) {
+    const auto& ref = reference::table_iii1[i];
+    const double p = ref.mu / ref.trials;
+    double mean = 0.0;
+    for (std::size_t f = 0; f < families_count; ++f)
+      mean += s.counts(f)[i];
+    mean /= double(families_count);
+    CAPTURE(i);
+    CHECK(std::abs(mean - ref.mu) <= 3.29 * std::sqrt(ref.trials * p * (1 - p) / families_count));
+  }
+}
+
+TEST_CASE("IV.3.1: 1000 families reproduce the passing curve within 2 points; mass loss = fines") {
+  for (const auto& ref : reference::class_passing) {
+    CAPTURE(ref.t10);
+    const auto s = draw(ref.t10, 1000, {}, 2019);
+    const auto psd = combined_passing(s, 1000);
+    double worst = 0.0;
+    for (std::size_t i = 0; i < psd.size(); ++i)
+      worst = std::max(worst, std::abs(psd[i] - ref.passing[i]));
+    CHECK(worst <= 2.0);
+    double loss = 0.0;
+    for (std::size_t f = 0; f < s.size(); ++f)
+      loss += s.mass_loss(f) / double(s.size());
+    CHECK(std::abs(100.0 * loss - ref.passing[9]) <= 1.0);
+  }
+}
+
+TEST_CASE("every accepted batch of ten is within ±5 % of its theoretical mass") {
+  const auto s = draw(20.0, 500);
+  const auto& c = s.size_classes();
+  const double theory = 10.0 * std::accumulate(c.retained.begin(), c.retained.end(), 0.0);
+  for (std::size_t b = 0; b < 50; ++b) {
+    double mass = 0.0;
+    for (std::size_t f = 10 * b; f < 10 * b + 10; ++f)
+      mass += 1.0 - s.mass_loss(f);
+    CHECK(std::abs(mass - theory) <= 0.05 * theory + 1e-12);
+  }
+}
+
+TEST_CASE("the same seed gives the same families; an impossible tolerance is a clear error") {
+  CHECK(draw(10.0, 100, {}, 5).all_counts() == draw(10.0, 100, {}, 5).all_counts());
+  CHECK(draw(10.0, 100, {}, 5).all_counts() != draw(10.0, 100, {}, 6).all_counts());
+  CHECK_THROWS_WITH_AS(draw(10.0, 10, {.batch_tolerance = 1e-9, .max_batches = 50}),
+                       doctest::Contains("50 batches"), convergence_error);
+}
+
+TEST_CASE("binomial inversion matches Boost's CDF") {
+  for (std::uint32_t n : {10u, 37u, 900u, 5000u})
+    for (double p : {0.01, 0.3, 0.5})
+      for (double u : {1e-6, 0.2, 0.5, 0.9, 1 - 1e-9}) {
+        const auto k = families::binomial(n, p, u);
+        const boost::math::binomial_distribution<double> dist(n, p);
+        CAPTURE(n);
+        CAPTURE(p);
+        CAPTURE(u);
+        CHECK(boost::math::cdf(dist, k) >= u * (1 - 1e-12));
+        if (k > 0)
+          CHECK(boost::math::cdf(dist, k - 1) < u * (1 + 1e-12));
+      }
+}
+
+TEST_CASE("minimum relative size keeps only the classes at or above it") {
+  const auto s = draw(20.0, 10, {.min_relative_size = 0.25});
+  CHECK(s.size_classes().size.size() == 8); // 2^(-8/4) = 0.25 is kept, 2^(-9/4) is not
+  CHECK(100.0 * s.size_classes().fines == doctest::Approx(reference::class_passing[2].passing[7]));
+}
+
+TEST_CASE("family table: grid 1..⌊A⌋ %, nearest and stochastic selection, JSON round trip") {
+  const families::family_table table(beta_model, 67.7, {}, {.families = 20}, 3);
+  REQUIRE(table.sets().size() == 67);
+  CHECK(table.sets().front().t10() == 1.0);
+  CHECK(table.sets().back().t10() == 67.0);
+  random::stream rng(1, 1, 1);
+  CHECK(table.select(20.4, rng).set->t10() == 20.0);
+  CHECK(table.select(20.6, rng).set->t10() == 21.0);
+  CHECK(table.select(0.2, rng).set->t10() == 1.0);
+  CHECK(table.select(99.0, rng).set->t10() == 67.0);
+
+  const families::family_table stochastic(
+      beta_model, 67.7, {}, {.families = 20, .select = families::selection::stochastic_rounding},
+      3);
+  int upper = 0;
+  constexpr int draws = 20000;
+  random::stream rng2(2, 2, 2);
+  for (int k = 0; k < draws; ++k)
+    upper += stochastic.select(20.3, rng2).set->t10() == 21.0;
+  // P(upper) = 0.3: binomial bound at z = 3.29.
+  CHECK(std::abs(upper / double(draws) - 0.3) <= 3.29 * std::sqrt(0.3 * 0.7 / draws));
+
+  const auto back = io::family_table_from_json(io::to_json(table), "round-trip");
+  REQUIRE(back.sets().size() == table.sets().size());
+  random::stream a(9, 9, 9), b(9, 9, 9);
+  for (int k = 0; k < 1000; ++k) {
+    const double t10 = 1.0 + 0.066 * k;
+    const auto x = table.select(t10, a);
+    const auto y = back.select(t10, b);
+    REQUIRE(x.set->t10() == y.set->t10());
+    REQUIRE(x.family == y.family);
+    REQUIRE(std::ranges::equal(x.set->counts(x.family), y.set->counts(y.family)));
+  }
+}
+
+TEST_CASE("a malformed table file names the key") {
+  auto j = io::to_json(families::family_table(beta_model, 5.0, {}, {.families = 2}, 3));
+  j["sets"][1]["counts"][0][0] = -1;
+  CHECK_THROWS_WITH_AS((void)io::family_table_from_json(j, "table.json"),
+                       doctest::Contains("table.json: key 'sets[1].counts'"), parse_error);
+  j.erase("ratio");
+  CHECK_THROWS_WITH_AS((void)io::family_table_from_json(j, "table.json"),
+                       doctest::Contains("'ratio'"), parse_error);
+}

@@ -1,0 +1,3 @@
+#include <dembreak/dembreak.hpp>
+
+int main() { return dembreak::version_major == 0 ? 0 : 1; }
