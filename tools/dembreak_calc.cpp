@@ -2,6 +2,7 @@
 //
 // Exit status 0 with JSON on stdout; on bad input a message on stderr, nothing on stdout, and 2.
 #include <dembreak/dembreak.hpp>
+#include <dembreak/io/families_json.hpp>
 #include <dembreak/io/json.hpp>
 
 #include <CLI/CLI.hpp>
@@ -51,7 +52,17 @@ struct options {
   std::string policy = "thesis";
   std::size_t count = 0;
   std::uint64_t seed = 0;
+  families::params family{};
+  families::table_params table{};
+  std::string in, out;
+  std::size_t draws = 0;
+  bool stochastic = false;
 };
+
+json family_json(const families::family_set& s, std::size_t f) {
+  return {{"counts", std::vector<std::uint32_t>(s.counts(f).begin(), s.counts(f).end())},
+          {"mass_loss", s.mass_loss(f)}};
+}
 
 subcommand fracture_energy_command(CLI::App& app, options& o) {
   auto* sub = app.add_subcommand("fracture-energy", "E50, sigma, e_max; cdf at E; quantile at P");
@@ -178,6 +189,81 @@ subcommand energy_split_command(CLI::App& app, options& o) {
           }};
 }
 
+subcommand families_command(CLI::App& app, options& o) {
+  auto* sub = app.add_subcommand("families", "N fragment families for one t10 (SPEC §7); drawn "
+                                             "from the random stream (seed, uid = 0, counter = 0)");
+  add_material(sub, o.material);
+  sub->add_option("--t10", o.t10, "t10 (%)")->required();
+  sub->add_option("--count", o.count, "number of families")->required();
+  sub->add_option("--seed", o.seed, "seed")->required();
+  sub->add_option("--ratio", o.family.ratio, "size ratio r of D_i = r^i")->capture_default_str();
+  sub->add_option("--classes", o.family.classes, "number of size classes n_c")
+      ->capture_default_str();
+  sub->add_option("--min-relative-size", o.family.min_relative_size,
+                  "classes below this fraction of the parent size are fines")
+      ->capture_default_str();
+  return {sub, [&o] {
+            const appearance::incomplete_beta model(load(o.material).appearance);
+            random::stream rng(o.seed, 0, 0);
+            const auto s = families::generate(o.t10, model.passing(o.t10), o.family, o.count, rng);
+            json list = json::array();
+            for (std::size_t f = 0; f < s.size(); ++f)
+              list.push_back(family_json(s, f));
+            return json{{"relative_sizes", s.size_classes().size},
+                        {"retained", s.size_classes().retained},
+                        {"fines", s.size_classes().fines},
+                        {"families", list}};
+          }};
+}
+
+subcommand family_table_command(CLI::App& app, options& o) {
+  auto* sub = app.add_subcommand(
+      "family-table", "build a family table (--material --seed --out) or draw from one (--in "
+                      "--t10 --draw --seed; draw k uses the stream (seed, uid = k, counter = 0))");
+  auto* material_file = sub->add_option("--material", o.material, "material file (JSON)");
+  auto* out = sub->add_option("--out", o.out, "table file to write");
+  auto* in = sub->add_option("--in", o.in, "table file to read");
+  sub->add_option("--seed", o.seed, "seed")->required();
+  sub->add_option("--t10-step", o.table.t10_step, "grid spacing (%)")->capture_default_str();
+  sub->add_option("--families", o.table.families, "families per grid value")->capture_default_str();
+  sub->add_option("--ratio", o.family.ratio, "size ratio r of D_i = r^i")->capture_default_str();
+  sub->add_option("--classes", o.family.classes, "number of size classes n_c")
+      ->capture_default_str();
+  sub->add_option("--min-relative-size", o.family.min_relative_size,
+                  "classes below this fraction of the parent size are fines")
+      ->capture_default_str();
+  sub->add_flag("--stochastic", o.stochastic, "stochastic rounding between grid values");
+  auto* t10 = sub->add_option("--t10", o.t10, "t10 (%) to draw families for");
+  auto* draw = sub->add_option("--draw", o.draws, "number of families to draw");
+  material_file->needs(out);
+  out->needs(material_file);
+  in->excludes(material_file)->needs(t10)->needs(draw);
+  return {sub, [&o] {
+            if (o.in.empty() == o.out.empty())
+              throw parse_error("family-table: give --material F --out FILE, or --in FILE");
+            o.table.select = o.stochastic ? families::selection::stochastic_rounding
+                                          : families::selection::nearest;
+            if (!o.out.empty()) {
+              const material m = load(o.material);
+              const families::family_table table(appearance::incomplete_beta(m.appearance), m.t10.A,
+                                                 o.family, o.table, o.seed);
+              io::write_family_table(table, o.out);
+              return json{{"out", o.out}, {"sets", table.sets().size()}};
+            }
+            const auto table = io::read_family_table(o.in);
+            json list = json::array();
+            for (std::size_t k = 0; k < o.draws; ++k) {
+              random::stream rng(o.seed, k, 0);
+              const auto c = table.select(o.t10, rng);
+              json f = family_json(*c.set, c.family);
+              f["t10"] = c.set->t10();
+              f["family"] = c.family;
+              list.push_back(f);
+            }
+            return json{{"families", list}};
+          }};
+}
+
 } // namespace
 
 int main(int argc, char** argv) {
@@ -186,7 +272,8 @@ int main(int argc, char** argv) {
   options o;
   const subcommand commands[] = {fracture_energy_command(app, o), sample_command(app, o),
                                  damage_command(app, o),          t10_command(app, o),
-                                 appearance_command(app, o),      energy_split_command(app, o)};
+                                 appearance_command(app, o),      energy_split_command(app, o),
+                                 families_command(app, o),        family_table_command(app, o)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

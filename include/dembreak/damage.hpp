@@ -28,37 +28,43 @@ public:
 
   /// D for 0 < x < 1 (x = E_ef/(Ef·m_p)); x ≥ 1 means breakage, not damage.
   ///
-  /// g(D) = D − R(D), R the right side of III.5, is concave on [0, 1] with g(0) < 0 < g(1), so
-  /// Newton's method started left of the root (where g ≤ 0) rises monotonically to the smallest
-  /// root and never overshoots it. R(0) is such a start (the first fixed-point iterate); near
-  /// x → 1 the square-root asymptote 1 − a·√(2(1 − x)/(a + 1)), a = 2γ/5, is a closer one when
-  /// it lies left of the root. Boost's bracketed Newton safeguards the iteration with bisection.
+  /// With a = 2γ/5 and y = D^(1/a), III.5 reads h(y) = (2γ + 5)·y − 5·y^(a+1) − 2γx = 0.
+  /// h(0) < 0 < h(1) and h is concave, so it has exactly one root in (0, 1): the smallest root
+  /// of III.5. y0 = 2γx/(2γ + 5) (the first fixed-point iterate) lies left of it; near x → 1 the
+  /// square-root asymptote D ≈ 1 − a·√(2(1 − x)/(a + 1)) (SPEC §4) narrows the bracket from the
+  /// side h says it is on. Boost's Halley iteration, safeguarded by bisection in the bracket, converges
+  /// in 1–4 steps. Near x = 1 the root is a near-double root: there D is as ill-conditioned in
+  /// x as III.5 itself (dD/dx ∝ (1 − x)^(−1/2)), still within 1e-12 relative at x = 1 − 1e-6.
   [[nodiscard]] double solve(double x) const {
-    const double g = p_.gamma;
-    const double a = 0.4 * g;
-    auto rhs = [&](double d) { return std::pow(2.0 * g * x / (2.0 * g + 5.0 - 5.0 * d), a); };
-    auto f = [&](double d) {
-      const double r = rhs(d);
-      return std::make_tuple(d - r, 1.0 - 5.0 * a * r / (2.0 * g + 5.0 - 5.0 * d));
+    const double a = 0.4 * p_.gamma;
+    const double b = 2.0 * p_.gamma + 5.0;
+    const double c = 2.0 * p_.gamma * x;
+    auto h = [&](double y) {
+      const double ya = std::pow(y, a);
+      return std::make_tuple(b * y - 5.0 * ya * y - c, b - 5.0 * (a + 1.0) * ya,
+                             -5.0 * a * (a + 1.0) * ya / y);
     };
-    double lo = rhs(0.0);
+    double lo = c / b;
     double hi = 1.0;
     double guess = lo;
-    const double near_one = 1.0 - a * std::sqrt(2.0 * (1.0 - x) / (a + 1.0));
+    // In y the asymptote is y ≈ 1 − √(2(1 − x)/(a + 1)) (from D = y^a ≈ 1 − a(1 − y)).
+    const double near_one = 1.0 - std::sqrt(2.0 * (1.0 - x) / (a + 1.0));
     if (near_one > lo) {
-      if (near_one - rhs(near_one) <= 0.0) {
+      const double h_near = std::get<0>(h(near_one));
+      if (h_near <= 0.0) {
         lo = guess = near_one;
-      } else {
+      } else { // root in [lo, near_one]: start from the secant, h(lo) = −5·lo^(a+1)
+        const double h_lo = -5.0 * std::pow(lo, a + 1.0);
         hi = near_one;
+        guess = lo - h_lo * (near_one - lo) / (h_near - h_lo);
       }
     }
     std::uintmax_t iterations = max_iterations;
-    const double d =
-        boost::math::tools::newton_raphson_iterate(f, guess, lo, hi, digits, iterations);
+    const double y = boost::math::tools::halley_iterate(h, guess, lo, hi, digits, iterations);
     if (iterations >= max_iterations)
       throw convergence_error("damage::tavares::solve did not converge for x = " +
                               std::to_string(x));
-    return d;
+    return std::pow(y, a);
   }
 
   /// The fracture energy after damage: Ef·(1 − D) (eq. II.7).
