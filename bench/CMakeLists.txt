@@ -8,6 +8,6 @@ function(dembreak_add_benchmark name)
     dembreak::dembreak dembreak_warnings benchmark::benchmark)
 endfunction()
 
-foreach(name IN ITEMS core)
+foreach(name IN ITEMS core families)
   dembreak_add_benchmark(${name})
 endforeach()

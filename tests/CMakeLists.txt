@@ -20,6 +20,7 @@ endfunction()
 find_package(nlohmann_json 3 REQUIRED)
 
 foreach(name IN ITEMS material fracture_energy energy_split damage t10 appearance random families
+    concepts breakage_model
     mass_balance)
   dembreak_add_unit_test(${name})
 endforeach()
@@ -52,3 +53,20 @@ add_test(NAME packaging.add_subdirectory
     "-DDEMBREAK_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
     -P "${CMAKE_CURRENT_SOURCE_DIR}/packaging/run_consumer.cmake")
 set_tests_properties(packaging.add_subdirectory PROPERTIES LABELS packaging)
+
+# --- tools tests: dembreak-calc run as a process, label "tools" --------------------------------
+
+# The top-level CMakeLists.txt adds tools/ after tests/, so `if(TARGET dembreak-calc)` is still
+# false here; the option that adds tools/ says whether the target will exist.
+if(DEMBREAK_BUILD_TOOLS OR TARGET dembreak-calc)
+  add_executable(test_tools tools.cpp)
+  add_dependencies(test_tools dembreak-calc)
+  target_include_directories(test_tools PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+  target_compile_definitions(test_tools PRIVATE
+    DEMBREAK_CALC="$<TARGET_FILE:dembreak-calc>"
+    DEMBREAK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_link_libraries(test_tools PRIVATE
+    dembreak_warnings dembreak_doctest_main nlohmann_json::nlohmann_json)
+  add_test(NAME tools.dembreak_calc COMMAND test_tools)
+  set_tests_properties(tools.dembreak_calc PROPERTIES LABELS tools)
+endif()

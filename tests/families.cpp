@@ -123,7 +123,7 @@ TEST_CASE("the same seed gives the same families; an impossible tolerance is a c
   CHECK(draw(10.0, 100, {}, 5).all_counts() == draw(10.0, 100, {}, 5).all_counts());
   CHECK(draw(10.0, 100, {}, 5).all_counts() != draw(10.0, 100, {}, 6).all_counts());
   CHECK_THROWS_WITH_AS(draw(10.0, 10, {.batch_tolerance = 1e-9, .max_batches = 50}),
-                       doctest::Contains("50 batches"), convergence_error);
+                       doctest::Contains("50 batches rejected"), convergence_error);
 }
 
 TEST_CASE("binomial inversion matches Boost's CDF") {

@@ -92,8 +92,12 @@ subcommand sample_command(CLI::App& app, options& o) {
                                            "random stream (seed, uid = i, counter = 0)");
   add_material(sub, o.material);
   positive_size(sub, o.size);
-  sub->add_option("--count", o.count, "number of samples")->required();
-  sub->add_option("--seed", o.seed, "seed")->required();
+  sub->add_option("--count", o.count, "number of samples")
+      ->required()
+      ->check(CLI::Range(0, 100000000));
+  sub->add_option("--seed", o.seed, "seed (0 to 2^64 - 1)")
+      ->required()
+      ->check(CLI::NonNegativeNumber);
   return {sub, [&o] {
             const auto at = fracture_energy::lognormal(load(o.material).fracture_energy).at(o.size);
             std::vector<double> samples(o.count);
@@ -194,8 +198,12 @@ subcommand families_command(CLI::App& app, options& o) {
                                              "from the random stream (seed, uid = 0, counter = 0)");
   add_material(sub, o.material);
   sub->add_option("--t10", o.t10, "t10 (%)")->required();
-  sub->add_option("--count", o.count, "number of families")->required();
-  sub->add_option("--seed", o.seed, "seed")->required();
+  sub->add_option("--count", o.count, "number of families")
+      ->required()
+      ->check(CLI::Range(1, 10000000));
+  sub->add_option("--seed", o.seed, "seed (0 to 2^64 - 1)")
+      ->required()
+      ->check(CLI::NonNegativeNumber);
   sub->add_option("--ratio", o.family.ratio, "size ratio r of D_i = r^i")->capture_default_str();
   sub->add_option("--classes", o.family.classes, "number of size classes n_c")
       ->capture_default_str();
@@ -223,7 +231,9 @@ subcommand family_table_command(CLI::App& app, options& o) {
   auto* material_file = sub->add_option("--material", o.material, "material file (JSON)");
   auto* out = sub->add_option("--out", o.out, "table file to write");
   auto* in = sub->add_option("--in", o.in, "table file to read");
-  sub->add_option("--seed", o.seed, "seed")->required();
+  sub->add_option("--seed", o.seed, "seed (0 to 2^64 - 1)")
+      ->required()
+      ->check(CLI::NonNegativeNumber);
   sub->add_option("--t10-step", o.table.t10_step, "grid spacing (%)")->capture_default_str();
   sub->add_option("--families", o.table.families, "families per grid value")->capture_default_str();
   sub->add_option("--ratio", o.family.ratio, "size ratio r of D_i = r^i")->capture_default_str();
@@ -232,9 +242,12 @@ subcommand family_table_command(CLI::App& app, options& o) {
   sub->add_option("--min-relative-size", o.family.min_relative_size,
                   "classes below this fraction of the parent size are fines")
       ->capture_default_str();
-  sub->add_flag("--stochastic", o.stochastic, "stochastic rounding between grid values");
-  auto* t10 = sub->add_option("--t10", o.t10, "t10 (%) to draw families for");
-  auto* draw = sub->add_option("--draw", o.draws, "number of families to draw");
+  sub->add_flag("--stochastic", o.stochastic,
+                "stochastic rounding between grid values (with --in: instead of the file's rule)");
+  auto* t10 = sub->add_option("--t10", o.t10, "t10 (%) to draw families for")
+                  ->check(CLI::Range(0.0, 100.0).description("in (0, 100]"));
+  auto* draw = sub->add_option("--draw", o.draws, "number of families to draw")
+                   ->check(CLI::Range(1, 10000000));
   material_file->needs(out);
   out->needs(material_file);
   in->excludes(material_file)->needs(t10)->needs(draw);
@@ -250,7 +263,13 @@ subcommand family_table_command(CLI::App& app, options& o) {
               io::write_family_table(table, o.out);
               return json{{"out", o.out}, {"sets", table.sets().size()}};
             }
-            const auto table = io::read_family_table(o.in);
+            if (!(o.t10 > 0.0))
+              throw invalid_parameter("--t10 must be in (0, 100] (%)");
+            const auto stored = io::read_family_table(o.in);
+            auto grid = stored.grid(); // the file's grid and selection, unless --stochastic
+            if (o.stochastic)
+              grid.select = families::selection::stochastic_rounding;
+            const families::family_table table(stored.parameters(), grid, stored.sets());
             json list = json::array();
             for (std::size_t k = 0; k < o.draws; ++k) {
               random::stream rng(o.seed, k, 0);

@@ -32,9 +32,10 @@ public:
   /// h(0) < 0 < h(1) and h is concave, so it has exactly one root in (0, 1): the smallest root
   /// of III.5. y0 = 2γx/(2γ + 5) (the first fixed-point iterate) lies left of it; near x → 1 the
   /// square-root asymptote D ≈ 1 − a·√(2(1 − x)/(a + 1)) (SPEC §4) narrows the bracket from the
-  /// side h says it is on. Boost's Halley iteration, safeguarded by bisection in the bracket, converges
-  /// in 1–4 steps. Near x = 1 the root is a near-double root: there D is as ill-conditioned in
-  /// x as III.5 itself (dD/dx ∝ (1 − x)^(−1/2)), still within 1e-12 relative at x = 1 − 1e-6.
+  /// side h says it is on. Boost's Halley iteration, safeguarded by bisection in the bracket,
+  /// converges in 1–4 steps. Near x = 1 the root is a near-double root: there D is as
+  /// ill-conditioned in x as III.5 itself (dD/dx ∝ (1 − x)^(−1/2)), still within 1e-12 relative at
+  /// x = 1 − 1e-6.
   [[nodiscard]] double solve(double x) const {
     const double a = 0.4 * p_.gamma;
     const double b = 2.0 * p_.gamma + 5.0;

@@ -27,7 +27,7 @@ struct params {
   double min_relative_size = 0.0;     // -, classes with D_i below this fraction are fines (§8)
   int batch_size = 10;                // families drawn per batch
   double batch_tolerance = 0.05;      // -, a batch is kept within ±this of its theoretical mass
-  int max_batches = 10000;            // attempts per t10 before a convergence_error
+  int max_batches = 10000;            // rejected batches per t10 before a convergence_error
 
   void validate() const {
     require(std::isfinite(ratio) && ratio > 0.0 && ratio < 1.0, "families.ratio", ratio,
@@ -170,12 +170,11 @@ private:
   std::vector<std::uint32_t> counts;
   counts.reserve((count + batch) * n);
   std::vector<std::uint32_t> drawn(batch * n);
-  for (int attempt = 0; counts.size() < count * n; ++attempt) {
-    if (attempt == p.max_batches)
-      throw convergence_error("families::generate: no batch within ±" +
-                              std::to_string(p.batch_tolerance) + " of the theoretical mass in " +
-                              std::to_string(p.max_batches) +
-                              " batches at t10 = " + std::to_string(t10) + " %");
+  for (int rejected = 0; counts.size() < count * n;) {
+    if (rejected == p.max_batches)
+      throw convergence_error("families::generate: " + std::to_string(p.max_batches) +
+                              " batches rejected (outside ±" + std::to_string(p.batch_tolerance) +
+                              " of the theoretical mass) at t10 = " + std::to_string(t10) + " %");
     double mass = 0.0;
     for (std::size_t f = 0; f < batch; ++f)
       for (std::size_t i = 0; i < n; ++i) {
@@ -185,6 +184,8 @@ private:
     const double target = double(batch) * theory;
     if (std::abs(mass - target) <= p.batch_tolerance * target)
       counts.insert(counts.end(), drawn.begin(), drawn.end());
+    else
+      ++rejected;
   }
   counts.resize(count * n);
   return family_set(t10, std::move(c), std::move(counts));
@@ -245,7 +246,8 @@ public:
     std::size_t family;
   };
   [[nodiscard]] choice select(double t10, random::stream& rng) const noexcept {
-    const double position = t10 / table_params_.t10_step - 1.0; // fractional grid index
+    // Fractional grid index; a non-finite t10 (never from the model) takes the first set.
+    const double position = std::isfinite(t10) ? t10 / table_params_.t10_step - 1.0 : 0.0;
     const double last = double(sets_.size() - 1);
     double index = std::clamp(std::round(position), 0.0, last);
     if (table_params_.select == selection::stochastic_rounding) {

@@ -51,4 +51,14 @@ private:
   std::size_t next_ = block_.size();
 };
 
+/// A fragment's uid from its parent's and its index: a Philox hash, never 0 (0 means "none").
+/// Distinct for distinct (parent, index) but for collisions of two 64-bit hashes (probability
+/// about n²/2^65 among n particles: 3e-6 for 10^7).
+[[nodiscard]] inline std::uint64_t derive_uid(std::uint64_t parent, std::uint64_t index) noexcept {
+  using philox = r123::Philox4x64;
+  const auto out = philox{}(philox::ctr_type{{parent, index, 0x9E3779B97F4A7C15u, 0}},
+                            philox::key_type{{0xD1B54A32D192ED03u, 0}});
+  return out[0] == 0 ? 1 : out[0];
+}
+
 } // namespace dembreak::random

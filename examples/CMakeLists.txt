@@ -1,0 +1,15 @@
+find_package(CLI11 CONFIG REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+
+add_executable(embed embed/embed.cpp)
+target_link_libraries(embed PRIVATE
+  dembreak::dembreak dembreak_warnings CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+if(DEMBREAK_BUILD_TESTS)
+  # The embedding example runs: 200 pellets dropped from 8 m, ten impacts.
+  add_test(NAME examples.embed
+    COMMAND embed --material "${CMAKE_CURRENT_SOURCE_DIR}/materials/iron_ore_pellet.json"
+      --size 0.0106 --specific-energy 66.543192 --particles 200 --impacts 10 --seed 1)
+  set_tests_properties(examples.embed PROPERTIES LABELS examples
+    PASS_REGULAR_EXPRESSION "\"impact\": 10, \"broken\": [0-9]+, \"total\": 200")
+endif()

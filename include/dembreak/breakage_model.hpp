@@ -1,0 +1,442 @@
+// breakage_model: the one entry point a host DEM engine calls (DESIGN "The adapter", SPEC §3–11).
+//
+// The host reports contact begins and ends (and, for particles with two or more contacts, each
+// step of each contact); the model applies the energy split, the breakage test and damage, or
+// queues the particle for breakage. After its force loop the host calls apply_pending, which
+// replaces every queued particle by placed fragments and keeps the mass ledger. Every random
+// number is drawn from a stream keyed by (seed, particle uid, that particle's event counter), so
+// results do not depend on event order between particles, thread count or domain decomposition.
+//
+// Host obligations: particle ids stay valid until apply_pending returns (removing one particle
+// does not move another); on_particle_created for every particle that enters (with a unique
+// non-zero uid); on_contact_begin / on_contact_end for every particle contact and every
+// particle–geometry contact; on_contact_step every step for the contacts of particles with two
+// or more contacts (state.contacts ≥ 2); the host multiplies the normal repulsion between
+// particles i and j by sibling_force_scale(store, i, j).
+#pragma once
+
+#include <Eigen/Core>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "appearance.hpp"
+#include "compression.hpp"
+#include "concepts.hpp"
+#include "damage.hpp"
+#include "energy_split.hpp"
+#include "errors.hpp"
+#include "families.hpp"
+#include "fracture_energy.hpp"
+#include "mass_balance.hpp"
+#include "material.hpp"
+#include "packing.hpp"
+#include "random.hpp"
+#include "t10.hpp"
+
+namespace dembreak {
+
+/// The roles of the model (DESIGN "Policies and the model"); derive and override one to change it.
+struct default_config {
+  using fracture_energy_model = fracture_energy::lognormal; // SPEC §2
+  using energy_split_model = energy_split::thesis;          // §3
+  using damage_model = damage::tavares;                     // §4
+  using t10_model = t10::tavares;                           // §5
+  using appearance_model = appearance::incomplete_beta;     // §6
+  using packer_model = packing::overlap;                    // §9
+  using mass_balance_model = mass_balance::fines_bank;      // §8
+};
+
+/// Options of a breakage_model that are not material parameters.
+struct model_options {
+  std::uint64_t seed = 0;
+  energy_split::params energy_split{};   // c_n, c_t, E_min, k_steel (§3)
+  families::params families{};           // r, n_c, relative minimum size (§7, §8)
+  families::table_params family_table{}; // t10 grid, families per value, selection (§7)
+  mass_balance::bank::params bank{};     // size classes of the fines bank (§8)
+  packing::params packing{};             // fragment placement (§9)
+  double min_size = 0.0;                 // m, absolute minimum fragment size (§8)
+  double sibling_coefficient = 0.2;      // -, sibling repulsion factor (§9, Barrios et al. 2015)
+  bool log_events = true;                // keep the event log
+
+  void validate() const {
+    energy_split.validate();
+    families.validate();
+    family_table.validate();
+    bank.validate();
+    packing.validate();
+    require(detail::non_negative(min_size), "min_size", min_size, "finite and >= 0 (m)");
+    require(std::isfinite(sibling_coefficient) && sibling_coefficient > 0.0 &&
+                sibling_coefficient <= 1.0,
+            "sibling_coefficient", sibling_coefficient, "in (0, 1]");
+  }
+};
+
+/// Which rule broke a particle.
+enum class breakage_rule { impact, compression };
+
+struct breakage_record {
+  std::uint64_t uid; // of the parent
+  std::size_t material;
+  double size;                // m
+  double mass;                // kg
+  double e_ef;                // J, effective energy (E_comp for compression)
+  double t10;                 // %, of III.6
+  double table_t10;           // %, of the family set used
+  std::size_t family;         // index in that set
+  std::size_t fragments;      // number inserted
+  double mass_error;          // |m_p − Σ m_j − banked − lost| / m_p
+  double max_sibling_overlap; // m
+  double sibling_energy;      // J, elastic energy stored in sibling overlaps
+  breakage_rule rule;
+};
+
+struct damage_record {
+  std::uint64_t uid;
+  double ratio;           // x = E_ef/(Ef·m_p)
+  double damage;          // D
+  double fracture_energy; // J/kg, Ef after damage
+};
+
+/// What happened, for a host to read or write to CSV.
+struct event_log {
+  std::vector<breakage_record> breakages;
+  std::vector<damage_record> damages;
+
+  void write_breakages_csv(std::ostream& out) const {
+    out << "uid,material,size,mass,e_ef,t10,table_t10,family,fragments,mass_error,"
+           "max_sibling_overlap,sibling_energy,rule\n";
+    out.precision(17);
+    for (const auto& b : breakages)
+      out << b.uid << ',' << b.material << ',' << b.size << ',' << b.mass << ',' << b.e_ef << ','
+          << b.t10 << ',' << b.table_t10 << ',' << b.family << ',' << b.fragments << ','
+          << b.mass_error << ',' << b.max_sibling_overlap << ',' << b.sibling_energy << ','
+          << (b.rule == breakage_rule::impact ? "impact" : "compression") << '\n';
+  }
+  void write_damages_csv(std::ostream& out) const {
+    out << "uid,ratio,damage,fracture_energy\n";
+    out.precision(17);
+    for (const auto& d : damages)
+      out << d.uid << ',' << d.ratio << ',' << d.damage << ',' << d.fracture_energy << '\n';
+  }
+};
+
+/// Hertz elastic energy (8/15)·E*·√R*·δ^(5/2) of an overlap δ between spheres of radii r_i, r_j
+/// of one material (SPEC §13): the default law for breakage_record::sibling_energy.
+struct hertz_energy {
+  double operator()(double r_i, double r_j, double overlap, const elastic_params& e) const {
+    const double e_star = 0.5 * e.stiffness();
+    const double r_star = r_i * r_j / (r_i + r_j);
+    return 8.0 / 15.0 * e_star * std::sqrt(r_star) * std::pow(overlap, 2.5);
+  }
+};
+
+template <ParticleStore Store, class Config = default_config> class breakage_model {
+public:
+  using traits = particle_store_traits<Store>;
+  using id_type = typename traits::id_type;
+  using event = contact_event<id_type>;
+
+  /// Builds a family table per material (about 20 ms each with the defaults).
+  breakage_model(std::vector<material> materials, const model_options& options)
+      : breakage_model(materials, build_tables(materials, options), options) {}
+
+  /// With family tables built before (e.g. read with io::read_family_table), one per material.
+  breakage_model(const std::vector<material>& materials, std::vector<families::family_table> tables,
+                 const model_options& options)
+      : options_(options), split_(options.energy_split), packer_(options.packing),
+        fines_(materials.size(), options.families.ratio, options.bank) {
+    options_.validate();
+    require(!materials.empty(), "materials", 0.0, "at least one material");
+    require(tables.size() == materials.size(), "family tables", double(tables.size()),
+            "one per material (" + std::to_string(materials.size()) + ")");
+    for (std::size_t k = 0; k < materials.size(); ++k) {
+      const auto& m = materials[k];
+      m.validate();
+      if (!m.elastic)
+        throw invalid_parameter("material '" + m.name +
+                                "': elastic is required by breakage_model (energy split, "
+                                "compression share, sibling energy)");
+      materials_.push_back({m, typename Config::fracture_energy_model(m.fracture_energy),
+                            typename Config::damage_model(m.damage),
+                            typename Config::t10_model(m.t10), m.elastic->stiffness(),
+                            std::move(tables[k])});
+    }
+    pending_.reserve(64);
+  }
+
+  /// Assigns Ef (SPEC §2) to a particle entering the simulation; `uid` must be unique and ≠ 0.
+  void on_particle_created(Store& s, id_type id, std::uint64_t uid) {
+    require(uid != 0, "uid", 0.0, "non-zero (0 means none)");
+    auto& st = traits::state(s, id);
+    st = particle_state{};
+    st.uid = uid;
+    random::stream rng(options_.seed, uid, 0);
+    st.fracture_energy = at_size(s, id).sample(rng.uniform());
+    st.events = 1;
+  }
+
+  /// A contact starts: counts it (and sibling contacts, for the release of §9).
+  void on_contact_begin(Store& s, const event& e) {
+    const bool siblings = are_siblings(s, e);
+    for (const auto* b : {&e.first, &e.second})
+      if (b->is_particle) {
+        auto& st = traits::state(s, b->id);
+        ++st.contacts;
+        st.sibling_contacts += siblings ? 1 : 0;
+      }
+  }
+
+  /// A contact ends with dissipated energies e.e_norm, e.e_tang (J): energy split, breakage
+  /// test, damage (SPEC §3–4). Non-finite or negative energies throw and change nothing.
+  void on_contact_end(Store& s, const event& e) {
+    require(std::isfinite(e.e_norm) && e.e_norm >= 0.0, "contact_event.e_norm", e.e_norm,
+            "finite and >= 0 (J)");
+    require(std::isfinite(e.e_tang) && e.e_tang >= 0.0, "contact_event.e_tang", e.e_tang,
+            "finite and >= 0 (J)");
+    const bool siblings = are_siblings(s, e);
+    const bool ignored = split_.ignored(e.e_norm, e.e_tang);
+    for (const auto* b : {&e.first, &e.second}) {
+      if (!b->is_particle)
+        continue;
+      auto& st = traits::state(s, b->id);
+      if (!ignored && !st.pending)
+        impact(s, b->id, other(s, e, *b), e);
+      close_contact(st, siblings);
+    }
+  }
+
+  /// One step of a contact of a particle with ≥ 2 contacts: E_comp accumulation (SPEC §10).
+  void on_contact_step(Store& s, const event& e) {
+    require(std::isfinite(e.normal_force), "contact_event.normal_force", e.normal_force,
+            "finite (N)");
+    require(std::isfinite(e.overlap_change), "contact_event.overlap_change", e.overlap_change,
+            "finite (m)");
+    for (const auto* b : {&e.first, &e.second}) {
+      if (!b->is_particle)
+        continue;
+      auto& st = traits::state(s, b->id);
+      if (st.pending || st.contacts < 2)
+        continue;
+      const auto o = other(s, e, *b);
+      const double share =
+          compression::overlap_share(stiffness(s, b->id), o.stiffness, !o.is_particle);
+      st.compression_energy += compression::work(e.normal_force, share * e.overlap_change);
+      if (st.compression_energy >= st.fracture_energy * traits::mass(s, b->id))
+        queue(st, b->id, st.compression_energy, e.normal, breakage_rule::compression);
+    }
+  }
+
+  /// The factor for the normal repulsion between particles i and j (SPEC §9).
+  [[nodiscard]] double sibling_force_scale(Store& s, id_type i, id_type j) const {
+    const auto g = traits::state(s, i).sibling_group;
+    return g != 0 && g == traits::state(s, j).sibling_group ? options_.sibling_coefficient : 1.0;
+  }
+
+  /// Replaces every queued particle by its fragments (SPEC §5–9); returns how many broke.
+  /// `energy(r_i, r_j, overlap, elastic)` gives the elastic energy of a sibling overlap (J).
+  template <class Energy = hertz_energy>
+  std::size_t apply_pending(Store& s, const Energy& energy = {}) {
+    std::sort(pending_.begin(), pending_.end(),
+              [](const auto& a, const auto& b) { return a.uid < b.uid; });
+    for (const auto& p : pending_)
+      break_particle(s, p, energy);
+    const std::size_t broken = pending_.size();
+    pending_.clear();
+    return broken;
+  }
+
+  [[nodiscard]] std::size_t pending() const noexcept { return pending_.size(); }
+  [[nodiscard]] const mass_balance::ledger& ledger() const noexcept { return ledger_; }
+  [[nodiscard]] const mass_balance::bank& fines() const noexcept { return fines_; }
+  [[nodiscard]] const event_log& log() const noexcept { return log_; }
+  [[nodiscard]] const model_options& options() const noexcept { return options_; }
+  [[nodiscard]] const families::family_table& table(std::size_t m) const {
+    return materials_.at(m).table;
+  }
+  [[nodiscard]] const material& material_of(std::size_t m) const {
+    return materials_.at(m).parameters;
+  }
+
+private:
+  struct material_model {
+    material parameters;
+    typename Config::fracture_energy_model fracture_energy;
+    typename Config::damage_model damage;
+    typename Config::t10_model t10;
+    double stiffness; // Pa, Y/(1 − ν²)
+    families::family_table table;
+  };
+
+  struct pending_break {
+    std::uint64_t uid;
+    id_type id;
+    double e_ef; // J
+    Eigen::Vector3d normal;
+    breakage_rule rule;
+  };
+
+  static std::vector<families::family_table> build_tables(const std::vector<material>& materials,
+                                                          const model_options& o) {
+    std::vector<families::family_table> tables;
+    for (std::size_t k = 0; k < materials.size(); ++k) {
+      materials[k].validate();
+      tables.emplace_back(typename Config::appearance_model(materials[k].appearance),
+                          materials[k].t10.A, o.families, o.family_table,
+                          random::derive_uid(o.seed, k));
+    }
+    return tables;
+  }
+
+  const material_model& model_of(const Store& s, id_type id) const {
+    return materials_[static_cast<std::size_t>(traits::material(s, id))];
+  }
+  fracture_energy::at_size at_size(const Store& s, id_type id) const {
+    return model_of(s, id).fracture_energy.at(traits::diameter(s, id));
+  }
+  double stiffness(const Store& s, id_type id) const { return model_of(s, id).stiffness; }
+
+  bool are_siblings(Store& s, const event& e) const {
+    if (!e.first.is_particle || !e.second.is_particle)
+      return false;
+    const auto g = traits::state(s, e.first.id).sibling_group;
+    return g != 0 && g == traits::state(s, e.second.id).sibling_group;
+  }
+
+  /// The other body of the contact, as the energy split and the compression share see it.
+  struct other_side {
+    bool is_particle;
+    double stiffness;
+    std::size_t material;
+  };
+  other_side other(const Store& s, const event& e, const contact_body<id_type>& self) const {
+    const auto& o = &self == &e.first ? e.second : e.first;
+    if (!o.is_particle)
+      return {false, o.stiffness, 0};
+    return {true, stiffness(s, o.id), static_cast<std::size_t>(traits::material(s, o.id))};
+  }
+
+  void close_contact(particle_state& st, bool siblings) {
+    if (st.contacts > 0)
+      --st.contacts;
+    if (siblings && st.sibling_contacts > 0 && --st.sibling_contacts == 0)
+      st.sibling_group = 0;
+    if (st.contacts <= 1)
+      st.compression_energy = 0.0;
+  }
+
+  /// The end of one contact for one particle: break (queue) or damage it (SPEC §3–4).
+  void impact(Store& s, id_type id, const other_side& o, const event& e) {
+    auto& st = traits::state(s, id);
+    const auto material = static_cast<std::size_t>(traits::material(s, id));
+    const double k_p = stiffness(s, id);
+    const double factor = split_.factor(
+        k_p, {.stiffness = o.stiffness, .same_material = o.is_particle && o.material == material});
+    const double e_ef = split_.e_ef(factor, e.e_norm, e.e_tang);
+    const double capacity = st.fracture_energy * traits::mass(s, id); // J
+    if (e_ef >= capacity) {
+      queue(st, id, e_ef, e.normal, breakage_rule::impact);
+    } else if (e_ef > 0.0) {
+      const double x = e_ef / capacity;
+      const double d = materials_[material].damage.solve(x);
+      st.fracture_energy *= 1.0 - d;
+      if (options_.log_events)
+        log_.damages.push_back({st.uid, x, d, st.fracture_energy});
+    }
+  }
+
+  void queue(particle_state& st, id_type id, double e_ef, const Eigen::Vector3d& normal,
+             breakage_rule rule) {
+    st.pending = true;
+    pending_.push_back({st.uid, id, e_ef, normal, rule});
+  }
+
+  template <class Energy>
+  void break_particle(Store& s, const pending_break& p, const Energy& energy) {
+    auto& parent = traits::state(s, p.id);
+    const auto mat = static_cast<std::size_t>(traits::material(s, p.id));
+    const auto& mm = materials_[mat];
+    const double d = traits::diameter(s, p.id);
+    const double m = traits::mass(s, p.id);
+    const Eigen::Vector3d c_p = traits::position(s, p.id);
+    const Eigen::Vector3d v = traits::velocity(s, p.id);
+    const Eigen::Vector3d omega = traits::angular_velocity(s, p.id);
+
+    const double t10 = mm.t10.t10(p.e_ef / m, mm.fracture_energy.at(d)); // SPEC §5
+    random::stream rng(options_.seed, p.uid, parent.events++);
+    const auto choice = mm.table.select(t10, rng); // §7
+    sizes_.clear();
+    const auto entry = mass_balance_.settle({.parent_mass = m,
+                                             .parent_size = d,
+                                             .material = mat,
+                                             .classes = &choice.set->size_classes(),
+                                             .counts = choice.set->counts(choice.family),
+                                             .min_size = options_.min_size},
+                                            sizes_, fines_); // §8
+    const std::size_t n = sizes_.size();
+    radii_.resize(n);
+    centres_.resize(n);
+    for (std::size_t j = 0; j < n; ++j)
+      radii_[j] = 0.5 * d * sizes_[j];
+    packer_.place(c_p, 0.5 * d, p.normal.normalized(), radii_, rng, centres_); // §9
+
+    // Sibling overlaps: who starts in a sibling group, the largest overlap, the stored energy.
+    sibling_.assign(n, false);
+    double max_overlap = 0.0;
+    double stored = 0.0;
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t j = i + 1; j < n; ++j) {
+        const double overlap = radii_[i] + radii_[j] - (centres_[i] - centres_[j]).norm();
+        if (overlap <= 0.0)
+          continue;
+        sibling_[i] = sibling_[j] = true;
+        max_overlap = std::max(max_overlap, overlap);
+        stored += energy(radii_[i], radii_[j], overlap, *mm.parameters.elastic);
+      }
+
+    traits::remove(s, p.id);
+    mass_balance::exact_sum inserted;
+    for (std::size_t j = 0; j < n; ++j) {
+      fragment f{.position = centres_[j],
+                 .velocity = v + omega.cross(centres_[j] - c_p),
+                 .angular_velocity = omega,
+                 .diameter = d * sizes_[j],
+                 .mass = m * sizes_[j] * sizes_[j] * sizes_[j],
+                 .material = mat,
+                 .state = {}};
+      f.state.uid = random::derive_uid(p.uid, j);
+      f.state.fracture_energy =
+          mm.fracture_energy.at(f.diameter)
+              .sample(random::stream(options_.seed, f.state.uid, 0).uniform());
+      f.state.events = 1;
+      f.state.sibling_group = sibling_[j] ? p.uid : 0;
+      inserted.add(f.mass);
+      traits::insert(s, f);
+    }
+    ledger_.record(entry);
+    if (options_.log_events)
+      log_.breakages.push_back({p.uid, mat, d, m, p.e_ef, t10, choice.set->t10(), choice.family, n,
+                                std::abs(m - inserted.value() - entry.banked - entry.lost) / m,
+                                max_overlap, stored, p.rule});
+  }
+
+  model_options options_;
+  typename Config::energy_split_model split_;
+  typename Config::packer_model packer_;
+  typename Config::mass_balance_model mass_balance_{};
+  std::vector<material_model> materials_;
+  mass_balance::bank fines_;
+  mass_balance::ledger ledger_;
+  event_log log_;
+  std::vector<pending_break> pending_;
+  // Scratch buffers of apply_pending, kept so that steady state allocates nothing.
+  std::vector<double> sizes_, radii_;
+  std::vector<Eigen::Vector3d> centres_;
+  std::vector<bool> sibling_;
+};
+
+} // namespace dembreak

@@ -1,0 +1,421 @@
+// Tests of breakage_model.hpp (SPEC §3, §9–11): ledger, momentum, placement, reproducibility,
+// the IV.2 pellet drops against an exact computation, compression breakage, bad input.
+#include <dembreak/breakage_model.hpp>
+
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+#include <vector>
+
+#include "reference/pellets_values.hpp"
+#include "vector_store.hpp"
+
+using namespace dembreak;
+using test::vector_store;
+using model_type = breakage_model<vector_store>;
+using event = model_type::event;
+
+namespace {
+
+constexpr double k_steel = 236e9;
+constexpr double density = 2700.0;
+
+material copper_ore() {
+  return {.name = "copper ore",
+          .fracture_energy = {.e_inf = 60.0, .d0 = 0.4, .phi = 0.45, .sigma_inf = 0.8},
+          .damage = {.gamma = 5.0},
+          .t10 = {.A = 67.7, .b_prime = 0.029},
+          .elastic = elastic_params{.youngs_modulus = 7e10, .poisson_ratio = 0.25},
+          .density = density};
+}
+
+material pellet() {
+  return {.name = "iron ore pellet",
+          .fracture_energy = {.e_inf = 33.32, .d0 = 27.74e-3, .phi = 1.480, .sigma_inf = 0.736},
+          .damage = {.gamma = 7.5},
+          .t10 = {.A = 50.0, .b_prime = 0.05},
+          .elastic = elastic_params{.youngs_modulus = 5e9, .poisson_ratio = 0.25},
+          .density = 4000.0};
+}
+
+event against_steel(std::size_t id, double e_norm, double e_tang = 0.0,
+                    Eigen::Vector3d normal = {0, 0, 1}) {
+  return {.first = contact_body<std::size_t>::particle(id),
+          .second = contact_body<std::size_t>::geometry(k_steel),
+          .e_norm = e_norm,
+          .e_tang = e_tang,
+          .normal = normal};
+}
+
+/// A store of n particles of random sizes, positions, velocities and spins, two materials.
+vector_store random_store(model_type& model, std::size_t n, std::uint64_t seed) {
+  vector_store s;
+  random::stream rng(seed, 0, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t m = rng.uniform() < 0.5 ? 0 : 1;
+    const auto id = s.add(2e-3 + 30e-3 * rng.uniform(), m == 0 ? density : 4000.0, m);
+    auto& p = s.particles[id];
+    p.position = Eigen::Vector3d(rng.uniform(), rng.uniform(), rng.uniform());
+    p.velocity = Eigen::Vector3d(rng.uniform() - 0.5, rng.uniform() - 0.5, rng.uniform()) * 10;
+    p.angular_velocity = Eigen::Vector3d(rng.uniform(), rng.uniform() - 0.5, 0.2) * 300;
+    model.on_particle_created(s, id, 1000 + i);
+  }
+  return s;
+}
+
+/// The fragments of the store as comparable rows (uid, diameter, position, velocity, Ef).
+std::vector<std::vector<double>> fragments_of(const vector_store& s) {
+  std::vector<std::vector<double>> rows;
+  for (const auto& p : s.particles)
+    if (p.alive && p.parent != ~std::size_t{0})
+      rows.push_back({double(p.state.uid), p.diameter, p.position.x(), p.position.y(),
+                      p.position.z(), p.velocity.x(), p.velocity.y(), p.velocity.z(),
+                      p.state.fracture_energy, double(p.state.sibling_group)});
+  std::sort(rows.begin(), rows.end());
+  return rows;
+}
+
+} // namespace
+
+TEST_CASE("property: 1e5 random contact ends — ledger, momentum, containment, no NaN") {
+  // Impacts of random energies on random particles of two materials, to_finest and fines_bank.
+  model_type model({copper_ore(), pellet()},
+                   {.seed = 5, .family_table = {.families = 30}, .min_size = 1e-3});
+  auto s = random_store(model, 20000, 1);
+  random::stream rng(2, 0, 0);
+  std::size_t breakages = 0;
+  double worst_mass = 0.0;
+  double worst_momentum = 0.0;
+  for (int round = 0; round < 5; ++round) {
+    const std::size_t live = s.particles.size();
+    for (int k = 0; k < 20000; ++k) {
+      const auto id = static_cast<std::size_t>(rng.uniform() * double(live));
+      if (!s.particles[id].alive || s.particles[id].state.pending)
+        continue;
+      const double capacity = s.particles[id].mass * s.particles[id].state.fracture_energy;
+      const Eigen::Vector3d normal =
+          Eigen::Vector3d(rng.uniform() - 0.5, rng.uniform() - 0.5, rng.uniform() - 0.5)
+              .normalized();
+      model.on_contact_end(s, against_steel(id, 2.0 * capacity * rng.uniform(),
+                                            0.5 * capacity * rng.uniform(), normal));
+    }
+    const std::size_t before = s.particles.size();
+    breakages += model.apply_pending(s);
+    // Check every new fragment against its parent.
+    std::vector<Eigen::Vector3d> momentum(before, Eigen::Vector3d::Zero());
+    std::vector<double> fragment_mass(before, 0.0);
+    for (std::size_t j = before; j < s.particles.size(); ++j) {
+      const auto& f = s.particles[j];
+      const auto& p = s.particles[f.parent];
+      REQUIRE(std::isfinite(f.position.norm() + f.velocity.norm() + f.state.fracture_energy));
+      REQUIRE(f.state.fracture_energy > 0.0);
+      const double bound = std::max(0.0, 0.5 * (p.diameter - f.diameter));
+      REQUIRE((f.position - p.position).norm() <= bound * (1 + 1e-12) + 1e-15);
+      momentum[f.parent] += f.mass * f.velocity;
+      fragment_mass[f.parent] += f.mass;
+    }
+    for (std::size_t i = 0; i < before; ++i) {
+      if (fragment_mass[i] == 0.0)
+        continue;
+      const auto& p = s.particles[i];
+      // Σ m_j v_j = (Σ m_j)·v_p exactly when mass is kept: compare with the fragments' mass.
+      const Eigen::Vector3d expected = fragment_mass[i] * p.velocity;
+      worst_momentum = std::max(worst_momentum, (momentum[i] - expected).norm() / expected.norm());
+    }
+  }
+  for (const auto& b : model.log().breakages)
+    worst_mass = std::max(worst_mass, b.mass_error);
+  CHECK(breakages > 10000);
+  CHECK(worst_mass <= 1e-12);
+  CHECK(worst_momentum <= 1e-12);
+  const auto t = model.ledger().totals();
+  CHECK(model.ledger().events() == breakages);
+  CHECK(std::abs(t.parent - t.fragments - t.banked - t.lost) <= 1e-12 * t.parent);
+  // The store agrees with the ledger: removed parents and inserted fragments.
+  mass_balance::exact_sum removed, inserted;
+  for (const auto& p : s.particles) {
+    if (!p.alive)
+      removed.add(p.mass);
+    if (p.parent != ~std::size_t{0})
+      inserted.add(p.mass);
+  }
+  CHECK(std::abs(removed.value() - t.parent) <= 1e-12 * t.parent);
+  CHECK(std::abs(inserted.value() - t.fragments) <= 1e-12 * t.parent);
+}
+
+TEST_CASE("IV.2 pellet drops: cumulative broken fraction within 3 binomial sd of the exact value") {
+  // 2000 pellets per height, the same specific energy (1 − 0.39²)·g·h at each impact, against
+  // steel; fragments leave the test. Expected values: tests/reference/pellets_reference.py.
+  constexpr std::size_t n = 2000;
+  for (const auto& ref : reference::pellet_drops) {
+    CAPTURE(ref.height);
+    model_type model({pellet()}, {.seed = 8, .family_table = {.families = 10}});
+    vector_store s;
+    for (std::size_t i = 0; i < n; ++i)
+      model.on_particle_created(s, s.add(10.6e-3, 4000.0), i + 1);
+    std::size_t broken = 0;
+    for (int impact = 0; impact < 10; ++impact) {
+      for (std::size_t i = 0; i < n; ++i)
+        if (s.particles[i].alive)
+          model.on_contact_end(s, against_steel(i, ref.specific_energy * s.particles[i].mass));
+      broken += model.apply_pending(s);
+      const double p = ref.broken[impact];
+      CAPTURE(impact);
+      CHECK(std::abs(double(broken) / n - p) <= 3.0 * std::sqrt(p * (1 - p) / n));
+    }
+  }
+}
+
+TEST_CASE("compression: breaks when ∫F dδ_i reaches Ef·m_p and not before; no damage meanwhile") {
+  model_type model({copper_ore()}, {.seed = 3, .family_table = {.families = 10}});
+  vector_store s;
+  const auto id = s.add(20e-3, density);
+  model.on_particle_created(s, id, 77);
+  const double ef = s.particles[id].state.fracture_energy;
+  const double capacity = ef * s.particles[id].mass;
+  const event top{.first = contact_body<std::size_t>::particle(id),
+                  .second = contact_body<std::size_t>::geometry(k_steel),
+                  .normal = {0, 0, 1}};
+  event bottom = top;
+  bottom.normal = {0, 0, -1};
+  model.on_contact_begin(s, top);
+  model.on_contact_begin(s, bottom);
+  // Both plates close in by dδ per step on a Hertz sphere: F = (4/3)·E*·√R·δ^(3/2).
+  const double e_star = 1.0 / (1.0 / copper_ore().elastic->stiffness() + 1.0 / k_steel);
+  const double radius = 10e-3;
+  const double step = 1e-7;
+  double delta = 0.0;
+  double work = 0.0; // Σ F·dδ over both contacts, computed here independently
+  int steps = 0;
+  while (model.pending() == 0) {
+    REQUIRE(steps < 1000000);
+    delta += step;
+    const double force = 4.0 / 3.0 * e_star * std::sqrt(radius) * std::pow(delta, 1.5);
+    for (event e : {top, bottom}) {
+      e.normal_force = force;
+      e.overlap_change = step;
+      if (model.pending() == 0) {
+        const bool crossed = work + force * step >= capacity;
+        model.on_contact_step(s, e);
+        CHECK(model.pending() == (crossed ? 1u : 0u));
+        work += force * step;
+      }
+    }
+    CHECK(s.particles[id].state.fracture_energy == ef); // no damage while the contacts last
+    ++steps;
+  }
+  CHECK(s.particles[id].state.compression_energy == doctest::Approx(work).epsilon(1e-12));
+  model.apply_pending(s);
+  REQUIRE(model.log().breakages.size() == 1);
+  CHECK(model.log().breakages[0].rule == breakage_rule::compression);
+  CHECK(model.log().breakages[0].e_ef == doctest::Approx(work).epsilon(1e-12));
+  CHECK_FALSE(s.particles[id].alive);
+}
+
+TEST_CASE("compression energy resets at one contact; damage comes at the contact's end") {
+  model_type model({copper_ore()}, {.seed = 3, .family_table = {.families = 10}});
+  vector_store s;
+  const auto id = s.add(20e-3, density);
+  model.on_particle_created(s, id, 78);
+  const double ef = s.particles[id].state.fracture_energy;
+  event e = against_steel(id, 0.0);
+  model.on_contact_begin(s, e);
+  e.normal_force = 10.0;
+  e.overlap_change = 1e-6;
+  model.on_contact_step(s, e); // one contact: no compression energy
+  CHECK(s.particles[id].state.compression_energy == 0.0);
+  model.on_contact_begin(s, e);
+  model.on_contact_step(s, e);
+  CHECK(s.particles[id].state.compression_energy == doctest::Approx(1e-5));
+  e.overlap_change = -1e-6; // unloading adds nothing
+  model.on_contact_step(s, e);
+  CHECK(s.particles[id].state.compression_energy == doctest::Approx(1e-5));
+  e.e_norm = 0.3 * ef * s.particles[id].mass;
+  model.on_contact_end(s, e);
+  CHECK(s.particles[id].state.compression_energy == 0.0);
+  const double d = damage::tavares({.gamma = 5.0}).solve(0.3);
+  CHECK(s.particles[id].state.fracture_energy == doctest::Approx(ef * (1 - d)).epsilon(1e-14));
+}
+
+TEST_CASE("energy split: ½ between equal particles, e against other bodies (SPEC §3)") {
+  model_type model({copper_ore()}, {.seed = 4, .family_table = {.families = 10}});
+  vector_store s;
+  const auto a = s.add(20e-3, density);
+  const auto b = s.add(20e-3, density);
+  model.on_particle_created(s, a, 1);
+  model.on_particle_created(s, b, 2);
+  const double ef_a = s.particles[a].state.fracture_energy;
+  const double ef_b = s.particles[b].state.fracture_energy;
+  const double energy = 0.4 * std::min(ef_a, ef_b) * s.particles[a].mass; // J dissipated in all
+  model.on_contact_end(s, {.first = contact_body<std::size_t>::particle(a),
+                           .second = contact_body<std::size_t>::particle(b),
+                           .e_norm = energy});
+  REQUIRE(model.log().damages.size() == 2);
+  CHECK(model.log().damages[0].ratio ==
+        doctest::Approx(0.2 * std::min(ef_a, ef_b) / ef_a).epsilon(1e-14)); // ½ of the energy
+  // Against a softer wall (k = k_p): e = ½·(k_steel + k_p)/k_steel.
+  const double k_p = copper_ore().elastic->stiffness();
+  model.on_contact_end(s, {.first = contact_body<std::size_t>::particle(b),
+                           .second = contact_body<std::size_t>::geometry(k_p),
+                           .e_norm = 1e-3});
+  const double x = 1e-3 * 0.5 * (k_steel + k_p) / k_steel /
+                   (model.log().damages[1].fracture_energy * s.particles[b].mass);
+  CHECK(model.log().damages[2].ratio == doctest::Approx(x).epsilon(1e-14));
+}
+
+/// Two hits per particle (in order per particle) for the first n particles of a store.
+std::vector<std::vector<event>> two_hits(const vector_store& s, std::size_t n) {
+  std::vector<std::vector<event>> per(n);
+  random::stream rng(6, 0, 0);
+  for (std::size_t i = 0; i < n; ++i)
+    for (int k = 0; k < 2; ++k)
+      per[i].push_back(against_steel(i, 1.2 * s.particles[i].mass *
+                                            s.particles[i].state.fracture_energy * rng.uniform()));
+  return per;
+}
+
+TEST_CASE("reproducible: shuffled event order between particles gives bit-identical fragments") {
+  constexpr std::size_t n = 500;
+  std::vector<std::vector<double>> results[2];
+  for (int run = 0; run < 2; ++run) {
+    model_type model({copper_ore(), pellet()}, {.seed = 9, .family_table = {.families = 20}});
+    auto s = random_store(model, n, 4);
+    const auto per = two_hits(s, n);
+    // Run 0: particle by particle. Run 1: a random interleaving keeping each particle's order.
+    std::vector<std::size_t> order;
+    for (std::size_t i = 0; i < n; ++i)
+      order.insert(order.end(), 2, i);
+    if (run == 1) {
+      random::stream shuffle(7, 0, 0);
+      std::shuffle(order.begin(), order.end(), shuffle);
+    }
+    std::vector<std::size_t> next(n, 0);
+    for (auto i : order)
+      model.on_contact_end(s, per[i][next[i]++]);
+    model.apply_pending(s);
+    results[run] = fragments_of(s);
+  }
+  CHECK(results[0].size() > 100);
+  CHECK(results[0] == results[1]);
+}
+
+TEST_CASE("reproducible: events split over two model instances (two domains) match one") {
+  constexpr std::size_t n = 400;
+  model_type whole({copper_ore(), pellet()}, {.seed = 9, .family_table = {.families = 20}});
+  auto s = random_store(whole, n, 4);
+  const auto per = two_hits(s, n);
+  for (std::size_t i = 0; i < n; ++i)
+    for (const auto& e : per[i])
+      whole.on_contact_end(s, e);
+  whole.apply_pending(s);
+
+  // The same particles, even ids in one domain, odd in the other, each with its own model.
+  model_type even({copper_ore(), pellet()}, {.seed = 9, .family_table = {.families = 20}});
+  model_type odd({copper_ore(), pellet()}, {.seed = 9, .family_table = {.families = 20}});
+  auto split = random_store(even, n, 4); // the same particles and Ef (keyed by uid)
+  for (std::size_t i = 0; i < n; ++i)
+    for (const auto& e : per[i])
+      (i % 2 ? odd : even).on_contact_end(split, e);
+  even.apply_pending(split);
+  odd.apply_pending(split);
+  CHECK(fragments_of(s).size() > 100);
+  CHECK(fragments_of(s) == fragments_of(split));
+  const auto a = whole.ledger().totals();
+  const auto b = even.ledger().totals();
+  const auto c = odd.ledger().totals();
+  CHECK(a.parent == doctest::Approx(b.parent + c.parent).epsilon(1e-15));
+  CHECK(a.fragments == doctest::Approx(b.fragments + c.fragments).epsilon(1e-15));
+}
+
+TEST_CASE("siblings: scaled repulsion until a fragment overlaps no sibling (SPEC §9)") {
+  model_type model({copper_ore()}, {.seed = 12, .family_table = {.families = 10}});
+  vector_store s;
+  const auto id = s.add(20e-3, density);
+  model.on_particle_created(s, id, 5);
+  model.on_contact_end(
+      s, against_steel(id, 50.0 * s.particles[id].mass * s.particles[id].state.fracture_energy));
+  model.apply_pending(s);
+  REQUIRE(s.particles.size() > 3);
+  // Fragments that overlap a sibling are in the parent's group, the others are free.
+  std::vector<std::size_t> grouped;
+  for (std::size_t j = 1; j < s.particles.size(); ++j) {
+    bool overlaps = false;
+    for (std::size_t k = 1; k < s.particles.size(); ++k)
+      overlaps =
+          overlaps || (k != j && (s.particles[j].position - s.particles[k].position).norm() <
+                                     0.5 * (s.particles[j].diameter + s.particles[k].diameter));
+    CHECK(s.particles[j].state.sibling_group == (overlaps ? 5u : 0u));
+    if (overlaps)
+      grouped.push_back(j);
+  }
+  REQUIRE(grouped.size() >= 2);
+  const auto i = grouped[0];
+  const auto j = grouped[1];
+  CHECK(model.sibling_force_scale(s, i, j) == 0.2);
+  CHECK(model.sibling_force_scale(s, i, 0) == 1.0);
+  // The host reports the sibling contact i–j beginning and ending: once i has no open sibling
+  // contact it is released.
+  const event e{.first = contact_body<std::size_t>::particle(i),
+                .second = contact_body<std::size_t>::particle(j)};
+  model.on_contact_begin(s, e);
+  CHECK(s.particles[i].state.sibling_contacts == 1);
+  model.on_contact_end(s, e);
+  CHECK(s.particles[i].state.sibling_group == 0);
+  CHECK(model.sibling_force_scale(s, i, j) == 1.0);
+  // The breakage record reports the largest sibling overlap and its Hertz energy.
+  const auto& b = model.log().breakages.at(0);
+  CHECK(b.max_sibling_overlap > 0.0);
+  CHECK(b.sibling_energy > 0.0);
+  CHECK(b.fragments == s.particles.size() - 1);
+}
+
+TEST_CASE("the event log writes CSV with a header and one row per event") {
+  model_type model({copper_ore()}, {.seed = 12, .family_table = {.families = 10}});
+  vector_store s;
+  const auto id = s.add(20e-3, density);
+  model.on_particle_created(s, id, 5);
+  model.on_contact_end(
+      s, against_steel(id, 0.1 * s.particles[id].mass * s.particles[id].state.fracture_energy));
+  model.on_contact_end(
+      s, against_steel(id, 50.0 * s.particles[id].mass * s.particles[id].state.fracture_energy));
+  model.apply_pending(s);
+  std::ostringstream breakage_csv, damage_csv;
+  model.log().write_breakages_csv(breakage_csv);
+  model.log().write_damages_csv(damage_csv);
+  const std::string breakages = breakage_csv.str();
+  const std::string damages = damage_csv.str();
+  CHECK(breakages.rfind("uid,material,size,mass,e_ef,t10,", 0) == 0);
+  CHECK(std::count(breakages.begin(), breakages.end(), '\n') == 2);
+  CHECK(breakages.find(",impact\n") != std::string::npos);
+  CHECK(std::count(damages.begin(), damages.end(), '\n') == 2);
+}
+
+TEST_CASE("bad input from a host is rejected with a clear error and changes nothing") {
+  model_type model({copper_ore()}, {.seed = 4, .family_table = {.families = 10}});
+  vector_store s;
+  const auto id = s.add(20e-3, density);
+  model.on_particle_created(s, id, 1);
+  const auto before = s.particles[id].state;
+  CHECK_THROWS_WITH_AS(model.on_contact_end(s, against_steel(id, std::nan(""))),
+                       doctest::Contains("contact_event.e_norm"), invalid_parameter);
+  CHECK_THROWS_WITH_AS(model.on_contact_end(s, against_steel(id, 1.0, -1.0)),
+                       doctest::Contains("contact_event.e_tang"), invalid_parameter);
+  event e = against_steel(id, 0.0);
+  e.normal_force = std::numeric_limits<double>::infinity();
+  CHECK_THROWS_WITH_AS(model.on_contact_step(s, e), doctest::Contains("normal_force"),
+                       invalid_parameter);
+  CHECK(s.particles[id].state.fracture_energy == before.fracture_energy);
+  CHECK(s.particles[id].state.contacts == before.contacts);
+  CHECK(model.pending() == 0);
+  CHECK_THROWS_WITH_AS(model.on_particle_created(s, id, 0), doctest::Contains("uid"),
+                       invalid_parameter);
+  auto no_elastic = copper_ore();
+  no_elastic.elastic.reset();
+  CHECK_THROWS_WITH_AS(model_type({no_elastic}, {}), doctest::Contains("elastic"),
+                       invalid_parameter);
+  CHECK_THROWS_WITH_AS(model_type({copper_ore()}, {.sibling_coefficient = 0.0}),
+                       doctest::Contains("sibling_coefficient"), invalid_parameter);
+}
