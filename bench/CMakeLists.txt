@@ -8,6 +8,9 @@ function(dembreak_add_benchmark name)
     dembreak::dembreak dembreak_warnings benchmark::benchmark)
 endfunction()
 
-foreach(name IN ITEMS core families)
+foreach(name IN ITEMS core families breakage)
   dembreak_add_benchmark(${name})
 endforeach()
+
+# bench_breakage counts heap allocations per event with a replaced operator new.
+target_sources(bench_breakage PRIVATE allocation_counter.cpp)

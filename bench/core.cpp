@@ -40,7 +40,7 @@ void damage_solve(benchmark::State& state) {
   }
   state.SetLabel("gamma=" + std::to_string(model.parameters().gamma) + " x=" + std::to_string(x));
 }
-BENCHMARK(damage_solve)->ArgsProduct({{50, 75}, {1, 1000, 9000, 9990}});
+BENCHMARK(damage_solve)->ArgsProduct({{50, 60, 75}, {1, 1000, 9000, 9990}}); // γ = 6: std::pow path
 
 void t10_tavares(benchmark::State& state) {
   const t10::tavares model({.A = 67.7, .b_prime = 0.029});

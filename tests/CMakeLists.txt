@@ -20,7 +20,7 @@ endfunction()
 find_package(nlohmann_json 3 REQUIRED)
 
 foreach(name IN ITEMS material fracture_energy energy_split damage t10 appearance random families
-    concepts breakage_model
+    concepts breakage_model packing
     mass_balance)
   dembreak_add_unit_test(${name})
 endforeach()

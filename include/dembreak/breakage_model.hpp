@@ -131,7 +131,7 @@ struct hertz_energy {
   double operator()(double r_i, double r_j, double overlap, const elastic_params& e) const {
     const double e_star = 0.5 * e.stiffness();
     const double r_star = r_i * r_j / (r_i + r_j);
-    return 8.0 / 15.0 * e_star * std::sqrt(r_star) * std::pow(overlap, 2.5);
+    return 8.0 / 15.0 * e_star * std::sqrt(r_star) * overlap * overlap * std::sqrt(overlap);
   }
 };
 
@@ -170,6 +170,7 @@ public:
   }
 
   /// Assigns Ef (SPEC §2) to a particle entering the simulation; `uid` must be unique and ≠ 0.
+  /// (Fragments made by apply_pending get theirs there, from their parent's breakage stream.)
   void on_particle_created(Store& s, id_type id, std::uint64_t uid) {
     require(uid != 0, "uid", 0.0, "non-zero (0 means none)");
     auto& st = traits::state(s, id);
@@ -400,6 +401,7 @@ private:
 
     traits::remove(s, p.id);
     mass_balance::exact_sum inserted;
+    fracture_energy::at_size at{};
     for (std::size_t j = 0; j < n; ++j) {
       fragment f{.position = centres_[j],
                  .velocity = v + omega.cross(centres_[j] - c_p),
@@ -408,10 +410,12 @@ private:
                  .mass = m * sizes_[j] * sizes_[j] * sizes_[j],
                  .material = mat,
                  .state = {}};
+      // A fresh Ef by the fragment's own size (SPEC §2), drawn from this breakage's stream;
+      // fragments of one class share a size (sizes_ is grouped), so `at` is reused.
+      if (j == 0 || sizes_[j] != sizes_[j - 1])
+        at = mm.fracture_energy.at(f.diameter);
+      f.state.fracture_energy = at.sample(rng.uniform());
       f.state.uid = random::derive_uid(p.uid, j);
-      f.state.fracture_energy =
-          mm.fracture_energy.at(f.diameter)
-              .sample(random::stream(options_.seed, f.state.uid, 0).uniform());
       f.state.events = 1;
       f.state.sibling_group = sibling_[j] ? p.uid : 0;
       inserted.add(f.mass);

@@ -22,7 +22,12 @@ public:
   static constexpr int digits = 44; // binary digits: relative tolerance ~1e-13
   static constexpr std::uintmax_t max_iterations = 100;
 
-  explicit tavares(const params& p) : p_(p) { p_.validate(); }
+  explicit tavares(const params& p) : p_(p) {
+    p_.validate();
+    const double a = 2.0 * p_.gamma / 5.0;
+    if (a == std::floor(a) && a <= 8.0)
+      integer_a_ = static_cast<int>(a); // γ = 5, 7.5, 10, ...
+  }
 
   [[nodiscard]] const params& parameters() const noexcept { return p_; }
 
@@ -37,11 +42,11 @@ public:
   /// ill-conditioned in x as III.5 itself (dD/dx ∝ (1 − x)^(−1/2)), still within 1e-12 relative at
   /// x = 1 − 1e-6.
   [[nodiscard]] double solve(double x) const {
-    const double a = 0.4 * p_.gamma;
+    const double a = 2.0 * p_.gamma / 5.0;
     const double b = 2.0 * p_.gamma + 5.0;
     const double c = 2.0 * p_.gamma * x;
     auto h = [&](double y) {
-      const double ya = std::pow(y, a);
+      const double ya = power(y);
       return std::make_tuple(b * y - 5.0 * ya * y - c, b - 5.0 * (a + 1.0) * ya,
                              -5.0 * a * (a + 1.0) * ya / y);
     };
@@ -55,7 +60,7 @@ public:
       if (h_near <= 0.0) {
         lo = guess = near_one;
       } else { // root in [lo, near_one]: start from the secant, h(lo) = −5·lo^(a+1)
-        const double h_lo = -5.0 * std::pow(lo, a + 1.0);
+        const double h_lo = -5.0 * lo * power(lo);
         hi = near_one;
         guess = lo - h_lo * (near_one - lo) / (h_near - h_lo);
       }
@@ -65,14 +70,26 @@ public:
     if (iterations >= max_iterations)
       throw convergence_error("damage::tavares::solve did not converge for x = " +
                               std::to_string(x));
-    return std::pow(y, a);
+    return power(y);
   }
 
   /// The fracture energy after damage: Ef·(1 − D) (eq. II.7).
   [[nodiscard]] double damaged(double e_f, double x) const { return e_f * (1.0 - solve(x)); }
 
 private:
+  /// y^a, a = 2γ/5: by multiplication when a is a small integer (γ = 5 gives 2, 7.5 gives 3),
+  /// where it is also exact to rounding, else std::pow.
+  [[nodiscard]] double power(double y) const noexcept {
+    if (integer_a_ == 0)
+      return std::pow(y, 2.0 * p_.gamma / 5.0);
+    double r = y;
+    for (int k = 1; k < integer_a_; ++k)
+      r *= y;
+    return r;
+  }
+
   params p_;
+  int integer_a_ = 0; // a when it is a small integer, else 0
 };
 
 } // namespace dembreak::damage

@@ -43,7 +43,11 @@ class lognormal {
 public:
   using params = fracture_energy_params;
 
-  explicit lognormal(const params& p) : p_(p) { p_.validate(); }
+  explicit lognormal(const params& p) : p_(p) {
+    p_.validate();
+    if (!p_.d_star)
+      f_max_ = f_max(p_.sigma_inf);
+  }
 
   [[nodiscard]] const params& parameters() const noexcept { return p_; }
 
@@ -63,8 +67,7 @@ public:
   [[nodiscard]] at_size at(double d) const {
     const double median = e50(d);
     const double s = sigma(d);
-    return {median, s, p_.truncation * median,
-            boost::math::cdf(detail::standard_normal, std::log(p_.truncation) / s)};
+    return {median, s, p_.truncation * median, p_.d_star ? f_max(s) : f_max_};
   }
 
   [[nodiscard]] double cdf(double e_spec, double d) const { return at(d).cdf(e_spec); }
@@ -75,11 +78,16 @@ public:
   [[nodiscard]] double sample(double u, double d) const { return at(d).sample(u); }
 
 private:
+  /// F(truncation·E50) = Φ(ln(truncation)/σ): a constant when σ is.
+  [[nodiscard]] double f_max(double s) const {
+    return boost::math::cdf(detail::standard_normal, std::log(p_.truncation) / s);
+  }
   static void check_size(double d) {
     require(detail::positive(d), "size", d, "finite and > 0 (m)");
   }
 
   params p_;
+  double f_max_ = 0.0; // F(e_max) when σ does not depend on size
 };
 
 } // namespace dembreak::fracture_energy

@@ -13,6 +13,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <numbers>
 #include <span>
 
@@ -23,7 +25,7 @@
 namespace dembreak::packing {
 
 struct params {
-  int candidates = 8; // uniform candidates tried per further fragment
+  int candidates = 4; // uniform candidates tried per further fragment
   int in_plane = 3;   // largest fragments placed in the plane ⟂ the normal (2 or 3)
 
   void validate() const {
@@ -32,13 +34,19 @@ struct params {
   }
 };
 
-/// Σ_k max(0, r + r_k − |c − c_k|) over the fragments placed so far.
+/// Σ_k max(0, r + r_k − |c − c_k|) over the fragments placed so far; the sum stops growing
+/// once it reaches `bound` (a candidate already worse than the best need not be summed).
 [[nodiscard]] inline double overlap_with(const Eigen::Vector3d& c, double r,
                                          std::span<const Eigen::Vector3d> centres,
-                                         std::span<const double> radii) {
+                                         std::span<const double> radii,
+                                         double bound = std::numeric_limits<double>::infinity()) {
   double sum = 0.0;
-  for (std::size_t k = 0; k < centres.size(); ++k)
-    sum += std::max(0.0, r + radii[k] - (c - centres[k]).norm());
+  for (std::size_t k = 0; k < centres.size() && sum < bound; ++k) {
+    const double contact = r + radii[k];
+    const double d2 = (c - centres[k]).squaredNorm();
+    if (d2 < contact * contact)
+      sum += contact - std::sqrt(d2);
+  }
   return sum;
 }
 
@@ -70,7 +78,7 @@ public:
       double best = std::numeric_limits<double>::infinity();
       for (int t = 0; t < p_.candidates && best > 0.0; ++t) {
         const Eigen::Vector3d c = c_p + uniform_in_ball(reach(r_p, radii[j]), rng);
-        const double o = overlap_with(c, radii[j], centres.first(j), radii.first(j));
+        const double o = overlap_with(c, radii[j], centres.first(j), radii.first(j), best);
         if (o < best) {
           best = o;
           centres[j] = c;
@@ -84,13 +92,21 @@ private:
   /// Largest allowed distance of a fragment centre from the parent's.
   static double reach(double r_p, double r) { return std::max(0.0, r_p - r); }
 
-  /// A uniform point in the ball of radius `rho` about the origin.
+  /// A uniform point in the ball of radius `rho` about the origin, by rejection from the cube
+  /// (6/π ≈ 1.9 tries on average). A candidate position needs no 53-bit coordinates: each try
+  /// takes its three from one 64-bit draw, 21 bits each (2^−20 of the parent radius).
   static Eigen::Vector3d uniform_in_ball(double rho, random::stream& rng) {
-    const double z = 2.0 * rng.uniform() - 1.0;
-    const double phi = 2.0 * std::numbers::pi * rng.uniform();
-    const double s = std::sqrt(1.0 - z * z);
-    return rho * std::cbrt(rng.uniform()) *
-           Eigen::Vector3d(s * std::cos(phi), s * std::sin(phi), z);
+    constexpr std::uint64_t mask = (std::uint64_t{1} << 21) - 1;
+    constexpr double scale = 1.0 / double(std::uint64_t{1} << 20);
+    auto coordinate = [&](std::uint64_t bits, int k) {
+      return (double((bits >> (21 * k)) & mask) + 0.5) * scale - 1.0; // in (−1, 1)
+    };
+    Eigen::Vector3d p;
+    do {
+      const std::uint64_t bits = rng.bits();
+      p = {coordinate(bits, 0), coordinate(bits, 1), coordinate(bits, 2)};
+    } while (p.squaredNorm() > 1.0);
+    return rho * p;
   }
 
   /// Moves the mass centre onto c_p by shifting fragments `first`.. (mass ∝ r³), then shrinks
