@@ -18,6 +18,7 @@
 #include <Eigen/Core>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <ostream>
@@ -385,16 +386,21 @@ private:
       radii_[j] = 0.5 * d * sizes_[j];
     packer_.place(c_p, 0.5 * d, p.normal.normalized(), radii_, rng, centres_); // §9
 
-    // Sibling overlaps: who starts in a sibling group, the largest overlap, the stored energy.
+    // Sibling overlaps: who starts in a sibling group; for the log, the largest overlap and the
+    // elastic energy stored in all of them.
     sibling_.assign(n, false);
     double max_overlap = 0.0;
     double stored = 0.0;
     for (std::size_t i = 0; i < n; ++i)
       for (std::size_t j = i + 1; j < n; ++j) {
-        const double overlap = radii_[i] + radii_[j] - (centres_[i] - centres_[j]).norm();
-        if (overlap <= 0.0)
+        const double contact = radii_[i] + radii_[j];
+        const double d2 = (centres_[i] - centres_[j]).squaredNorm();
+        if (d2 >= contact * contact)
           continue;
         sibling_[i] = sibling_[j] = true;
+        if (!options_.log_events)
+          continue;
+        const double overlap = contact - std::sqrt(d2);
         max_overlap = std::max(max_overlap, overlap);
         stored += energy(radii_[i], radii_[j], overlap, *mm.parameters.elastic);
       }
@@ -402,6 +408,7 @@ private:
     traits::remove(s, p.id);
     mass_balance::exact_sum inserted;
     fracture_energy::at_size at{};
+    std::array<std::uint64_t, 4> uids{};
     for (std::size_t j = 0; j < n; ++j) {
       fragment f{.position = centres_[j],
                  .velocity = v + omega.cross(centres_[j] - c_p),
@@ -415,7 +422,9 @@ private:
       if (j == 0 || sizes_[j] != sizes_[j - 1])
         at = mm.fracture_energy.at(f.diameter);
       f.state.fracture_energy = at.sample(rng.uniform());
-      f.state.uid = random::derive_uid(p.uid, j);
+      if (j % 4 == 0)
+        uids = random::uid_block(p.uid, j / 4); // = derive_uid(p.uid, j)
+      f.state.uid = uids[j % 4];
       f.state.events = 1;
       f.state.sibling_group = sibling_[j] ? p.uid : 0;
       inserted.add(f.mass);

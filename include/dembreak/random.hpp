@@ -10,6 +10,7 @@
 #include <Random123/philox.h>
 #include <Random123/uniform.hpp>
 
+#include <array>
 #include <cstdint>
 
 namespace dembreak::random {
@@ -51,14 +52,23 @@ private:
   std::size_t next_ = block_.size();
 };
 
-/// A fragment's uid from its parent's and its index: a Philox hash, never 0 (0 means "none").
-/// Distinct for distinct (parent, index) but for collisions of two 64-bit hashes (probability
-/// about n²/2^65 among n particles: 3e-6 for 10^7).
-[[nodiscard]] inline std::uint64_t derive_uid(std::uint64_t parent, std::uint64_t index) noexcept {
+/// The uids of fragments 4b … 4b + 3 of a parent: one Philox block, each word made non-zero
+/// (0 means "none"). Distinct for distinct (parent, index) but for collisions of 64-bit hashes
+/// (probability about n²/2^65 among n particles: 3e-6 for 10^7).
+[[nodiscard]] inline std::array<std::uint64_t, 4> uid_block(std::uint64_t parent,
+                                                            std::uint64_t block) noexcept {
   using philox = r123::Philox4x64;
-  const auto out = philox{}(philox::ctr_type{{parent, index, 0x9E3779B97F4A7C15u, 0}},
+  const auto out = philox{}(philox::ctr_type{{parent, block, 0x9E3779B97F4A7C15u, 0}},
                             philox::key_type{{0xD1B54A32D192ED03u, 0}});
-  return out[0] == 0 ? 1 : out[0];
+  std::array<std::uint64_t, 4> uids{};
+  for (std::size_t k = 0; k < 4; ++k)
+    uids[k] = out[k] == 0 ? 1 : out[k];
+  return uids;
+}
+
+/// The uid of fragment `index` of a parent.
+[[nodiscard]] inline std::uint64_t derive_uid(std::uint64_t parent, std::uint64_t index) noexcept {
+  return uid_block(parent, index / 4)[index % 4];
 }
 
 } // namespace dembreak::random
