@@ -81,17 +81,19 @@ std::vector<std::vector<double>> fragments_of(const vector_store& s) {
 } // namespace
 
 TEST_CASE("property: 1e5 random contact ends — ledger, momentum, containment, no NaN") {
+  // 1e5 contact ends in rounds of 20000, each round followed by apply_pending.
   // Impacts of random energies on random particles of two materials, to_finest and fines_bank.
   model_type model({copper_ore(), pellet()},
                    {.seed = 5, .family_table = {.families = 30}, .min_size = 1e-3});
   auto s = random_store(model, 20000, 1);
   random::stream rng(2, 0, 0);
   std::size_t breakages = 0;
+  std::size_t events = 0;
   double worst_mass = 0.0;
   double worst_momentum = 0.0;
-  for (int round = 0; round < 5; ++round) {
+  while (events < 100000) {
     const std::size_t live = s.particles.size();
-    for (int k = 0; k < 20000; ++k) {
+    for (std::size_t k = 0; k < 20000;) { // 20000 contact ends per round
       const auto id = static_cast<std::size_t>(rng.uniform() * double(live));
       if (!s.particles[id].alive || s.particles[id].state.pending)
         continue;
@@ -101,6 +103,8 @@ TEST_CASE("property: 1e5 random contact ends — ledger, momentum, containment, 
               .normalized();
       model.on_contact_end(s, against_steel(id, 2.0 * capacity * rng.uniform(),
                                             0.5 * capacity * rng.uniform(), normal));
+      ++k;
+      ++events;
     }
     const std::size_t before = s.particles.size();
     breakages += model.apply_pending(s);
