@@ -54,15 +54,17 @@ TEST_CASE("sampled Ef follows the truncated lognormal: KS at alpha = 0.01, 1e5 s
   // uid, as a simulation draws them.
   const auto& ks = reference::ks[0];
   REQUIRE(ks.n == 100000);
+  std::uint64_t seed = 2019; // a different seed per set, so the six sets are independent
   for (int material : {0, 1}) {
     const auto model = test::lognormal_of(reference::materials[material]);
     for (double d : {1e-3, 5e-3, 20e-3}) {
+      ++seed;
       CAPTURE(material);
       CAPTURE(d);
       const auto at = model.at(d);
       std::vector<double> samples(static_cast<std::size_t>(ks.n));
       for (std::size_t i = 0; i < samples.size(); ++i)
-        samples[i] = at.sample(random::stream(2019, i, 0).uniform());
+        samples[i] = at.sample(random::stream(seed, i, 0).uniform());
       const double statistic =
           ks_statistic(samples, [&](double e) { return at.cdf(e) / at.f_max; });
       CHECK(statistic < ks.critical);
