@@ -1,0 +1,66 @@
+# The dembreak LAMMPS plugin (pair granular/dembreak, fix dembreak, fix dembreak/wall), built
+# against a LAMMPS source tree and build (scripts/setup-lammps makes both).
+#
+#   cmake -S integrations/lammps -B build-lammps -DLAMMPS_SOURCE_DIR=.../src -DLAMMPS_BUILD_DIR=...
+cmake_minimum_required(VERSION 3.20...3.31)
+project(dembreak_lammps LANGUAGES CXX)
+
+set(LAMMPS_SOURCE_DIR "" CACHE PATH "LAMMPS src/ folder (headers)")
+set(LAMMPS_BUILD_DIR "" CACHE PATH "LAMMPS CMake build folder (liblammps.so, lmp)")
+if(NOT EXISTS "${LAMMPS_SOURCE_DIR}/pair.h" OR NOT EXISTS "${LAMMPS_BUILD_DIR}/lmp")
+  message(FATAL_ERROR "Set LAMMPS_SOURCE_DIR (with pair.h) and LAMMPS_BUILD_DIR (with lmp); "
+    "scripts/setup-lammps does both")
+endif()
+
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+# The library, its dependencies and its warning flags, from the repository root (tests off).
+set(DEMBREAK_BUILD_TESTS OFF CACHE BOOL "" FORCE)
+set(DEMBREAK_BUILD_BENCHMARKS OFF CACHE BOOL "" FORCE)
+set(DEMBREAK_BUILD_EXAMPLES OFF CACHE BOOL "" FORCE)
+set(DEMBREAK_BUILD_TOOLS OFF CACHE BOOL "" FORCE)
+get_filename_component(DEMBREAK_ROOT "${CMAKE_CURRENT_SOURCE_DIR}/../.." ABSOLUTE)
+if(NOT TARGET dembreak::dembreak)
+  add_subdirectory("${DEMBREAK_ROOT}" dembreak EXCLUDE_FROM_ALL)
+endif()
+find_package(nlohmann_json 3 REQUIRED)
+find_package(MPI REQUIRED COMPONENTS CXX)
+
+add_library(dembreakplugin MODULE
+  src/plugin.cpp
+  src/pair_granular_dembreak.cpp
+  src/fix_dembreak.cpp
+  src/fix_dembreak_wall.cpp)
+set_target_properties(dembreakplugin PROPERTIES PREFIX "" SUFFIX ".so")
+target_compile_features(dembreakplugin PRIVATE cxx_std_20)
+# LAMMPS headers as system headers: the warnings are ours to fix, not theirs.
+target_include_directories(dembreakplugin SYSTEM PRIVATE "${LAMMPS_SOURCE_DIR}")
+# The reference engine's contact law (SPEC §13), shared so that both engines use one law.
+target_include_directories(dembreakplugin PRIVATE "${DEMBREAK_ROOT}/examples")
+# Must match how LAMMPS was built (scripts/setup-lammps: exceptions on, smallbig).
+target_compile_definitions(dembreakplugin PRIVATE LAMMPS_SMALLBIG LAMMPS_EXCEPTIONS
+  OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
+target_link_libraries(dembreakplugin PRIVATE dembreak::dembreak dembreak_warnings
+  nlohmann_json::nlohmann_json MPI::MPI_CXX "${LAMMPS_BUILD_DIR}/liblammps.so")
+
+# --- tests (label lammps) ---------------------------------------------------------------------
+enable_testing()
+set(LMP "${LAMMPS_BUILD_DIR}/lmp")
+set(TESTS "${CMAKE_CURRENT_SOURCE_DIR}/tests")
+foreach(np 1 2)
+  add_test(NAME lammps.collision_energy.np${np}
+    COMMAND "${TESTS}/run.py" collision --lmp "${LMP}" --plugin $<TARGET_FILE:dembreakplugin>
+            --np ${np} --root "${DEMBREAK_ROOT}")
+  add_test(NAME lammps.contact_count.np${np}
+    COMMAND "${TESTS}/run.py" contacts --lmp "${LMP}" --plugin $<TARGET_FILE:dembreakplugin>
+            --np ${np} --root "${DEMBREAK_ROOT}")
+endforeach()
+add_test(NAME lammps.breakage_ranks
+  COMMAND "${TESTS}/run.py" breakage --lmp "${LMP}" --plugin $<TARGET_FILE:dembreakplugin>
+          --root "${DEMBREAK_ROOT}")
+set_tests_properties(lammps.collision_energy.np1 lammps.collision_energy.np2
+  lammps.contact_count.np1 lammps.contact_count.np2 lammps.breakage_ranks
+  PROPERTIES LABELS lammps)

@@ -1,0 +1,600 @@
+// fix dembreak (see the header).
+#include "fix_dembreak.h"
+
+#include "fix_dembreak_wall.h"
+#include "pair_granular_dembreak.h"
+
+#include "atom.h"
+#include "atom_vec.h"
+#include "comm.h"
+#include "domain.h"
+#include "error.h"
+#include "fix_neigh_history.h"
+#include "force.h"
+#include "modify.h"
+#include "neigh_list.h"
+#include "neighbor.h"
+#include "update.h"
+#include "utils.h"
+
+#include <dembreak/io/json.hpp>
+
+#include <algorithm>
+#include <bit>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <numeric>
+
+using namespace LAMMPS_NS;
+using namespace FixConst;
+
+// --- the store: local atoms of this rank as the library sees them (SPEC §11) -------------------
+
+using traits = dembreak::particle_store_traits<dembreak_lammps::store>;
+
+double traits::diameter(const store& s, id_type i) { return 2.0 * s.fix->atom->radius[i]; }
+double traits::mass(const store& s, id_type i) { return s.fix->atom->rmass[i]; }
+Eigen::Vector3d traits::position(const store& s, id_type i) {
+  const double* x = s.fix->atom->x[i];
+  return {x[0], x[1], x[2]};
+}
+Eigen::Vector3d traits::velocity(const store& s, id_type i) {
+  const double* v = s.fix->atom->v[i];
+  return {v[0], v[1], v[2]};
+}
+Eigen::Vector3d traits::angular_velocity(const store& s, id_type i) {
+  const double* w = s.fix->atom->omega[i];
+  return {w[0], w[1], w[2]};
+}
+std::size_t traits::material(const store& s, id_type i) {
+  return static_cast<std::size_t>(s.fix->type_material[s.fix->atom->type[i]]);
+}
+dembreak::particle_state& traits::state(store& s, id_type i) {
+  if (i < s.fix->atom->nlocal)
+    return s.fix->states[static_cast<std::size_t>(i)];
+  // A ghost: its owner rank handles its side of every contact, so the library sees a copy that
+  // is "pending" (no impact, no compression) with the ghost's sibling group (SPEC §9).
+  s.fix->ghost_scratch = s.fix->states[static_cast<std::size_t>(i)];
+  s.fix->ghost_scratch.pending = true;
+  return s.fix->ghost_scratch;
+}
+void traits::remove(store& s, id_type i) {
+  // Deleted after apply_pending returns, so that no other index moves meanwhile.
+  s.fix->removed.push_back(i);
+  s.fix->parent = i;
+}
+traits::id_type traits::insert(store& s, const fragment& f) {
+  auto* fix = s.fix;
+  Atom* atom = fix->atom;
+  const int p = fix->parent;
+  double coord[3] = {f.position[0], f.position[1], f.position[2]};
+  atom->avec->create_atom(atom->type[p], coord); // tag 0: set by tag_extend afterwards
+  const int n = atom->nlocal - 1;
+  atom->radius[n] = 0.5 * f.diameter;
+  atom->rmass[n] = f.mass;
+  for (int k = 0; k < 3; k++) {
+    atom->v[n][k] = f.velocity[k];
+    atom->omega[n][k] = f.angular_velocity[k];
+  }
+  atom->image[n] = atom->image[p];
+  atom->mask[n] = atom->mask[p];
+  fix->modify->create_attribute(n); // other fixes' per-atom defaults (no contact history)
+  fix->states[static_cast<std::size_t>(n)] = f.state;
+  fix->inserted.push_back(n);
+  return n;
+}
+
+// --- the fix ------------------------------------------------------------------------------------
+
+namespace {
+
+std::uint64_t to_bits(double d) { return std::bit_cast<std::uint64_t>(d); }
+double from_bits(std::uint64_t u) { return std::bit_cast<double>(u); }
+
+void pack_state(const dembreak::particle_state& s, double* buf) {
+  buf[0] = s.fracture_energy;
+  buf[1] = s.compression_energy;
+  buf[2] = from_bits(s.uid);
+  buf[3] = from_bits(s.events);
+  buf[4] = from_bits(s.sibling_group);
+  buf[5] = s.contacts;
+  buf[6] = s.sibling_contacts;
+  buf[7] = s.pending ? 1.0 : 0.0;
+}
+
+dembreak::particle_state unpack_state(const double* buf) {
+  dembreak::particle_state s;
+  s.fracture_energy = buf[0];
+  s.compression_energy = buf[1];
+  s.uid = to_bits(buf[2]);
+  s.events = to_bits(buf[3]);
+  s.sibling_group = to_bits(buf[4]);
+  s.contacts = static_cast<std::uint32_t>(buf[5]);
+  s.sibling_contacts = static_cast<std::uint32_t>(buf[6]);
+  s.pending = buf[7] != 0.0;
+  return s;
+}
+
+/// Rows of `width` doubles from every rank, on rank 0 (empty elsewhere).
+std::vector<double> gather_rows(MPI_Comm world, const std::vector<double>& mine) {
+  int me = 0, nprocs = 1;
+  MPI_Comm_rank(world, &me);
+  MPI_Comm_size(world, &nprocs);
+  int count = static_cast<int>(mine.size());
+  std::vector<int> counts(static_cast<std::size_t>(nprocs)), offsets(counts.size(), 0);
+  MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, world);
+  std::vector<double> all;
+  if (me == 0) {
+    std::partial_sum(counts.begin(), counts.end() - 1, offsets.begin() + 1);
+    all.resize(static_cast<std::size_t>(offsets.back() + counts.back()));
+  }
+  MPI_Gatherv(mine.data(), count, MPI_DOUBLE, all.data(), counts.data(), offsets.data(),
+              MPI_DOUBLE, 0, world);
+  return all;
+}
+
+} // namespace
+
+FixDembreak::FixDembreak(LAMMPS* lmp, int narg, char** arg) : Fix(lmp, narg, arg) {
+  if (!domain->box_exist)
+    error->all(FLERR, "fix dembreak must come after the simulation box is defined");
+  if (igroup != 0)
+    error->all(FLERR, "fix dembreak must use group all");
+  const int ntypes = atom->ntypes;
+  if (narg < 3 + ntypes)
+    error->all(FLERR, "fix dembreak: one material file (or NULL) per atom type is needed");
+
+  dembreak::model_options options;
+  for (int k = 3 + ntypes; k < narg; k += 2) {
+    const std::string key = arg[k];
+    if (k + 1 >= narg)
+      error->all(FLERR, "fix dembreak: missing value for " + key);
+    const char* value = arg[k + 1];
+    if (key == "seed")
+      options.seed = static_cast<std::uint64_t>(utils::bnumeric(FLERR, value, false, lmp));
+    else if (key == "min_size")
+      options.min_size = utils::numeric(FLERR, value, false, lmp);
+    else if (key == "min_relative")
+      options.families.min_relative_size = utils::numeric(FLERR, value, false, lmp);
+    else if (key == "sibling")
+      options.sibling_coefficient = utils::numeric(FLERR, value, false, lmp);
+    else if (key == "families")
+      options.family_table.families =
+          static_cast<std::size_t>(utils::inumeric(FLERR, value, false, lmp));
+    else if (key == "classes")
+      options.families.classes = utils::inumeric(FLERR, value, false, lmp);
+    else if (key == "file")
+      prefix_ = value;
+    else
+      error->all(FLERR, "fix dembreak: unknown keyword " + key);
+  }
+
+  // One material per distinct file; types sharing a file share the material (SPEC §3a).
+  std::vector<dembreak::material> materials;
+  std::map<std::string, int> by_file;
+  type_material.assign(static_cast<std::size_t>(ntypes + 1), -1);
+  try {
+    for (int t = 1; t <= ntypes; t++) {
+      const std::string file = arg[2 + t];
+      if (file == "NULL")
+        continue;
+      auto it = by_file.find(file);
+      if (it == by_file.end()) {
+        it = by_file.emplace(file, static_cast<int>(materials.size())).first;
+        materials.push_back(dembreak::io::read_material(file));
+      }
+      type_material[static_cast<std::size_t>(t)] = it->second;
+    }
+    if (materials.empty())
+      error->all(FLERR, "fix dembreak: every type is NULL");
+    model_ = std::make_unique<model_type>(materials, options);
+  } catch (const std::exception& e) {
+    error->all(FLERR, std::string("fix dembreak: ") + e.what());
+  }
+
+  vector_flag = 1;
+  size_vector = 11;
+  global_freq = 1;
+  extvector = 0;
+  restart_global = 1;
+  restart_peratom = 1;
+  create_attribute = 1;
+  force_reneighbor = 1;
+  next_reneighbor = -1;
+  nevery = 1;
+  comm_forward = 1;
+
+  grow_arrays(atom->nmax);
+  atom->add_callback(Atom::GROW);
+  atom->add_callback(Atom::RESTART);
+  for (int i = 0; i < atom->nlocal; i++)
+    set_arrays(i);
+}
+
+FixDembreak::~FixDembreak() {
+  atom->delete_callback(id, Atom::GROW);
+  atom->delete_callback(id, Atom::RESTART);
+}
+
+int FixDembreak::setmask() { return PRE_EXCHANGE | PRE_FORCE | END_OF_STEP; }
+
+void FixDembreak::init() {
+  pair_ = dynamic_cast<PairGranularDembreak*>(force->pair_match("granular/dembreak", 1));
+  if (pair_ == nullptr)
+    error->all(FLERR, "fix dembreak requires pair_style granular/dembreak");
+  // The history fix must pack its per-pair data before this fix deletes and inserts atoms.
+  const int mine = modify->find_fix(id);
+  const int history = modify->find_fix("NEIGH_HISTORY_GRDB");
+  if (history < 0 || history > mine)
+    error->all(FLERR, "fix dembreak must be defined after pair_style granular/dembreak");
+  for (int t = 1; t <= atom->ntypes; t++) {
+    const int m = type_material[static_cast<std::size_t>(t)];
+    if (m < 0)
+      continue;
+    const auto& el = *model_->material_of(static_cast<std::size_t>(m)).elastic;
+    if (std::abs(el.youngs_modulus - pair_->type_youngs(t)) > 1e-9 * el.youngs_modulus ||
+        std::abs(el.poisson_ratio - pair_->type_poisson(t)) > 1e-12)
+      error->all(FLERR, "fix dembreak: the pair_coeff Y, nu of type " + std::to_string(t) +
+                            " differ from its material file's elastic constants");
+  }
+  walls_.clear(); // the walls register again in their init(), which follows
+}
+
+void FixDembreak::add_wall(FixDembreakWall* wall) {
+  if (std::find(walls_.begin(), walls_.end(), wall) == walls_.end())
+    walls_.push_back(wall);
+}
+
+FixDembreak::body_type FixDembreak::body(int i) const {
+  const int t = atom->type[i];
+  if (type_material[static_cast<std::size_t>(t)] >= 0)
+    return body_type::particle(i);
+  return body_type::geometry(pair_->type_stiffness(t));
+}
+
+void FixDembreak::begin(const event& e) {
+  if (!e.first.is_particle && !e.second.is_particle)
+    return;
+  const int nlocal = atom->nlocal;
+  for (const auto* b : {&e.first, &e.second})
+    begins_ += b->is_particle && b->id < nlocal ? 1 : 0;
+  model_->on_contact_begin(store_, e);
+}
+
+void FixDembreak::end(const event& e, bool count_energy) {
+  if (count_energy)
+    energy_ += e.e_norm + e.e_tang;
+  if (!e.first.is_particle && !e.second.is_particle)
+    return;
+  const int nlocal = atom->nlocal;
+  for (const auto* b : {&e.first, &e.second})
+    ends_ += b->is_particle && b->id < nlocal ? 1 : 0;
+  try {
+    model_->on_contact_end(store_, e); // SPEC §3–4
+  } catch (const std::exception& ex) {
+    error->one(FLERR, std::string("fix dembreak: ") + ex.what());
+  }
+}
+
+bool FixDembreak::wants_step(int i, int j) const {
+  const int nlocal = atom->nlocal;
+  const auto many = [&](int k) {
+    return k >= 0 && k < nlocal && type_material[static_cast<std::size_t>(atom->type[k])] >= 0 &&
+           states[static_cast<std::size_t>(k)].contacts >= 2;
+  };
+  return many(i) || many(j);
+}
+
+void FixDembreak::step(const event& e) {
+  try {
+    model_->on_contact_step(store_, e); // SPEC §10
+  } catch (const std::exception& ex) {
+    error->one(FLERR, std::string("fix dembreak: ") + ex.what());
+  }
+}
+
+double FixDembreak::sibling_scale(int i, int j) {
+  if (!siblings_exist_)
+    return 1.0;
+  if (!body(i).is_particle || !body(j).is_particle)
+    return 1.0;
+  return model_->sibling_force_scale(store_, i, j);
+}
+
+void FixDembreak::initialise_new_atoms() {
+  try {
+    for (int i = 0; i < atom->nlocal; i++)
+      if (type_material[static_cast<std::size_t>(atom->type[i])] >= 0 &&
+          states[static_cast<std::size_t>(i)].uid == 0) // Ef on entry (SPEC §2), uid = atom ID
+        model_->on_particle_created(store_, i, static_cast<std::uint64_t>(atom->tag[i]));
+  } catch (const std::exception& e) {
+    error->one(FLERR, std::string("fix dembreak: ") + e.what());
+  }
+}
+
+void FixDembreak::setup_pre_force(int) {
+  initialise_new_atoms();
+  int any = 0, mine = 0;
+  for (int i = 0; i < atom->nlocal && mine == 0; i++)
+    mine = states[static_cast<std::size_t>(i)].sibling_group != 0 ? 1 : 0;
+  MPI_Allreduce(&mine, &any, 1, MPI_INT, MPI_MAX, world);
+  siblings_exist_ = siblings_exist_ || any != 0;
+  if (siblings_exist_)
+    comm->forward_comm_fix(this);
+}
+
+void FixDembreak::pre_force(int) {
+  if (neighbor->ago == 0)
+    initialise_new_atoms(); // atoms other fixes inserted at this reneighbouring
+  if (siblings_exist_)
+    comm->forward_comm_fix(this); // ghosts' sibling groups for the force scale (SPEC §9)
+}
+
+void FixDembreak::end_of_step() {
+  int mine = model_->pending() > 0 ? 1 : 0, any = 0;
+  MPI_Allreduce(&mine, &any, 1, MPI_INT, MPI_MAX, world);
+  if (any != 0)
+    next_reneighbor = update->ntimestep + 1; // break them in the next pre_exchange
+}
+
+void FixDembreak::setup_pre_exchange() { pre_exchange(); }
+
+void FixDembreak::pre_exchange() {
+  int mine = model_->pending() > 0 ? 1 : 0, any = 0;
+  MPI_Allreduce(&mine, &any, 1, MPI_INT, MPI_MAX, world);
+  if (any != 0)
+    break_pending();
+}
+
+void FixDembreak::close_contacts_of_pending() {
+  // Every rank learns which atoms go, then ends the contacts its own atoms have with them.
+  std::vector<double> tags;
+  for (int i = 0; i < atom->nlocal; i++)
+    if (states[static_cast<std::size_t>(i)].pending)
+      tags.push_back(static_cast<double>(atom->tag[i]));
+  std::vector<double> all = gather_rows(world, tags);
+  int count = static_cast<int>(all.size());
+  MPI_Bcast(&count, 1, MPI_INT, 0, world);
+  all.resize(static_cast<std::size_t>(count));
+  MPI_Bcast(all.data(), count, MPI_DOUBLE, 0, world);
+  std::vector<tagint> going(all.begin(), all.end());
+  std::sort(going.begin(), going.end());
+
+  NeighList* list = pair_->list;
+  FixNeighHistory* history = pair_->neigh_history();
+  if (list == nullptr || history == nullptr || history->firstflag == nullptr)
+    return;
+  const tagint* tag = atom->tag;
+  double** x = atom->x;
+  const int nlocal = atom->nlocal;
+  for (int ii = 0; ii < list->inum; ii++) {
+    const int i = list->ilist[ii];
+    int* touch = history->firstflag[i];
+    double* values = history->firstvalue[i];
+    for (int jj = 0; jj < list->numneigh[i]; jj++) {
+      if (touch[jj] == 0)
+        continue;
+      const int j = list->firstneigh[i][jj] & NEIGHMASK;
+      if (!std::binary_search(going.begin(), going.end(), tag[i]) &&
+          !std::binary_search(going.begin(), going.end(), tag[j]))
+        continue;
+      const double* slot = &values[PairGranularDembreak::history_size * jj];
+      Eigen::Vector3d n(x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]);
+      event e{.first = body(i), .second = body(j)};
+      e.e_norm = std::max(slot[9], 0.0);
+      e.e_tang = std::max(slot[10], 0.0);
+      e.normal = n.norm() > 0.0 ? Eigen::Vector3d(n.normalized()) : Eigen::Vector3d(0, 0, 1);
+      end(e, j < nlocal || tag[i] < tag[j]);
+      touch[jj] = 0;
+    }
+  }
+  // What the parents still have open (walls) closes with them.
+  for (int i = 0; i < nlocal; i++)
+    if (states[static_cast<std::size_t>(i)].pending)
+      ends_ += states[static_cast<std::size_t>(i)].contacts;
+}
+
+void FixDembreak::break_pending() {
+  close_contacts_of_pending();
+  removed.clear();
+  inserted.clear();
+  std::size_t broken = 0;
+  try {
+    broken = model_->apply_pending(store_); // SPEC §5–9
+  } catch (const std::exception& e) {
+    error->one(FLERR, std::string("fix dembreak: ") + e.what());
+  }
+  broken_ += static_cast<double>(broken);
+  fragments_ += static_cast<double>(inserted.size());
+
+  // New IDs above every ID now present (parents included, so none is reused in this step).
+  atom->tag_extend();
+  std::sort(removed.begin(), removed.end(), std::greater<>());
+  for (const int i : removed) {
+    atom->avec->copy(atom->nlocal - 1, i, 1); // moves every fix's per-atom data too
+    atom->nlocal--;
+  }
+  bigint nlocal = atom->nlocal;
+  MPI_Allreduce(&nlocal, &atom->natoms, 1, MPI_LMP_BIGINT, MPI_SUM, world);
+  atom->nghost = 0;
+  if (atom->map_style != Atom::MAP_NONE) {
+    atom->map_init();
+    atom->map_set();
+  }
+  long local = static_cast<long>(broken), total = 0;
+  MPI_Allreduce(&local, &total, 1, MPI_LONG, MPI_SUM, world);
+  if (total > 0)
+    siblings_exist_ = true;
+}
+
+double FixDembreak::compute_vector(int n) {
+  if (vector_step_ != update->ntimestep) {
+    vector_step_ = update->ntimestep;
+    const auto t = model_->ledger().totals();
+    double open = 0.0;
+    for (int i = 0; i < atom->nlocal; i++)
+      if (type_material[static_cast<std::size_t>(atom->type[i])] >= 0)
+        open += states[static_cast<std::size_t>(i)].contacts;
+    double live = static_cast<double>(pair_ != nullptr ? pair_->count_overlaps() : 0);
+    for (const auto* w : walls_)
+      live += static_cast<double>(w->count_overlaps());
+    const double local[12] = {broken_,
+                              fragments_,
+                              t.parent,
+                              t.fragments,
+                              t.banked,
+                              t.lost,
+                              energy_,
+                              static_cast<double>(model_->log().damages.size()),
+                              begins_,
+                              ends_,
+                              open,
+                              live};
+    double sum[12];
+    MPI_Allreduce(local, sum, 12, MPI_DOUBLE, MPI_SUM, world);
+    for (int k = 0; k < 10; k++)
+      sum[k] += restart_[k];
+    const double parent = sum[2];
+    vector_[0] = sum[0];
+    vector_[1] = sum[1];
+    vector_[2] = sum[4];
+    vector_[3] = sum[5];
+    vector_[4] = parent > 0.0 ? std::abs(parent - sum[3] - sum[4] - sum[5]) / parent : 0.0;
+    vector_[5] = sum[8];
+    vector_[6] = sum[9];
+    vector_[7] = sum[10];
+    vector_[8] = sum[11];
+    vector_[9] = sum[6];
+    vector_[10] = sum[7];
+  }
+  return vector_[n];
+}
+
+void FixDembreak::post_run() {
+  if (!prefix_.empty())
+    write_files();
+}
+
+void FixDembreak::write_files() {
+  // Particles, sorted by uid: identical for any number of ranks when the physics is (SPEC §11).
+  constexpr int pw = 8;
+  std::vector<double> rows;
+  for (int i = 0; i < atom->nlocal; i++) {
+    const auto& s = states[static_cast<std::size_t>(i)];
+    rows.insert(rows.end(), {from_bits(s.uid), static_cast<double>(atom->type[i]),
+                             2.0 * atom->radius[i], atom->rmass[i], s.fracture_energy,
+                             atom->x[i][0], atom->x[i][1], atom->x[i][2]});
+  }
+  std::vector<double> all = gather_rows(world, rows);
+  constexpr int bw = 9;
+  std::vector<double> brows;
+  for (const auto& b : model_->log().breakages)
+    brows.insert(brows.end(), {from_bits(b.uid), static_cast<double>(b.material), b.size, b.mass,
+                               b.e_ef, b.t10, static_cast<double>(b.fragments), b.mass_error,
+                               b.rule == dembreak::breakage_rule::impact ? 0.0 : 1.0});
+  std::vector<double> ball = gather_rows(world, brows);
+  if (comm->me != 0)
+    return;
+  const auto sorted = [](const std::vector<double>& v, int w) {
+    std::vector<std::size_t> order(v.size() / static_cast<std::size_t>(w));
+    std::iota(order.begin(), order.end(), 0);
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+      return to_bits(v[a * static_cast<std::size_t>(w)]) <
+             to_bits(v[b * static_cast<std::size_t>(w)]);
+    });
+    return order;
+  };
+  std::ofstream p(prefix_ + ".particles.csv");
+  p.precision(17);
+  p << "uid,type,diameter,mass,fracture_energy,x,y,z\n";
+  for (const auto r : sorted(all, pw)) {
+    const double* v = &all[r * pw];
+    p << to_bits(v[0]) << ',' << static_cast<int>(v[1]);
+    for (int k = 2; k < pw; k++)
+      p << ',' << v[k];
+    p << '\n';
+  }
+  std::ofstream b(prefix_ + ".breakages.csv");
+  b.precision(17);
+  b << "uid,material,size,mass,e_ef,t10,fragments,mass_error,rule\n";
+  for (const auto r : sorted(ball, bw)) {
+    const double* v = &ball[r * bw];
+    b << to_bits(v[0]) << ',' << static_cast<int>(v[1]) << ',' << v[2] << ',' << v[3] << ','
+      << v[4] << ',' << v[5] << ',' << static_cast<int>(v[6]) << ',' << v[7] << ','
+      << (v[8] == 0.0 ? "impact" : "compression") << '\n';
+  }
+}
+
+// --- per-atom state: growth, migration, restart, ghosts -----------------------------------------
+
+void FixDembreak::grow_arrays(int nmax) { states.resize(static_cast<std::size_t>(nmax)); }
+
+void FixDembreak::copy_arrays(int i, int j, int) {
+  states[static_cast<std::size_t>(j)] = states[static_cast<std::size_t>(i)];
+}
+
+void FixDembreak::set_arrays(int i) { states[static_cast<std::size_t>(i)] = {}; }
+
+int FixDembreak::pack_exchange(int i, double* buf) {
+  pack_state(states[static_cast<std::size_t>(i)], buf);
+  return state_size;
+}
+
+int FixDembreak::unpack_exchange(int nlocal, double* buf) {
+  states[static_cast<std::size_t>(nlocal)] = unpack_state(buf);
+  return state_size;
+}
+
+int FixDembreak::pack_restart(int i, double* buf) {
+  buf[0] = state_size + 1;
+  pack_state(states[static_cast<std::size_t>(i)], buf + 1);
+  return state_size + 1;
+}
+
+void FixDembreak::unpack_restart(int nlocal, int nth) {
+  double** extra = atom->extra;
+  int m = 0;
+  for (int k = 0; k < nth; k++)
+    m += static_cast<int>(extra[nlocal][m]);
+  states[static_cast<std::size_t>(nlocal)] = unpack_state(&extra[nlocal][m + 1]);
+}
+
+void FixDembreak::write_restart(FILE* fp) {
+  // Global totals (the fines bank's per-class masses are not restored, only its total).
+  const auto t = model_->ledger().totals();
+  const double local[10] = {broken_,  fragments_,
+                            t.parent, t.fragments,
+                            t.banked, t.lost,
+                            energy_,  static_cast<double>(model_->log().damages.size()),
+                            begins_,  ends_};
+  double sum[10];
+  MPI_Allreduce(local, sum, 10, MPI_DOUBLE, MPI_SUM, world);
+  for (int k = 0; k < 10; k++)
+    sum[k] += restart_[k];
+  if (comm->me == 0) {
+    const int size = static_cast<int>(sizeof(sum));
+    std::fwrite(&size, sizeof(int), 1, fp);
+    std::fwrite(sum, sizeof(double), 10, fp);
+  }
+}
+
+void FixDembreak::restart(char* buf) {
+  std::memcpy(restart_, buf, sizeof(restart_)); // the same totals on every rank, added once
+}
+
+int FixDembreak::pack_forward_comm(int n, int* list, double* buf, int, int*) {
+  for (int k = 0; k < n; k++)
+    buf[k] = from_bits(states[static_cast<std::size_t>(list[k])].sibling_group);
+  return n;
+}
+
+void FixDembreak::unpack_forward_comm(int n, int first, double* buf) {
+  for (int k = 0; k < n; k++)
+    states[static_cast<std::size_t>(first + k)].sibling_group = to_bits(buf[k]);
+}
+
+double FixDembreak::memory_usage() {
+  return static_cast<double>(states.size() * sizeof(dembreak::particle_state));
+}

@@ -1,0 +1,134 @@
+// fix dembreak: the dembreak breakage model (SPEC §2–11) inside LAMMPS.
+//
+//   fix ID all dembreak M1 ... Mn [seed S] [min_size m] [min_relative r] [sibling c]
+//                                 [families N] [classes n] [file PREFIX]
+//
+// Mk is the material file (JSON, io::read_material) of atom type k, or NULL for a type that does
+// not break (a steel ball: it enters the energy split as geometry with its pair stiffness).
+// Per atom it keeps the library's state (Ef, E_comp, uid, sibling group, counters); the state
+// migrates with atoms and goes to restart files. Contact ends reported by pair granular/dembreak
+// and fix dembreak/wall run the breakage test and damage; broken particles are replaced by their
+// fragments in pre_exchange (new atom IDs unique across ranks). Global vector (thermo f_ID[k]):
+//   1 broken particles   2 fragments inserted   3 fines mass (kg)   4 lost mass (kg)
+//   5 ledger relative error   6 contact begins   7 contact ends   8 open contacts (library count)
+//   9 live contacts (by geometry)   10 dissipated energy of ended contacts (J)   11 damage events
+// Contact counts are per particle side (a particle–particle contact counts twice).
+#pragma once
+
+#include "fix.h"
+
+#include <dembreak/breakage_model.hpp>
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace LAMMPS_NS {
+class FixDembreak;
+class FixDembreakWall;
+class PairGranularDembreak;
+} // namespace LAMMPS_NS
+
+namespace dembreak_lammps {
+/// The ParticleStore the library sees: local atom indices of one rank (owned and ghost).
+struct store {
+  LAMMPS_NS::FixDembreak* fix;
+};
+} // namespace dembreak_lammps
+
+template <> struct dembreak::particle_store_traits<dembreak_lammps::store> {
+  using store = dembreak_lammps::store;
+  using id_type = int;
+  static double diameter(const store& s, id_type i);
+  static double mass(const store& s, id_type i);
+  static Eigen::Vector3d position(const store& s, id_type i);
+  static Eigen::Vector3d velocity(const store& s, id_type i);
+  static Eigen::Vector3d angular_velocity(const store& s, id_type i);
+  static std::size_t material(const store& s, id_type i);
+  static particle_state& state(store& s, id_type i);
+  static void remove(store& s, id_type i);
+  static id_type insert(store& s, const fragment& f);
+};
+
+namespace LAMMPS_NS {
+
+class FixDembreak : public Fix {
+public:
+  using model_type = dembreak::breakage_model<dembreak_lammps::store>;
+  using event = dembreak::contact_event<int>;
+  using body_type = dembreak::contact_body<int>;
+  static constexpr int state_size = 8; // doubles per atom in exchange and restart buffers
+
+  FixDembreak(class LAMMPS*, int, char**);
+  ~FixDembreak() override;
+  FixDembreak(const FixDembreak&) = delete;
+  FixDembreak& operator=(const FixDembreak&) = delete;
+
+  int setmask() override;
+  void init() override;
+  void setup_pre_exchange() override;
+  void pre_exchange() override;
+  void setup_pre_force(int) override;
+  void pre_force(int) override;
+  void end_of_step() override;
+  void post_run() override;
+  double compute_vector(int) override;
+
+  void grow_arrays(int) override;
+  void copy_arrays(int, int, int) override;
+  void set_arrays(int) override;
+  int pack_exchange(int, double*) override;
+  int unpack_exchange(int, double*) override;
+  int pack_restart(int, double*) override;
+  void unpack_restart(int, int) override;
+  int size_restart(int) override { return state_size + 1; }
+  int maxsize_restart() override { return state_size + 1; }
+  void write_restart(FILE*) override;
+  void restart(char*) override;
+  int pack_forward_comm(int, int*, double*, int, int*) override;
+  void unpack_forward_comm(int, int, double*) override;
+  double memory_usage() override;
+
+  // --- for pair granular/dembreak and fix dembreak/wall (SPEC §11) ---
+  /// A local atom as a contact body: a particle when its type breaks, else geometry.
+  [[nodiscard]] body_type body(int i) const;
+  void begin(const event& e);
+  void end(const event& e, bool count_energy);
+  [[nodiscard]] bool wants_step(int i, int j) const;
+  void step(const event& e);
+  [[nodiscard]] double sibling_scale(int i, int j);
+  void add_wall(FixDembreakWall* wall);
+
+  // --- for the store (dembreak_lammps::store) ---
+  friend struct dembreak::particle_store_traits<dembreak_lammps::store>;
+  std::vector<dembreak::particle_state> states;
+  std::vector<int> type_material; // per type: index into the model's materials, −1: NULL
+  dembreak::particle_state ghost_scratch;
+  std::vector<int> removed;
+  int parent = -1; // local index of the particle being broken (for the fragments' type, image)
+  std::vector<int> inserted;
+
+private:
+  void initialise_new_atoms();
+  void break_pending();
+  void close_contacts_of_pending();
+  void write_files();
+
+  std::unique_ptr<model_type> model_;
+  dembreak_lammps::store store_{this};
+  PairGranularDembreak* pair_ = nullptr;
+  std::vector<FixDembreakWall*> walls_;
+  std::string prefix_;
+  bool siblings_exist_ = false;
+
+  // Per-rank counters, summed over ranks for output.
+  double begins_ = 0, ends_ = 0, energy_ = 0, broken_ = 0, fragments_ = 0;
+  // Totals read from a restart file: broken, fragments, parent, fragment, fines, lost masses,
+  // energy, damages, begins, ends.
+  double restart_[10] = {};
+  bigint vector_step_ = -1;
+  double vector_[11] = {};
+};
+
+} // namespace LAMMPS_NS

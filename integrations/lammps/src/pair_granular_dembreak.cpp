@@ -1,0 +1,312 @@
+// pair_style granular/dembreak (see the header).
+#include "pair_granular_dembreak.h"
+
+#include "fix_dembreak.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "error.h"
+#include "fix_neigh_history.h"
+#include "force.h"
+#include "memory.h"
+#include "modify.h"
+#include "neigh_list.h"
+#include "neigh_request.h"
+#include "neighbor.h"
+#include "update.h"
+#include "utils.h"
+
+#include <minidem/contact_law.hpp>
+
+#include <cmath>
+#include <cstring>
+
+using namespace LAMMPS_NS;
+namespace law = minidem::contact_law;
+using vec3 = minidem::vec3;
+
+namespace {
+
+const char* const history_id = "NEIGH_HISTORY_GRDB";
+
+law::history load(const double* h, bool touching) {
+  law::history out;
+  out.tangential_displacement = {h[0], h[1], h[2]};
+  out.normal_damping_force = {h[3], h[4], h[5]};
+  out.tangential_force = {h[6], h[7], h[8]};
+  out.e_norm = h[9];
+  out.e_tang = h[10];
+  out.overlap = h[11];
+  out.touching = touching;
+  return out;
+}
+
+void store(const law::history& in, double* h) {
+  for (int k = 0; k < 3; ++k) {
+    h[k] = in.tangential_displacement[k];
+    h[3 + k] = in.normal_damping_force[k];
+    h[6 + k] = in.tangential_force[k];
+  }
+  h[9] = in.e_norm;
+  h[10] = in.e_tang;
+  h[11] = in.overlap;
+}
+
+} // namespace
+
+PairGranularDembreak::PairGranularDembreak(LAMMPS* lmp) : Pair(lmp) {
+  single_enable = 0;
+  no_virial_fdotr_compute = 1;
+  finitecutflag = 1;
+  restartinfo = 0;
+  beyond_contact = 1;              // keep a contact's history until the pair style closes it
+  nondefault_history_transfer = 1; // energies are not negated for the partner atom
+  // The history fix must precede fix dembreak (its pre_exchange runs first): a placeholder now,
+  // replaced in init_style, keeps its place in the fix list.
+  modify->add_fix(std::string(history_id) + "_DUMMY all DUMMY");
+}
+
+PairGranularDembreak::~PairGranularDembreak() {
+  if (modify->find_fix(std::string(history_id) + "_DUMMY") >= 0)
+    modify->delete_fix(std::string(history_id) + "_DUMMY");
+  else if (modify->find_fix(history_id) >= 0)
+    modify->delete_fix(history_id);
+  if (allocated) {
+    memory->destroy(setflag);
+    memory->destroy(cutsq);
+  }
+}
+
+void PairGranularDembreak::allocate() {
+  allocated = 1;
+  const int n = atom->ntypes;
+  ntypes_ = n;
+  memory->create(setflag, n + 1, n + 1, "pair:setflag");
+  memory->create(cutsq, n + 1, n + 1, "pair:cutsq");
+  for (int i = 1; i <= n; i++)
+    for (int j = i; j <= n; j++)
+      setflag[i][j] = 0;
+  coeffs_.assign(static_cast<std::size_t>((n + 1) * (n + 1)), coefficients{});
+  youngs_.assign(static_cast<std::size_t>(n + 1), 0.0);
+  poisson_.assign(static_cast<std::size_t>(n + 1), 0.0);
+  maxrad_.assign(static_cast<std::size_t>(n + 1), 0.0);
+}
+
+void PairGranularDembreak::settings(int narg, char**) {
+  if (narg != 0)
+    error->all(FLERR, "pair_style granular/dembreak takes no arguments");
+}
+
+void PairGranularDembreak::coeff(int narg, char** arg) {
+  if (narg != 6 && narg != 8)
+    error->all(FLERR, "pair_coeff I J Y nu e mu  or  pair_coeff I J Yi nui Yj nuj e mu");
+  if (!allocated)
+    allocate();
+  int ilo, ihi, jlo, jhi;
+  utils::bounds(FLERR, arg[0], 1, atom->ntypes, ilo, ihi, error);
+  utils::bounds(FLERR, arg[1], 1, atom->ntypes, jlo, jhi, error);
+  const double yi = utils::numeric(FLERR, arg[2], false, lmp);
+  const double nui = utils::numeric(FLERR, arg[3], false, lmp);
+  const double yj = narg == 8 ? utils::numeric(FLERR, arg[4], false, lmp) : yi;
+  const double nuj = narg == 8 ? utils::numeric(FLERR, arg[5], false, lmp) : nui;
+  const double e = utils::numeric(FLERR, arg[narg - 2], false, lmp);
+  const double mu = utils::numeric(FLERR, arg[narg - 1], false, lmp);
+  if (!(yi > 0.0 && yj > 0.0 && nui > -1.0 && nui < 0.5 && nuj > -1.0 && nuj < 0.5))
+    error->all(FLERR, "pair granular/dembreak: need Y > 0 and -1 < nu < 0.5");
+  if (!(e > 0.0 && e <= 1.0 && mu >= 0.0))
+    error->all(FLERR, "pair granular/dembreak: need 0 < e <= 1 and mu >= 0");
+  const auto c = law::pair_constants::make({yi, nui}, {yj, nuj}, e, mu);
+  int count = 0;
+  for (int i = ilo; i <= ihi; i++)
+    for (int j = std::max(jlo, i); j <= jhi; j++) {
+      const coefficients k{c.e_star, c.g_star, c.damping, c.friction};
+      coeffs_[static_cast<std::size_t>(i * (atom->ntypes + 1) + j)] = k;
+      coeffs_[static_cast<std::size_t>(j * (atom->ntypes + 1) + i)] = k;
+      youngs_[i] = yi;
+      poisson_[i] = nui;
+      youngs_[j] = yj;
+      poisson_[j] = nuj;
+      setflag[i][j] = 1;
+      count++;
+    }
+  if (count == 0)
+    error->all(FLERR, "Incorrect args for pair coefficients");
+}
+
+void PairGranularDembreak::init_style() {
+  if (!atom->radius_flag || !atom->rmass_flag || !atom->omega_flag || !atom->torque_flag)
+    error->all(FLERR, "pair granular/dembreak requires atom_style sphere");
+  if (force->newton_pair)
+    error->all(FLERR, "pair granular/dembreak requires newton off (contact ends are reported "
+                      "once per particle side by the rank that owns it)");
+  if (!comm->ghost_velocity)
+    error->all(FLERR, "pair granular/dembreak requires comm_modify vel yes");
+  if (strcmp(update->unit_style, "si") != 0)
+    error->all(FLERR, "pair granular/dembreak requires units si (dembreak is SI throughout)");
+  if (atom->tag_enable == 0)
+    error->all(FLERR, "pair granular/dembreak requires atom IDs");
+
+  const int irequest = neighbor->request(this, instance_me);
+  neighbor->requests[irequest]->size = 1;
+  neighbor->requests[irequest]->history = 1;
+
+  if (fix_history_ == nullptr) {
+    fix_history_ = dynamic_cast<FixNeighHistory*>(modify->replace_fix(
+        std::string(history_id) + "_DUMMY",
+        std::string(history_id) + " all NEIGH_HISTORY " + std::to_string(history_size), 1));
+    if (fix_history_ == nullptr)
+      error->all(FLERR, "pair granular/dembreak: could not create its neighbour-history fix");
+    fix_history_->pair = this;
+  }
+
+  // Cut-offs from the largest radius of each type now present (fragments are smaller).
+  std::vector<double> local(maxrad_.size(), 0.0);
+  for (int i = 0; i < atom->nlocal; i++)
+    local[atom->type[i]] = std::max(local[atom->type[i]], atom->radius[i]);
+  MPI_Allreduce(local.data(), maxrad_.data(), static_cast<int>(local.size()), MPI_DOUBLE, MPI_MAX,
+                world);
+
+  const int ifix = modify->find_fix_by_style("^dembreak$");
+  fix_ = ifix >= 0 ? dynamic_cast<FixDembreak*>(modify->fix[ifix]) : nullptr;
+}
+
+double PairGranularDembreak::init_one(int i, int j) {
+  if (setflag[i][j] == 0)
+    error->all(FLERR, "pair granular/dembreak: all pair coeffs are not set");
+  return std::max(maxrad_[i] + maxrad_[j], 1e-300);
+}
+
+double PairGranularDembreak::type_stiffness(int type) const {
+  return youngs_[type] / (1.0 - poisson_[type] * poisson_[type]);
+}
+
+void PairGranularDembreak::transfer_history(double* source, double* target) {
+  for (int k = 0; k < 9; k++)
+    target[k] = -source[k]; // vectors: the partner sees them from the other side
+  for (int k = 9; k < history_size; k++)
+    target[k] = source[k]; // energies and overlap are the pair's
+}
+
+void PairGranularDembreak::compute(int eflag, int vflag) {
+  ev_init(eflag, vflag);
+  double** x = atom->x;
+  double** v = atom->v;
+  double** f = atom->f;
+  double** omega = atom->omega;
+  double** torque = atom->torque;
+  const double* radius = atom->radius;
+  const double* rmass = atom->rmass;
+  const int* type = atom->type;
+  const tagint* tag = atom->tag;
+  const int nlocal = atom->nlocal;
+  const double dt = update->dt;
+  const int inum = list->inum;
+  const int* ilist = list->ilist;
+  const int* numneigh = list->numneigh;
+  int** firstneigh = list->firstneigh;
+  int** firsttouch = fix_history_->firstflag;
+  double** firsthistory = fix_history_->firstvalue;
+  using event = dembreak::contact_event<int>;
+
+  for (int ii = 0; ii < inum; ii++) {
+    const int i = ilist[ii];
+    const int* jlist = firstneigh[i];
+    int* touch = firsttouch[i];
+    double* allhistory = firsthistory[i];
+    const vec3 xi(x[i][0], x[i][1], x[i][2]);
+    for (int jj = 0; jj < numneigh[i]; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      const vec3 d = xi - vec3(x[j][0], x[j][1], x[j][2]);
+      const double rsq = d.squaredNorm();
+      const double radsum = radius[i] + radius[j];
+      if (rsq >= radsum * radsum && touch[jj] == 0)
+        continue; // apart and never touched: nothing to do
+      double* slot = &allhistory[history_size * jj];
+      const double r = std::sqrt(rsq);
+      const vec3 n = r > 0.0 ? vec3(d / r) : vec3(0.0, 0.0, 1.0); // from j to i
+      const vec3 wi(omega[i][0], omega[i][1], omega[i][2]);
+      const vec3 wj(omega[j][0], omega[j][1], omega[j][2]);
+      const vec3 v_rel = vec3(v[i][0] - v[j][0], v[i][1] - v[j][1], v[i][2] - v[j][2]) -
+                              (radius[i] * wi + radius[j] * wj).cross(n);
+      const double r_star = radius[i] * radius[j] / radsum;
+      const double m_star = rmass[i] * rmass[j] / (rmass[i] + rmass[j]);
+      const auto& k = at(type[i], type[j]);
+      const law::pair_constants c{k.e_star, k.g_star, k.damping, k.friction};
+      const double overlap = radsum - r;
+      law::history h = load(slot, touch[jj] != 0);
+
+      if (overlap <= 0.0) { // the contact ends: its last trapezoid, then report (SPEC §11)
+        law::evaluate(c, r_star, m_star, overlap, n, v_rel, dt, 1.0, h);
+        if (fix_ != nullptr) {
+          event e{.first = fix_->body(i), .second = fix_->body(j)};
+          e.e_norm = std::max(h.e_norm, 0.0);
+          e.e_tang = std::max(h.e_tang, 0.0);
+          e.normal = n;
+          fix_->end(e, j < nlocal || tag[i] < tag[j]);
+        }
+        std::memset(slot, 0, sizeof(double) * history_size);
+        touch[jj] = 0;
+        continue;
+      }
+
+      if (touch[jj] == 0 && fix_ != nullptr)
+        fix_->begin({.first = fix_->body(i), .second = fix_->body(j), .normal = n});
+      const double previous_overlap = h.overlap;
+      const double scale = fix_ != nullptr ? fix_->sibling_scale(i, j) : 1.0; // SPEC §9
+      const auto res = law::evaluate(c, r_star, m_star, overlap, n, v_rel, dt, scale, h);
+      store(h, slot);
+      touch[jj] = 1;
+      if (fix_ != nullptr && fix_->wants_step(i, j)) { // SPEC §10
+        event e{.first = fix_->body(i), .second = fix_->body(j), .normal = n};
+        e.normal_force = res.normal_force;
+        e.overlap_change = overlap - previous_overlap;
+        fix_->step(e);
+      }
+
+      const vec3& fc = res.force;
+      const vec3 tq = n.cross(fc);
+      f[i][0] += fc[0];
+      f[i][1] += fc[1];
+      f[i][2] += fc[2];
+      torque[i][0] -= radius[i] * tq[0];
+      torque[i][1] -= radius[i] * tq[1];
+      torque[i][2] -= radius[i] * tq[2];
+      if (j < nlocal) { // newton off: a ghost's own rank adds its share
+        f[j][0] -= fc[0];
+        f[j][1] -= fc[1];
+        f[j][2] -= fc[2];
+        torque[j][0] -= radius[j] * tq[0];
+        torque[j][1] -= radius[j] * tq[1];
+        torque[j][2] -= radius[j] * tq[2];
+      }
+      if (evflag)
+        ev_tally_xyz(i, j, nlocal, 0, 0.0, 0.0, fc[0], fc[1], fc[2], d[0], d[1], d[2]);
+    }
+  }
+}
+
+long PairGranularDembreak::count_overlaps() const {
+  if (list == nullptr)
+    return 0;
+  double** x = atom->x;
+  const double* radius = atom->radius;
+  const int nlocal = atom->nlocal;
+  long count = 0;
+  for (int ii = 0; ii < list->inum; ii++) {
+    const int i = list->ilist[ii];
+    for (int jj = 0; jj < list->numneigh[i]; jj++) {
+      const int j = list->firstneigh[i][jj] & NEIGHMASK;
+      const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
+      const double radsum = radius[i] + radius[j];
+      if (dx * dx + dy * dy + dz * dz < radsum * radsum) {
+        count += fix_ == nullptr || fix_->body(i).is_particle ? 1 : 0;
+        count += j < nlocal && (fix_ == nullptr || fix_->body(j).is_particle) ? 1 : 0;
+      }
+    }
+  }
+  return count;
+}
+
+double PairGranularDembreak::memory_usage() {
+  return static_cast<double>(coeffs_.size() * sizeof(coefficients));
+}

@@ -1,0 +1,65 @@
+// pair_style granular/dembreak: Hertz–Mindlin no-slip (SPEC §13, the reference engine's law) with
+// per-contact normal and tangential dissipated energies kept in FixNeighHistory slots, contact
+// begins and ends reported to fix dembreak (SPEC §11), the sibling force scale (SPEC §9) and the
+// per-step normal force and overlap change for particles with ≥ 2 contacts (SPEC §10).
+//
+//   pair_style granular/dembreak
+//   pair_coeff I J Y nu e mu                # both types: Young's modulus, Poisson ratio
+//   pair_coeff I J Yi nui Yj nuj e mu       # e restitution, mu friction of the pair
+//
+// Requires atom_style sphere, units si, newton off (each rank then sees every contact of its own
+// atoms, so contact ends are reported exactly once per particle side) and comm_modify vel yes.
+#pragma once
+
+#include "pair.h"
+
+#include <vector>
+
+namespace LAMMPS_NS {
+
+class FixNeighHistory;
+class FixDembreak;
+
+class PairGranularDembreak : public Pair {
+public:
+  // History slots of one contact: δ_t (3), F_nd (3), F_t (3), E_norm, E_tang, δ.
+  static constexpr int history_size = 12;
+
+  explicit PairGranularDembreak(class LAMMPS*);
+  ~PairGranularDembreak() override;
+  PairGranularDembreak(const PairGranularDembreak&) = delete;
+  PairGranularDembreak& operator=(const PairGranularDembreak&) = delete;
+
+  void compute(int, int) override;
+  void settings(int, char**) override;
+  void coeff(int, char**) override;
+  void init_style() override;
+  double init_one(int, int) override;
+  void transfer_history(double*, double*) override;
+  double memory_usage() override;
+
+  /// k = Y/(1 − ν²) of a type (SPEC eq. III.4), from its pair_coeff.
+  [[nodiscard]] double type_stiffness(int type) const;
+  [[nodiscard]] double type_youngs(int type) const { return youngs_[type]; }
+  [[nodiscard]] double type_poisson(int type) const { return poisson_[type]; }
+  [[nodiscard]] FixNeighHistory* neigh_history() const { return fix_history_; }
+  /// Owned particle sides now overlapping another particle (independent of the history flags).
+  [[nodiscard]] long count_overlaps() const;
+
+private:
+  struct coefficients {
+    double e_star, g_star, damping, friction;
+  };
+  void allocate();
+  [[nodiscard]] const coefficients& at(int i, int j) const {
+    return coeffs_[static_cast<std::size_t>(i * (ntypes_ + 1) + j)];
+  }
+
+  int ntypes_ = 0;
+  std::vector<coefficients> coeffs_;
+  std::vector<double> youngs_, poisson_, maxrad_;
+  FixNeighHistory* fix_history_ = nullptr;
+  FixDembreak* fix_ = nullptr;
+};
+
+} // namespace LAMMPS_NS
