@@ -14,3 +14,5 @@ endforeach()
 
 # bench_breakage counts heap allocations per event with a replaced operator new.
 target_sources(bench_breakage PRIVATE allocation_counter.cpp)
+# It reuses the tests' std::vector host and reference materials.
+target_include_directories(bench_breakage PRIVATE "${PROJECT_SOURCE_DIR}/tests")

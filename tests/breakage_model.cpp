@@ -11,9 +11,12 @@
 #include <vector>
 
 #include "reference/pellets_values.hpp"
+#include "reference_materials.hpp"
 #include "vector_store.hpp"
 
 using namespace dembreak;
+using test::copper_ore;
+using test::pellet;
 using test::vector_store;
 using model_type = breakage_model<vector_store>;
 using event = model_type::event;
@@ -22,24 +25,6 @@ namespace {
 
 constexpr double k_steel = 236e9;
 constexpr double density = 2700.0;
-
-material copper_ore() {
-  return {.name = "copper ore",
-          .fracture_energy = {.e_inf = 60.0, .d0 = 0.4, .phi = 0.45, .sigma_inf = 0.8},
-          .damage = {.gamma = 5.0},
-          .t10 = {.A = 67.7, .b_prime = 0.029},
-          .elastic = elastic_params{.youngs_modulus = 7e10, .poisson_ratio = 0.25},
-          .density = density};
-}
-
-material pellet() {
-  return {.name = "iron ore pellet",
-          .fracture_energy = {.e_inf = 33.32, .d0 = 27.74e-3, .phi = 1.480, .sigma_inf = 0.736},
-          .damage = {.gamma = 7.5},
-          .t10 = {.A = 50.0, .b_prime = 0.05},
-          .elastic = elastic_params{.youngs_modulus = 5e9, .poisson_ratio = 0.25},
-          .density = 4000.0};
-}
 
 event against_steel(std::size_t id, double e_norm, double e_tang = 0.0,
                     Eigen::Vector3d normal = {0, 0, 1}) {

@@ -12,18 +12,12 @@
 #include <limits>
 #include <string>
 
+#include "reference_materials.hpp"
+
 using namespace dembreak;
+using test::copper_ore;
 
 namespace {
-
-material copper_ore() {
-  return {.name = "copper ore",
-          .fracture_energy = {.e_inf = 60.0, .d0 = 0.4, .phi = 0.45, .sigma_inf = 0.8},
-          .damage = {.gamma = 5.0},
-          .t10 = {.A = 67.7, .b_prime = 0.029},
-          .elastic = elastic_params{.youngs_modulus = 7e10, .poisson_ratio = 0.25},
-          .density = 2700.0};
-}
 
 constexpr double not_a_number = std::numeric_limits<double>::quiet_NaN();
 constexpr double infinity = std::numeric_limits<double>::infinity();
