@@ -33,17 +33,11 @@ struct vector_store {
     particles.push_back(p);
     return particles.size() - 1;
   }
-  [[nodiscard]] std::size_t alive() const {
-    std::size_t n = 0;
-    for (const auto& p : particles) n += p.alive ? 1 : 0;
-    return n;
-  }
 };
 
 } // namespace dembreak::test
 
-template <>
-struct dembreak::particle_store_traits<dembreak::test::vector_store> {
+template <> struct dembreak::particle_store_traits<dembreak::test::vector_store> {
   using store = dembreak::test::vector_store;
   using id_type = std::size_t;
   static double diameter(const store& s, id_type i) { return s.particles[i].diameter; }
@@ -60,8 +54,9 @@ struct dembreak::particle_store_traits<dembreak::test::vector_store> {
     s.next_parent = i;
   }
   static id_type insert(store& s, const fragment& f) {
-    dembreak::test::particle p{f.position, f.velocity, f.angular_velocity, f.diameter, f.mass,
-                               f.material, f.state,    true,       s.next_parent};
+    dembreak::test::particle p{f.position, f.velocity, f.angular_velocity,
+                               f.diameter, f.mass,     f.material,
+                               f.state,    true,       s.next_parent};
     s.particles.push_back(p);
     return s.particles.size() - 1;
   }
