@@ -70,3 +70,18 @@ if(DEMBREAK_BUILD_TOOLS OR TARGET dembreak-calc)
   add_test(NAME tools.dembreak_calc COMMAND test_tools)
   set_tests_properties(tools.dembreak_calc PROPERTIES LABELS tools)
 endif()
+
+# --- minidem physics tests: tests/minidem/<name>.cpp, label "minidem" (Release ctest only) ----
+# minidem_engine (examples/CMakeLists.txt, added after tests/) gives the engine's include path,
+# OpenMP and compiler options.
+if(DEMBREAK_BUILD_EXAMPLES)
+  foreach(name IN ITEMS contact_law engine)
+    add_executable(test_minidem_${name} minidem/${name}.cpp)
+    target_compile_definitions(test_minidem_${name} PRIVATE
+      MINIDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    target_link_libraries(test_minidem_${name} PRIVATE minidem_engine dembreak_warnings
+      dembreak_doctest_main)
+    add_test(NAME minidem.${name} COMMAND test_minidem_${name})
+    set_tests_properties(minidem.${name} PROPERTIES LABELS minidem)
+  endforeach()
+endif()

@@ -1,0 +1,587 @@
+// The minidem engine: particles, bodies, neighbour list, contact law and integrator tied together,
+// and the host side of dembreak (SPEC §9–11, DESIGN "The reference mini-DEM").
+//
+// One step (velocity Verlet, integrator.hpp):
+//   1. kick + drift of particles and free bodies; a piston moves by its prescribed velocity;
+//   2. the neighbour list is rebuilt if stale (or after insertion / deletion);
+//   3. contact forces, in parallel, one result per pair (contact_law.hpp); then, in parallel per
+//      particle, the sum of its pairs' results in the fixed order of its incidence list — so the
+//      result is bit-identical for any thread count;
+//   4. second kick;
+//   5. contact events in pair order, on one thread: contact begin / end (with the contact's
+//      dissipated energies), and, for particles with ≥ 2 contacts, the per-step compression
+//      report (SPEC §10) for each loading contact;
+//   6. between steps: broken particles are replaced by fragments (apply_pending, after their
+//      remaining contacts are ended), particles that left the bounds are removed (lost), and the
+//      time step follows the smallest particle (a fraction of its Rayleigh time, SPEC §9, §13).
+// With breakage switched off (no enable_breakage) it is a plain DEM.
+#pragma once
+
+#include <dembreak/breakage_model.hpp>
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "adapter.hpp"
+#include "contact_law.hpp"
+#include "integrator.hpp"
+#include "neighbours.hpp"
+#include "particles.hpp"
+#include "walls.hpp"
+
+namespace minidem {
+
+/// A particle material as the engine needs it.
+struct material {
+  std::string name;
+  double density;            // kg/m³
+  elastic_constants elastic; // E, ν
+};
+
+struct engine_options {
+  vec3 gravity{0.0, 0.0, -9.81};   // m/s²
+  double skin = 1e-3;              // m, Verlet skin
+  double restitution = 0.5;        // -, particle–particle
+  double friction = 0.5;           // -, particle–particle
+  double time_step = 0.0;          // s; 0: rayleigh_fraction · T_R of the smallest particle
+  double rayleigh_fraction = 0.05; // -, SPEC §9: 5 % for drops, 1 % for the confined DWT
+  int threads = 1;
+  std::optional<std::pair<vec3, vec3>> bounds; // m, particles leaving this box are lost
+};
+
+/// Dissipated energy (J), normal and tangential parts (SPEC §13).
+struct energy_split {
+  double normal = 0.0;
+  double tangential = 0.0;
+};
+
+class engine {
+public:
+  using model_type = dembreak::breakage_model<particles>;
+  using event = model_type::event;
+  using body_of = dembreak::contact_body<std::size_t>;
+
+  engine(std::vector<material> materials, engine_options options)
+      : materials_(std::move(materials)), options_(options), list_(options.skin) {
+    if (materials_.empty())
+      throw std::invalid_argument("minidem: at least one material");
+    if (!(options_.skin > 0.0))
+      throw std::invalid_argument("minidem: skin must be > 0 (m)");
+    if (!(options_.restitution > 0.0 && options_.restitution <= 1.0))
+      throw std::invalid_argument("minidem: restitution must be in (0, 1]");
+    if (!(options_.friction >= 0.0))
+      throw std::invalid_argument("minidem: friction must be >= 0");
+    if (!(options_.time_step >= 0.0) ||
+        !(options_.rayleigh_fraction > 0.0 && options_.rayleigh_fraction <= 1.0))
+      throw std::invalid_argument("minidem: time_step >= 0 and rayleigh_fraction in (0, 1]");
+    if (options_.threads < 1)
+      throw std::invalid_argument("minidem: threads must be >= 1");
+    const std::size_t nm = materials_.size();
+    pair_constants_.resize(nm * nm);
+    for (std::size_t a = 0; a < nm; ++a)
+      for (std::size_t b = 0; b < nm; ++b)
+        pair_constants_[a * nm + b] = contact_law::pair_constants::make(
+            materials_[a].elastic, materials_[b].elastic, options_.restitution, options_.friction);
+    events_.resize(std::size_t(options_.threads));
+  }
+
+  /// Switches breakage on: one dembreak material per engine material, in the same order.
+  /// Call before adding particles.
+  void enable_breakage(std::vector<dembreak::material> m, const dembreak::model_options& o) {
+    if (m.size() != materials_.size())
+      throw std::invalid_argument("minidem: one breakage material per material");
+    if (particles_.count() > 0)
+      throw std::logic_error("minidem: enable_breakage before adding particles");
+    model_ = std::make_unique<model_type>(std::move(m), o);
+  }
+
+  std::size_t add_body(const body& b) {
+    if (b.kind == body::shape::sphere && !b.ball.fixed && !(b.ball.mass > 0.0))
+      throw std::invalid_argument("minidem: body '" + b.name + "' needs a mass > 0 (kg)");
+    if (!(b.restitution > 0.0 && b.restitution <= 1.0) || !(b.friction >= 0.0))
+      throw std::invalid_argument("minidem: body '" + b.name +
+                                  "': restitution in (0, 1], "
+                                  "friction >= 0");
+    bodies_.push_back(b);
+    bodies_.back().wall.normal.normalize();
+    for (const auto& m : materials_)
+      body_constants_.push_back(
+          contact_law::pair_constants::make(m.elastic, b.elastic, b.restitution, b.friction));
+    structure_changed_ = true;
+    return bodies_.size() - 1;
+  }
+
+  /// Adds a particle between steps; returns its id.
+  std::size_t add_particle(particle_init p) {
+    if (p.material >= materials_.size())
+      throw std::invalid_argument("minidem: particle material index out of range");
+    if (p.mass <= 0.0 && p.density <= 0.0)
+      p.density = materials_[p.material].density;
+    const std::size_t id = particles_.insert(p);
+    const std::uint64_t uid = next_uid_++;
+    if (model_)
+      model_->on_particle_created(particles_, id, uid);
+    else
+      particles_.state[id].uid = uid;
+    added_mass_ += particles_.mass[id];
+    structure_changed_ = true;
+    return id;
+  }
+
+  /// Removes a particle between steps: its contacts end (and are reported), its mass is lost.
+  void remove_particle(std::size_t id) {
+    if (id >= particles_.slots() || !particles_.alive[id])
+      throw std::out_of_range("minidem: removing a particle that does not exist");
+    end_contacts_of(id);
+    removed_mass_ += particles_.mass[id];
+    particles_.remove(id);
+    structure_changed_ = true;
+  }
+
+  void step() {
+    if (structure_changed_)
+      update_time_step();
+    const double dt = dt_, half = 0.5 * dt_;
+    const std::size_t n = particles_.slots();
+    parallel_range(n, [&](std::size_t b, std::size_t e) {
+      integrator::kick(particles_, half, b, e);
+      integrator::drift(particles_, dt, b, e);
+    });
+    move_bodies(half, dt);
+    if (structure_changed_ || list_.stale(particles_, bodies_))
+      rebuild();
+    compute_forces();
+    parallel_range(n,
+                   [&](std::size_t b, std::size_t e) { integrator::kick(particles_, half, b, e); });
+    for (auto& b : bodies_)
+      if (b.kind == body::shape::sphere && !b.ball.fixed)
+        b.ball.velocity += half * (b.ball.force / b.ball.mass + options_.gravity);
+    process_events();
+    time_ += dt_;
+    ++steps_;
+    between_steps();
+  }
+
+  void run(std::size_t steps) {
+    for (std::size_t k = 0; k < steps; ++k)
+      step();
+  }
+
+  // --- state -----------------------------------------------------------------------------------
+  [[nodiscard]] const particles& store() const noexcept { return particles_; }
+  /// Mutable particles, for set-up between steps (positions, velocities); do not insert or
+  /// remove through it (use add_particle / remove_particle).
+  [[nodiscard]] particles& store() noexcept { return particles_; }
+  [[nodiscard]] const std::vector<body>& bodies() const noexcept { return bodies_; }
+  [[nodiscard]] std::vector<body>& bodies() noexcept { return bodies_; }
+  [[nodiscard]] const std::vector<material>& materials() const noexcept { return materials_; }
+  [[nodiscard]] const engine_options& options() const noexcept { return options_; }
+  [[nodiscard]] double time() const noexcept { return time_; }
+  [[nodiscard]] std::size_t steps() const noexcept { return steps_; }
+  [[nodiscard]] std::size_t broken() const noexcept { return broken_; }
+  [[nodiscard]] std::size_t neighbour_builds() const noexcept { return list_.builds; }
+  [[nodiscard]] const model_type* model() const noexcept { return model_.get(); }
+  [[nodiscard]] const neighbour_list& neighbours() const noexcept { return list_; }
+  /// The time step of the next step (s).
+  [[nodiscard]] double time_step() {
+    if (structure_changed_)
+      update_time_step();
+    return dt_;
+  }
+
+  /// Mass (kg): added with add_particle, in particles now, removed by remove_particle or by
+  /// leaving the bounds.
+  [[nodiscard]] double added_mass() const noexcept { return added_mass_; }
+  [[nodiscard]] double removed_mass() const noexcept { return removed_mass_; }
+  [[nodiscard]] double particle_mass() const {
+    double m = 0.0;
+    for (std::size_t k = 0; k < particles_.slots(); ++k)
+      m += particles_.alive[k] ? particles_.mass[k] : 0.0;
+    return m;
+  }
+  [[nodiscard]] vec3 momentum() const {
+    vec3 p = vec3::Zero();
+    for (std::size_t k = 0; k < particles_.slots(); ++k)
+      if (particles_.alive[k])
+        p += particles_.mass[k] * particles_.velocity[k];
+    return p;
+  }
+  /// Translational + rotational kinetic energy of particles and free bodies (J).
+  [[nodiscard]] double kinetic_energy() const {
+    double e = 0.0;
+    for (std::size_t k = 0; k < particles_.slots(); ++k)
+      if (particles_.alive[k])
+        e += 0.5 * particles_.mass[k] * particles_.velocity[k].squaredNorm() +
+             0.5 * particles_.angular_velocity[k].squaredNorm() / particles_.inverse_inertia[k];
+    for (const auto& b : bodies_)
+      if (b.kind == body::shape::sphere && !b.ball.fixed)
+        e += 0.5 * b.ball.mass * b.ball.velocity.squaredNorm();
+    return e;
+  }
+  /// Gravitational potential energy −Σ m g·x (J).
+  [[nodiscard]] double potential_energy() const {
+    double e = 0.0;
+    for (std::size_t k = 0; k < particles_.slots(); ++k)
+      if (particles_.alive[k])
+        e -= particles_.mass[k] * options_.gravity.dot(particles_.position[k]);
+    for (const auto& b : bodies_)
+      if (b.kind == body::shape::sphere && !b.ball.fixed)
+        e -= b.ball.mass * options_.gravity.dot(b.ball.centre);
+    return e;
+  }
+  /// Elastic energy stored in the open contacts (J): Hertz (8/15) E* √R* δ^(5/2) plus the
+  /// tangential spring ½ S_t δ_t², from the last force evaluation.
+  [[nodiscard]] double stored_energy() const {
+    double e = 0.0;
+    for (std::size_t c = 0; c < list_.pairs.size(); ++c) {
+      const auto& h = list_.history[c];
+      if (!h.touching)
+        continue;
+      const auto g = pair_geometry(c);
+      const double root = std::sqrt(g.r_star * h.overlap);
+      e += 8.0 / 15.0 * g.constants->e_star * root * h.overlap * h.overlap +
+           0.5 * 8.0 * g.constants->g_star * root * h.tangential_displacement.squaredNorm();
+    }
+    return e;
+  }
+  /// Energy dissipated so far (J): ended contacts plus the open contacts' share.
+  [[nodiscard]] energy_split dissipated() const {
+    energy_split e = dissipated_;
+    for (const auto& h : list_.history)
+      if (h.touching) {
+        e.normal += h.e_norm;
+        e.tangential += h.e_tang;
+      }
+    return e;
+  }
+  /// Number of open contacts.
+  [[nodiscard]] std::size_t contacts() const {
+    std::size_t k = 0;
+    for (const auto& h : list_.history)
+      k += h.touching ? 1 : 0;
+    return k;
+  }
+
+private:
+  struct geometry {
+    const contact_law::pair_constants* constants;
+    double r_star, m_star;
+  };
+  geometry pair_geometry(std::size_t c) const {
+    const auto& e = list_.pairs[c];
+    const auto& p = particles_;
+    const std::size_t nm = materials_.size();
+    if (e.with_body) {
+      const auto t = bodies_[e.j].contact_with(p.position[e.i], p.radius[e.i]);
+      return {&body_constants_[e.j * nm + p.material[e.i]], harmonic(p.radius[e.i], t.radius),
+              harmonic(p.mass[e.i], t.mass)};
+    }
+    return {&pair_constants_[p.material[e.i] * nm + p.material[e.j]],
+            harmonic(p.radius[e.i], p.radius[e.j]), harmonic(p.mass[e.i], p.mass[e.j])};
+  }
+
+  enum status : std::uint8_t { none = 0, began = 1, ended = 2, loading = 4 };
+
+  /// Runs f(begin, end) on the engine's threads, one contiguous block per thread in thread
+  /// order (what schedule(static) does).
+  template <class F> void parallel_range(std::size_t n, F&& f) {
+    const int threads = options_.threads;
+    if (threads == 1 || n < 256) {
+      f(std::size_t{0}, n);
+      return;
+    }
+#pragma omp parallel num_threads(threads)
+    {
+      const auto t = std::size_t(omp_get_thread_num()), nt = std::size_t(omp_get_num_threads());
+      f(n * t / nt, n * (t + 1) / nt);
+    }
+  }
+
+  void update_time_step() {
+    if (options_.time_step > 0.0) {
+      dt_ = options_.time_step;
+      return;
+    }
+    double t_r = std::numeric_limits<double>::infinity();
+    for (std::size_t k = 0; k < particles_.slots(); ++k)
+      if (particles_.alive[k]) {
+        const auto& m = materials_[particles_.material[k]];
+        t_r = std::min(t_r, contact_law::rayleigh_time(particles_.radius[k], m.density, m.elastic));
+      }
+    if (std::isfinite(t_r))
+      dt_ = options_.rayleigh_fraction * t_r;
+    else if (!(dt_ > 0.0))
+      dt_ = 1e-6; // no particles yet: any step, recomputed when some enter
+  }
+
+  void move_bodies(double half, double dt) {
+    for (auto& b : bodies_) {
+      vec3 move = vec3::Zero();
+      if (b.kind == body::shape::sphere) {
+        if (b.ball.fixed)
+          continue;
+        b.ball.velocity += half * (b.ball.force / b.ball.mass + options_.gravity);
+        move = dt * b.ball.velocity;
+        b.ball.centre += move;
+      } else {
+        const double speed = b.wall.velocity.norm();
+        if (speed == 0.0)
+          continue;
+        const double left = b.wall.travel - b.travelled;
+        const double frac = std::min(1.0, left / (speed * dt));
+        move = frac * dt * b.wall.velocity;
+        b.wall.point += move;
+        b.travelled += frac * speed * dt;
+        if (frac < 1.0)
+          b.wall.velocity.setZero(); // the piston has arrived
+      }
+      b.moved_since_rebuild += move;
+    }
+  }
+
+  void rebuild() {
+    for (auto& [pair, h] : list_.rebuild(particles_, bodies_)) {
+      // A touching pair left the list (skin exceeded): end it with its normal now.
+      vec3 n = pair.with_body
+                   ? bodies_[pair.j].contact_with(particles_.position[pair.i], 0.0).normal
+                   : vec3(particles_.position[pair.i] - particles_.position[pair.j]);
+      report_end(pair, h, n.normalized());
+    }
+    body_pairs_.clear();
+    for (std::size_t c = 0; c < list_.pairs.size(); ++c)
+      if (list_.pairs[c].with_body)
+        body_pairs_.push_back(std::uint32_t(c));
+    structure_changed_ = false;
+  }
+
+  void compute_forces() {
+    const std::size_t np = list_.pairs.size();
+    force_.resize(np);
+    normal_.resize(np);
+    normal_force_.resize(np);
+    overlap_change_.resize(np);
+    status_.resize(np);
+    const bool track_loading = model_ != nullptr;
+    for (auto& e : events_)
+      e.clear();
+    const std::size_t n = particles_.slots();
+    const int threads = options_.threads;
+    const auto pairs_block = [&](std::size_t b, std::size_t e, std::vector<std::uint32_t>& ev) {
+      for (std::size_t c = b; c < e; ++c) {
+        evaluate(c, track_loading);
+        if (status_[c] != none)
+          ev.push_back(std::uint32_t(c));
+      }
+    };
+    if (threads == 1) {
+      pairs_block(0, np, events_[0]);
+      gather(0, n);
+    } else {
+#pragma omp parallel num_threads(threads)
+      {
+        const auto t = std::size_t(omp_get_thread_num()), nt = std::size_t(omp_get_num_threads());
+        pairs_block(np * t / nt, np * (t + 1) / nt, events_[t]);
+#pragma omp barrier
+        gather(n * t / nt, n * (t + 1) / nt);
+      }
+    }
+    for (auto& b : bodies_)
+      b.ball.force.setZero();
+    for (const auto c : body_pairs_)
+      bodies_[list_.pairs[c].j].ball.force -= force_[c];
+  }
+
+  /// Force of pair c (contact_law::evaluate) into force_[c], normal_[c], status_[c].
+  void evaluate(std::size_t c, bool track_loading) {
+    const auto& e = list_.pairs[c];
+    auto& h = list_.history[c];
+    const auto& p = particles_;
+    const std::size_t i = e.i, nm = materials_.size();
+    vec3 n, v_rel;
+    double overlap, r_star, m_star, scale = 1.0;
+    const contact_law::pair_constants* k;
+    if (!e.with_body) {
+      const std::size_t j = e.j;
+      const vec3 d = p.position[i] - p.position[j];
+      const double dist2 = d.squaredNorm(), reach = p.radius[i] + p.radius[j];
+      if (dist2 >= reach * reach && !h.touching) {
+        force_[c].setZero();
+        normal_[c].setZero();
+        status_[c] = none;
+        return;
+      }
+      const double dist = std::sqrt(dist2);
+      n = dist > 0.0 ? vec3(d / dist) : vec3(0.0, 0.0, 1.0); // coincident fragments: any normal
+      overlap = reach - dist;
+      v_rel = p.velocity[i] - p.velocity[j] -
+              (p.radius[i] * p.angular_velocity[i] + p.radius[j] * p.angular_velocity[j]).cross(n);
+      r_star = p.radius[i] * p.radius[j] / reach;
+      m_star = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
+      k = &pair_constants_[p.material[i] * nm + p.material[j]];
+      if (model_ && p.state[i].sibling_group != 0) // SPEC §9: sibling repulsion scaled
+        scale = model_->sibling_force_scale(particles_, i, j);
+    } else {
+      const auto& b = bodies_[e.j];
+      const auto t = b.contact_with(p.position[i], p.radius[i]);
+      if (t.overlap <= 0.0 && !h.touching) {
+        force_[c].setZero();
+        normal_[c].setZero();
+        status_[c] = none;
+        return;
+      }
+      n = t.normal;
+      overlap = t.overlap;
+      v_rel = p.velocity[i] - p.radius[i] * p.angular_velocity[i].cross(n) - b.velocity();
+      r_star = harmonic(p.radius[i], t.radius);
+      m_star = harmonic(p.mass[i], t.mass);
+      k = &body_constants_[e.j * nm + p.material[i]];
+    }
+    const bool was = h.touching;
+    const double before = h.overlap;
+    const auto r = contact_law::evaluate(*k, r_star, m_star, overlap, n, v_rel, dt_, scale, h);
+    force_[c] = r.force;
+    normal_[c] = n;
+    normal_force_[c] = r.normal_force;
+    overlap_change_[c] = h.overlap - before;
+    std::uint8_t s = none;
+    if (was && !h.touching)
+      s = ended;
+    else if (!was && h.touching)
+      s = began;
+    if (track_loading && h.touching && overlap_change_[c] > 0.0)
+      s |= loading;
+    status_[c] = s;
+  }
+
+  /// Total force and torque of particles [b, e), summed in incidence order.
+  void gather(std::size_t b, std::size_t e) {
+    auto& p = particles_;
+    for (std::size_t k = b; k < e; ++k) {
+      if (!p.alive[k]) {
+        p.force[k].setZero();
+        p.torque[k].setZero();
+        continue;
+      }
+      vec3 f = p.mass[k] * options_.gravity, t = vec3::Zero();
+      for (std::uint32_t q = list_.start[k]; q < list_.start[k + 1]; ++q) {
+        const std::uint32_t c = list_.incidence[q] >> 1;
+        if (list_.incidence[q] & 1u)
+          f -= force_[c];
+        else
+          f += force_[c];
+        t += normal_[c].cross(force_[c]);
+      }
+      p.force[k] = f;
+      p.torque[k] = -p.radius[k] * t; // lever −r n for i and +r n for j (with −F): both −r n×F
+    }
+  }
+
+  event make_event(const pair_entry& e, const vec3& n) const {
+    return {.first = body_of::particle(e.i),
+            .second = e.with_body
+                          ? body_of::geometry(bodies_[e.j].elastic.youngs_modulus /
+                                              (1.0 - bodies_[e.j].elastic.poisson_ratio *
+                                                         bodies_[e.j].elastic.poisson_ratio))
+                          : body_of::particle(e.j),
+            .normal = n};
+  }
+
+  /// A contact ended: its energies go to the totals and to the model (SPEC §3).
+  void report_end(const pair_entry& e, contact_law::history& h, const vec3& n) {
+    const double en = std::max(0.0, h.e_norm), et = std::max(0.0, h.e_tang);
+    dissipated_.normal += en;
+    dissipated_.tangential += et;
+    if (model_) {
+      auto ev = make_event(e, n);
+      ev.e_norm = en;
+      ev.e_tang = et;
+      model_->on_contact_end(particles_, ev);
+    }
+    h.e_norm = h.e_tang = 0.0;
+  }
+
+  void process_events() {
+    for (const auto& list : events_)
+      for (const auto c : list) {
+        const auto& e = list_.pairs[c];
+        auto& h = list_.history[c];
+        const std::uint8_t s = status_[c];
+        if (s & ended)
+          report_end(e, h, normal_[c]);
+        if (!model_)
+          continue;
+        if (s & began)
+          model_->on_contact_begin(particles_, make_event(e, normal_[c]));
+        // SPEC §10: per-step report for particles with ≥ 2 contacts. Only loading steps
+        // (Δδ > 0) add compression energy, so the others are not reported.
+        if ((s & loading) && (particles_.state[e.i].contacts >= 2 ||
+                              (!e.with_body && particles_.state[e.j].contacts >= 2))) {
+          auto ev = make_event(e, normal_[c]);
+          ev.normal_force = normal_force_[c];
+          ev.overlap_change = overlap_change_[c];
+          model_->on_contact_step(particles_, ev);
+        }
+      }
+  }
+
+  /// Ends every open contact of particle `id` and clears its pairs' histories.
+  void end_contacts_of(std::size_t id) {
+    if (id + 1 >= list_.start.size())
+      return;
+    for (std::uint32_t q = list_.start[id]; q < list_.start[id + 1]; ++q) {
+      const std::uint32_t c = list_.incidence[q] >> 1;
+      auto& h = list_.history[c];
+      if (h.touching)
+        report_end(list_.pairs[c], h, normal_.size() > c ? normal_[c] : vec3(0.0, 0.0, 1.0));
+    }
+    list_.forget(id);
+  }
+
+  void between_steps() {
+    if (model_ && model_->pending() > 0) {
+      for (std::size_t k = 0; k < particles_.slots(); ++k)
+        if (particles_.alive[k] && particles_.state[k].pending)
+          end_contacts_of(k);
+      broken_ += model_->apply_pending(particles_);
+      structure_changed_ = true;
+    }
+    if (options_.bounds) {
+      const auto& [lo, hi] = *options_.bounds;
+      for (std::size_t k = 0; k < particles_.slots(); ++k)
+        if (particles_.alive[k] && ((particles_.position[k].array() < lo.array()).any() ||
+                                    (particles_.position[k].array() > hi.array()).any()))
+          remove_particle(k);
+    }
+  }
+
+  std::vector<material> materials_;
+  engine_options options_;
+  particles particles_;
+  std::vector<body> bodies_;
+  neighbour_list list_;
+  std::unique_ptr<model_type> model_;
+  std::vector<contact_law::pair_constants> pair_constants_; // [material_i · nm + material_j]
+  std::vector<contact_law::pair_constants> body_constants_; // [body · nm + material]
+  // Per-pair results of the force loop.
+  std::vector<vec3> force_, normal_;
+  std::vector<double> normal_force_, overlap_change_;
+  std::vector<std::uint8_t> status_;
+  std::vector<std::vector<std::uint32_t>> events_; // per thread, in pair order
+  std::vector<std::uint32_t> body_pairs_;
+  energy_split dissipated_;
+  double time_ = 0.0, dt_ = 0.0;
+  double added_mass_ = 0.0, removed_mass_ = 0.0;
+  std::size_t steps_ = 0, broken_ = 0;
+  std::uint64_t next_uid_ = 1;
+  bool structure_changed_ = true;
+};
+
+} // namespace minidem

@@ -1,0 +1,162 @@
+// The minidem engine as a whole: insertion and deletion between steps, mass and momentum
+// bookkeeping through breakage, the time step following the smallest particle, and results
+// bit-identical for 1 and 2 threads.
+#include "common.hpp"
+
+#include <dembreak/io/json.hpp>
+
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <cstring>
+
+using namespace minidem;
+using namespace minidem::test;
+
+namespace {
+
+/// Copper ore (examples/materials) made weaker (E∞ in J/kg), so that the collisions below break it.
+dembreak::material weak_ore(double e_inf) {
+  auto m = dembreak::io::read_material(MINIDEM_SOURCE_DIR "/examples/materials/copper_ore.json");
+  m.fracture_energy.e_inf = e_inf;
+  return m;
+}
+material engine_material(const dembreak::material& m) {
+  return {m.name, *m.density, {m.elastic->youngs_modulus, m.elastic->poisson_ratio}};
+}
+
+} // namespace
+
+TEST_CASE("removing a particle ends its contacts; adding a smaller one shortens the step") {
+  engine eng({test_material()}, options(0.5, 0.5, 0.05));
+  const auto a =
+      eng.add_particle({.position = {-radius, 0, 0}, .velocity = {0.5, 0, 0}, .radius = radius});
+  const auto b =
+      eng.add_particle({.position = {radius, 0, 0}, .velocity = {-0.5, 0, 0}, .radius = radius});
+  const double dt0 = eng.time_step();
+  CHECK(dt0 == doctest::Approx(0.05 * rayleigh()));
+  eng.run(20);
+  REQUIRE(eng.contacts() == 1);
+  const auto open = eng.dissipated();
+  CHECK(open.normal > 0.0);
+  const double m0 = eng.particle_mass();
+  const vec3 p_b = eng.store().mass[b] * eng.store().velocity[b];
+  const vec3 p0 = eng.momentum();
+
+  eng.remove_particle(a);
+  CHECK(eng.contacts() == 0);
+  CHECK(eng.dissipated().normal == doctest::Approx(open.normal)); // moved from open to ended
+  CHECK(eng.removed_mass() == doctest::Approx(m0 / 2));
+  CHECK(eng.particle_mass() == doctest::Approx(m0 / 2));
+  CHECK((eng.momentum() - p_b).norm() == doctest::Approx(0.0));
+  CHECK((p0 - eng.momentum() - eng.store().removed.momentum).norm() < 1e-15);
+
+  const auto c = eng.add_particle({.position = {0.05, 0, 0}, .radius = radius / 4});
+  CHECK(c == a); // the freed slot is reused
+  CHECK(eng.time_step() == doctest::Approx(dt0 / 4));
+  eng.run(10);
+  CHECK(eng.store().velocity[c].norm() == 0.0); // no contact, no gravity
+  CHECK(eng.added_mass() == doctest::Approx(m0 + eng.store().mass[c]));
+}
+
+TEST_CASE("breakage conserves mass exactly and carries the momentum to the fragments") {
+  // Each particle receives E_ef/m = (1 − e²)·v²/2 = 1350 J/kg > the largest Ef (4 E50 = 1164 J/kg).
+  const auto ore = weak_ore(60.0);
+  engine_options o = options(0.5, 0.0, 0.05);
+  engine eng({engine_material(ore)}, o);
+  eng.enable_breakage({ore}, {.seed = 7, .min_size = 0.005});
+  const double r = 0.01, v = 60.0, side = 0.7; // m, m/s head-on, m/s common sideways
+  eng.add_particle({.position = {-r - 1e-5, 0, 0}, .velocity = {v, side, 0}, .radius = r});
+  eng.add_particle({.position = {r + 1e-5, 0, 0}, .velocity = {-v, side, 0}, .radius = r});
+  const double m0 = eng.added_mass();
+  std::size_t steps = 0;
+  while (eng.broken() == 0 && steps < 200000) {
+    eng.step();
+    ++steps;
+  }
+  REQUIRE(eng.broken() == 2);
+  // Just after the break: fragments move with their parent (ω = 0: no friction, head-on), so
+  // each has the common sideways velocity.
+  REQUIRE(eng.store().count() > 2);
+  for (std::size_t k = 0; k < eng.store().slots(); ++k)
+    if (eng.store().alive[k])
+      CHECK(eng.store().velocity[k][1] == doctest::Approx(side).epsilon(1e-12));
+  eng.run(3000); // fragments push their siblings apart, some break again
+  const auto t = eng.model()->ledger().totals();
+  MESSAGE(eng.broken(), " broken, ", eng.store().count(), " fragments; of the mass: fines ",
+          t.banked / m0, ", lost ", t.lost / m0);
+  CHECK(std::abs(eng.particle_mass() + t.banked + t.lost - m0) <= 1e-12 * m0);
+  // Momentum: what is in the particles is what entered minus what left (broken parents carry
+  // theirs out, fragments bring it back in); internal forces cancel pairwise.
+  const auto& s = eng.store();
+  const vec3 balance = eng.momentum() - (s.inserted.momentum - s.removed.momentum);
+  CHECK(balance.norm() <= 1e-12 * m0 * v);
+  CHECK(s.inserted.mass - s.removed.mass == doctest::Approx(eng.particle_mass()).epsilon(1e-12));
+  // Every contact end reached the model: no particle believes it is still in contact.
+  eng.run(20000);
+  std::size_t open = 0;
+  for (std::size_t k = 0; k < eng.store().slots(); ++k)
+    open += eng.store().alive[k] ? eng.store().state[k].contacts : 0;
+  CHECK(open == 2 * eng.contacts());
+  // The step follows the smallest fragment.
+  double r_min = 1.0;
+  for (std::size_t k = 0; k < eng.store().slots(); ++k)
+    if (eng.store().alive[k])
+      r_min = std::min(r_min, eng.store().radius[k]);
+  CHECK(eng.time_step() ==
+        doctest::Approx(0.05 * contact_law::rayleigh_time(
+                                   r_min, *ore.density,
+                                   {ore.elastic->youngs_modulus, ore.elastic->poisson_ratio})));
+}
+
+namespace {
+
+/// A 10×10×10 jittered lattice of weak ore falling into a box, breaking on the floor.
+std::vector<vec3> falling_bed(int threads) {
+  const auto ore = weak_ore(30.0);
+  engine_options o;
+  o.restitution = 0.5;
+  o.friction = 0.5;
+  o.rayleigh_fraction = 0.1;
+  o.threads = threads;
+  engine eng({engine_material(ore)}, o);
+  eng.enable_breakage({ore}, {.seed = 3, .min_size = 0.004});
+  const double r = 0.005, side = 0.12;
+  const auto wall = [&](vec3 point, vec3 n) {
+    body b;
+    b.wall.point = point;
+    b.wall.normal = n;
+    eng.add_body(b);
+  };
+  wall({0, 0, 0}, {0, 0, 1});
+  wall({0, 0, 0}, {1, 0, 0});
+  wall({side, 0, 0}, {-1, 0, 0});
+  wall({0, 0, 0}, {0, 1, 0});
+  wall({0, side, 0}, {0, -1, 0});
+  for (int k = 0; k < 1000; ++k) {
+    const vec3 x(0.011 * (k % 10) + 0.008, 0.011 * (k / 10 % 10) + 0.008,
+                 0.011 * (k / 100) + 0.006);
+    const vec3 jitter(std::sin(12.9 * k), std::sin(78.2 * k), std::sin(37.7 * k));
+    eng.add_particle({.position = x + 0.0005 * jitter, .velocity = {0, 0, -8.0}, .radius = r});
+  }
+  eng.run(3000);
+  CHECK(eng.broken() > 0);
+  std::vector<vec3> state;
+  for (std::size_t k = 0; k < eng.store().slots(); ++k)
+    if (eng.store().alive[k]) {
+      state.push_back(eng.store().position[k]);
+      state.push_back(eng.store().velocity[k]);
+      state.push_back(eng.store().angular_velocity[k]);
+    }
+  const auto d = eng.dissipated();
+  state.emplace_back(d.normal, d.tangential, double(eng.broken()));
+  return state;
+}
+
+} // namespace
+
+TEST_CASE("1 and 2 threads give bit-identical results (with breakage)") {
+  const auto one = falling_bed(1), two = falling_bed(2);
+  REQUIRE(one.size() == two.size());
+  CHECK(std::memcmp(one.data(), two.data(), one.size() * sizeof(vec3)) == 0);
+}
