@@ -50,17 +50,15 @@ target_link_libraries(dembreakplugin PRIVATE dembreak::dembreak dembreak_warning
 enable_testing()
 set(LMP "${LAMMPS_BUILD_DIR}/lmp")
 set(TESTS "${CMAKE_CURRENT_SOURCE_DIR}/tests")
+set(RUN "${TESTS}/run.py")
+set(COMMON --lmp "${LMP}" --plugin $<TARGET_FILE:dembreakplugin> --root "${DEMBREAK_ROOT}")
 foreach(np 1 2)
-  add_test(NAME lammps.collision_energy.np${np}
-    COMMAND "${TESTS}/run.py" collision --lmp "${LMP}" --plugin $<TARGET_FILE:dembreakplugin>
-            --np ${np} --root "${DEMBREAK_ROOT}")
-  add_test(NAME lammps.contact_count.np${np}
-    COMMAND "${TESTS}/run.py" contacts --lmp "${LMP}" --plugin $<TARGET_FILE:dembreakplugin>
-            --np ${np} --root "${DEMBREAK_ROOT}")
+  add_test(NAME lammps.collision_energy.np${np} COMMAND "${RUN}" collision --np ${np} ${COMMON})
+  add_test(NAME lammps.contact_count.np${np} COMMAND "${RUN}" contacts --np ${np} ${COMMON})
+  add_test(NAME lammps.contact_count_breakage.np${np} COMMAND "${RUN}" cascade --np ${np} ${COMMON})
+  list(APPEND LAMMPS_TESTS lammps.collision_energy.np${np} lammps.contact_count.np${np}
+    lammps.contact_count_breakage.np${np})
 endforeach()
-add_test(NAME lammps.breakage_ranks
-  COMMAND "${TESTS}/run.py" breakage --lmp "${LMP}" --plugin $<TARGET_FILE:dembreakplugin>
-          --root "${DEMBREAK_ROOT}")
-set_tests_properties(lammps.collision_energy.np1 lammps.collision_energy.np2
-  lammps.contact_count.np1 lammps.contact_count.np2 lammps.breakage_ranks
-  PROPERTIES LABELS lammps)
+add_test(NAME lammps.breakage_ranks COMMAND "${RUN}" breakage --np-list 1 2 ${COMMON})
+list(APPEND LAMMPS_TESTS lammps.breakage_ranks)
+set_tests_properties(${LAMMPS_TESTS} PROPERTIES LABELS lammps)

@@ -34,8 +34,12 @@ using namespace FixConst;
 
 using traits = dembreak::particle_store_traits<dembreak_lammps::store>;
 
-double traits::diameter(const store& s, id_type i) { return 2.0 * s.fix->atom->radius[i]; }
-double traits::mass(const store& s, id_type i) { return s.fix->atom->rmass[i]; }
+double traits::diameter(const store& s, id_type i) {
+  return 2.0 * s.fix->atom->radius[i];
+}
+double traits::mass(const store& s, id_type i) {
+  return s.fix->atom->rmass[i];
+}
 Eigen::Vector3d traits::position(const store& s, id_type i) {
   const double* x = s.fix->atom->x[i];
   return {x[0], x[1], x[2]};
@@ -82,6 +86,7 @@ traits::id_type traits::insert(store& s, const fragment& f) {
   atom->mask[n] = atom->mask[p];
   fix->modify->create_attribute(n); // other fixes' per-atom defaults (no contact history)
   fix->states[static_cast<std::size_t>(n)] = f.state;
+  fix->birth[static_cast<std::size_t>(n)] = static_cast<double>(fix->update->ntimestep);
   fix->inserted.push_back(n);
   return n;
 }
@@ -90,9 +95,14 @@ traits::id_type traits::insert(store& s, const fragment& f) {
 
 namespace {
 
-std::uint64_t to_bits(double d) { return std::bit_cast<std::uint64_t>(d); }
-double from_bits(std::uint64_t u) { return std::bit_cast<double>(u); }
+std::uint64_t to_bits(double d) {
+  return std::bit_cast<std::uint64_t>(d);
+}
+double from_bits(std::uint64_t u) {
+  return std::bit_cast<double>(u);
+}
 
+// buf[0..7]: the library's state; buf[8]: the birth step (written by the callers).
 void pack_state(const dembreak::particle_state& s, double* buf) {
   buf[0] = s.fracture_energy;
   buf[1] = s.compression_energy;
@@ -130,8 +140,8 @@ std::vector<double> gather_rows(MPI_Comm world, const std::vector<double>& mine)
     std::partial_sum(counts.begin(), counts.end() - 1, offsets.begin() + 1);
     all.resize(static_cast<std::size_t>(offsets.back() + counts.back()));
   }
-  MPI_Gatherv(mine.data(), count, MPI_DOUBLE, all.data(), counts.data(), offsets.data(),
-              MPI_DOUBLE, 0, world);
+  MPI_Gatherv(mine.data(), count, MPI_DOUBLE, all.data(), counts.data(), offsets.data(), MPI_DOUBLE,
+              0, world);
   return all;
 }
 
@@ -204,7 +214,7 @@ FixDembreak::FixDembreak(LAMMPS* lmp, int narg, char** arg) : Fix(lmp, narg, arg
   force_reneighbor = 1;
   next_reneighbor = -1;
   nevery = 1;
-  comm_forward = 1;
+  comm_forward = 2;
 
   grow_arrays(atom->nmax);
   atom->add_callback(Atom::GROW);
@@ -218,7 +228,9 @@ FixDembreak::~FixDembreak() {
   atom->delete_callback(id, Atom::RESTART);
 }
 
-int FixDembreak::setmask() { return PRE_EXCHANGE | PRE_FORCE | END_OF_STEP; }
+int FixDembreak::setmask() {
+  return PRE_EXCHANGE | PRE_FORCE | END_OF_STEP;
+}
 
 void FixDembreak::init() {
   pair_ = dynamic_cast<PairGranularDembreak*>(force->pair_match("granular/dembreak", 1));
@@ -295,6 +307,11 @@ void FixDembreak::step(const event& e) {
   }
 }
 
+bool FixDembreak::fresh(int i) const {
+  return siblings_exist_ &&
+         birth[static_cast<std::size_t>(i)] == static_cast<double>(update->ntimestep);
+}
+
 double FixDembreak::sibling_scale(int i, int j) {
   if (!siblings_exist_)
     return 1.0;
@@ -339,7 +356,9 @@ void FixDembreak::end_of_step() {
     next_reneighbor = update->ntimestep + 1; // break them in the next pre_exchange
 }
 
-void FixDembreak::setup_pre_exchange() { pre_exchange(); }
+void FixDembreak::setup_pre_exchange() {
+  pre_exchange();
+}
 
 void FixDembreak::pre_exchange() {
   int mine = model_->pending() > 0 ? 1 : 0, any = 0;
@@ -349,19 +368,6 @@ void FixDembreak::pre_exchange() {
 }
 
 void FixDembreak::close_contacts_of_pending() {
-  // Every rank learns which atoms go, then ends the contacts its own atoms have with them.
-  std::vector<double> tags;
-  for (int i = 0; i < atom->nlocal; i++)
-    if (states[static_cast<std::size_t>(i)].pending)
-      tags.push_back(static_cast<double>(atom->tag[i]));
-  std::vector<double> all = gather_rows(world, tags);
-  int count = static_cast<int>(all.size());
-  MPI_Bcast(&count, 1, MPI_INT, 0, world);
-  all.resize(static_cast<std::size_t>(count));
-  MPI_Bcast(all.data(), count, MPI_DOUBLE, 0, world);
-  std::vector<tagint> going(all.begin(), all.end());
-  std::sort(going.begin(), going.end());
-
   NeighList* list = pair_->list;
   FixNeighHistory* history = pair_->neigh_history();
   if (list == nullptr || history == nullptr || history->firstflag == nullptr)
@@ -369,25 +375,45 @@ void FixDembreak::close_contacts_of_pending() {
   const tagint* tag = atom->tag;
   double** x = atom->x;
   const int nlocal = atom->nlocal;
-  for (int ii = 0; ii < list->inum; ii++) {
-    const int i = list->ilist[ii];
-    int* touch = history->firstflag[i];
-    double* values = history->firstvalue[i];
-    for (int jj = 0; jj < list->numneigh[i]; jj++) {
-      if (touch[jj] == 0)
-        continue;
-      const int j = list->firstneigh[i][jj] & NEIGHMASK;
-      if (!std::binary_search(going.begin(), going.end(), tag[i]) &&
-          !std::binary_search(going.begin(), going.end(), tag[j]))
-        continue;
-      const double* slot = &values[PairGranularDembreak::history_size * jj];
-      Eigen::Vector3d n(x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]);
-      event e{.first = body(i), .second = body(j)};
-      e.e_norm = std::max(slot[9], 0.0);
-      e.e_tang = std::max(slot[10], 0.0);
-      e.normal = n.norm() > 0.0 ? Eigen::Vector3d(n.normalized()) : Eigen::Vector3d(0, 0, 1);
-      end(e, j < nlocal || tag[i] < tag[j]);
-      touch[jj] = 0;
+  std::vector<char> closed(static_cast<std::size_t>(nlocal), 0);
+  // Rounds: ending a contact with a parent may break its partner too (SPEC §3), whose contacts
+  // then end in the next round. Every rank learns which atoms go, then ends its atoms' sides.
+  for (;;) {
+    std::vector<double> tags;
+    for (int i = 0; i < nlocal; i++)
+      if (states[static_cast<std::size_t>(i)].pending && closed[static_cast<std::size_t>(i)] == 0) {
+        closed[static_cast<std::size_t>(i)] = 1;
+        tags.push_back(static_cast<double>(tag[i]));
+      }
+    std::vector<double> all = gather_rows(world, tags);
+    int count = static_cast<int>(all.size());
+    MPI_Bcast(&count, 1, MPI_INT, 0, world);
+    if (count == 0)
+      break;
+    all.resize(static_cast<std::size_t>(count));
+    MPI_Bcast(all.data(), count, MPI_DOUBLE, 0, world);
+    std::vector<tagint> going(all.begin(), all.end());
+    std::sort(going.begin(), going.end());
+    const auto goes = [&](int k) { return std::binary_search(going.begin(), going.end(), tag[k]); };
+    for (int ii = 0; ii < list->inum; ii++) {
+      const int i = list->ilist[ii];
+      int* touch = history->firstflag[i];
+      double* values = history->firstvalue[i];
+      for (int jj = 0; jj < list->numneigh[i]; jj++) {
+        if (touch[jj] == 0)
+          continue;
+        const int j = list->firstneigh[i][jj] & NEIGHMASK;
+        if (!goes(i) && !goes(j))
+          continue;
+        const double* slot = &values[PairGranularDembreak::history_size * jj];
+        Eigen::Vector3d n(x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]);
+        event e{.first = body(i), .second = body(j)};
+        e.e_norm = std::max(slot[9], 0.0);
+        e.e_tang = std::max(slot[10], 0.0);
+        e.normal = n.norm() > 0.0 ? Eigen::Vector3d(n.normalized()) : Eigen::Vector3d(0, 0, 1);
+        end(e, j < nlocal || tag[i] < tag[j]);
+        touch[jj] = 0;
+      }
     }
   }
   // What the parents still have open (walls) closes with them.
@@ -416,8 +442,11 @@ void FixDembreak::break_pending() {
     atom->avec->copy(atom->nlocal - 1, i, 1); // moves every fix's per-atom data too
     atom->nlocal--;
   }
-  bigint nlocal = atom->nlocal;
-  MPI_Allreduce(&nlocal, &atom->natoms, 1, MPI_LMP_BIGINT, MPI_SUM, world);
+  // natoms by the change, so that LAMMPS still notices atoms lost through open boundaries.
+  bigint change = static_cast<bigint>(inserted.size()) - static_cast<bigint>(removed.size());
+  bigint total_change = 0;
+  MPI_Allreduce(&change, &total_change, 1, MPI_LMP_BIGINT, MPI_SUM, world);
+  atom->natoms += total_change;
   atom->nghost = 0;
   if (atom->map_style != Atom::MAP_NONE) {
     atom->map_init();
@@ -440,18 +469,10 @@ double FixDembreak::compute_vector(int n) {
     double live = static_cast<double>(pair_ != nullptr ? pair_->count_overlaps() : 0);
     for (const auto* w : walls_)
       live += static_cast<double>(w->count_overlaps());
-    const double local[12] = {broken_,
-                              fragments_,
-                              t.parent,
-                              t.fragments,
-                              t.banked,
-                              t.lost,
-                              energy_,
-                              static_cast<double>(model_->log().damages.size()),
-                              begins_,
-                              ends_,
-                              open,
-                              live};
+    const double local[12] = {
+        broken_,  fragments_, t.parent, t.fragments,
+        t.banked, t.lost,     energy_,  static_cast<double>(model_->log().damages.size()),
+        begins_,  ends_,      open,     live};
     double sum[12];
     MPI_Allreduce(local, sum, 12, MPI_DOUBLE, MPI_SUM, world);
     for (int k = 0; k < 10; k++)
@@ -483,17 +504,18 @@ void FixDembreak::write_files() {
   std::vector<double> rows;
   for (int i = 0; i < atom->nlocal; i++) {
     const auto& s = states[static_cast<std::size_t>(i)];
-    rows.insert(rows.end(), {from_bits(s.uid), static_cast<double>(atom->type[i]),
-                             2.0 * atom->radius[i], atom->rmass[i], s.fracture_energy,
-                             atom->x[i][0], atom->x[i][1], atom->x[i][2]});
+    rows.insert(rows.end(),
+                {from_bits(s.uid), static_cast<double>(atom->type[i]), 2.0 * atom->radius[i],
+                 atom->rmass[i], s.fracture_energy, atom->x[i][0], atom->x[i][1], atom->x[i][2]});
   }
   std::vector<double> all = gather_rows(world, rows);
-  constexpr int bw = 9;
+  constexpr int bw = 11;
   std::vector<double> brows;
   for (const auto& b : model_->log().breakages)
     brows.insert(brows.end(), {from_bits(b.uid), static_cast<double>(b.material), b.size, b.mass,
                                b.e_ef, b.t10, static_cast<double>(b.fragments), b.mass_error,
-                               b.rule == dembreak::breakage_rule::impact ? 0.0 : 1.0});
+                               b.rule == dembreak::breakage_rule::impact ? 0.0 : 1.0,
+                               b.max_sibling_overlap, b.sibling_energy});
   std::vector<double> ball = gather_rows(world, brows);
   if (comm->me != 0)
     return;
@@ -518,38 +540,49 @@ void FixDembreak::write_files() {
   }
   std::ofstream b(prefix_ + ".breakages.csv");
   b.precision(17);
-  b << "uid,material,size,mass,e_ef,t10,fragments,mass_error,rule\n";
+  b << "uid,material,size,mass,e_ef,t10,fragments,mass_error,rule,max_sibling_overlap,"
+       "sibling_energy\n";
   for (const auto r : sorted(ball, bw)) {
     const double* v = &ball[r * bw];
-    b << to_bits(v[0]) << ',' << static_cast<int>(v[1]) << ',' << v[2] << ',' << v[3] << ','
-      << v[4] << ',' << v[5] << ',' << static_cast<int>(v[6]) << ',' << v[7] << ','
-      << (v[8] == 0.0 ? "impact" : "compression") << '\n';
+    b << to_bits(v[0]) << ',' << static_cast<int>(v[1]) << ',' << v[2] << ',' << v[3] << ',' << v[4]
+      << ',' << v[5] << ',' << static_cast<int>(v[6]) << ',' << v[7] << ','
+      << (v[8] == 0.0 ? "impact" : "compression") << ',' << v[9] << ',' << v[10] << '\n';
   }
 }
 
 // --- per-atom state: growth, migration, restart, ghosts -----------------------------------------
 
-void FixDembreak::grow_arrays(int nmax) { states.resize(static_cast<std::size_t>(nmax)); }
+void FixDembreak::grow_arrays(int nmax) {
+  states.resize(static_cast<std::size_t>(nmax));
+  birth.resize(static_cast<std::size_t>(nmax), -1.0);
+}
 
 void FixDembreak::copy_arrays(int i, int j, int) {
   states[static_cast<std::size_t>(j)] = states[static_cast<std::size_t>(i)];
+  birth[static_cast<std::size_t>(j)] = birth[static_cast<std::size_t>(i)];
 }
 
-void FixDembreak::set_arrays(int i) { states[static_cast<std::size_t>(i)] = {}; }
+void FixDembreak::set_arrays(int i) {
+  states[static_cast<std::size_t>(i)] = {};
+  birth[static_cast<std::size_t>(i)] = -1.0;
+}
 
 int FixDembreak::pack_exchange(int i, double* buf) {
   pack_state(states[static_cast<std::size_t>(i)], buf);
+  buf[8] = birth[static_cast<std::size_t>(i)];
   return state_size;
 }
 
 int FixDembreak::unpack_exchange(int nlocal, double* buf) {
   states[static_cast<std::size_t>(nlocal)] = unpack_state(buf);
+  birth[static_cast<std::size_t>(nlocal)] = buf[8];
   return state_size;
 }
 
 int FixDembreak::pack_restart(int i, double* buf) {
   buf[0] = state_size + 1;
   pack_state(states[static_cast<std::size_t>(i)], buf + 1);
+  buf[9] = birth[static_cast<std::size_t>(i)];
   return state_size + 1;
 }
 
@@ -559,16 +592,16 @@ void FixDembreak::unpack_restart(int nlocal, int nth) {
   for (int k = 0; k < nth; k++)
     m += static_cast<int>(extra[nlocal][m]);
   states[static_cast<std::size_t>(nlocal)] = unpack_state(&extra[nlocal][m + 1]);
+  birth[static_cast<std::size_t>(nlocal)] = extra[nlocal][m + 9];
 }
 
 void FixDembreak::write_restart(FILE* fp) {
   // Global totals (the fines bank's per-class masses are not restored, only its total).
   const auto t = model_->ledger().totals();
-  const double local[10] = {broken_,  fragments_,
-                            t.parent, t.fragments,
-                            t.banked, t.lost,
-                            energy_,  static_cast<double>(model_->log().damages.size()),
-                            begins_,  ends_};
+  const double local[10] = {
+      broken_,  fragments_, t.parent, t.fragments,
+      t.banked, t.lost,     energy_,  static_cast<double>(model_->log().damages.size()),
+      begins_,  ends_};
   double sum[10];
   MPI_Allreduce(local, sum, 10, MPI_DOUBLE, MPI_SUM, world);
   for (int k = 0; k < 10; k++)
@@ -585,14 +618,18 @@ void FixDembreak::restart(char* buf) {
 }
 
 int FixDembreak::pack_forward_comm(int n, int* list, double* buf, int, int*) {
-  for (int k = 0; k < n; k++)
-    buf[k] = from_bits(states[static_cast<std::size_t>(list[k])].sibling_group);
-  return n;
+  for (int k = 0; k < n; k++) {
+    buf[2 * k] = from_bits(states[static_cast<std::size_t>(list[k])].sibling_group);
+    buf[2 * k + 1] = birth[static_cast<std::size_t>(list[k])];
+  }
+  return 2 * n;
 }
 
 void FixDembreak::unpack_forward_comm(int n, int first, double* buf) {
-  for (int k = 0; k < n; k++)
-    states[static_cast<std::size_t>(first + k)].sibling_group = to_bits(buf[k]);
+  for (int k = 0; k < n; k++) {
+    states[static_cast<std::size_t>(first + k)].sibling_group = to_bits(buf[2 * k]);
+    birth[static_cast<std::size_t>(first + k)] = buf[2 * k + 1];
+  }
 }
 
 double FixDembreak::memory_usage() {

@@ -58,7 +58,7 @@ public:
   using model_type = dembreak::breakage_model<dembreak_lammps::store>;
   using event = dembreak::contact_event<int>;
   using body_type = dembreak::contact_body<int>;
-  static constexpr int state_size = 8; // doubles per atom in exchange and restart buffers
+  static constexpr int state_size = 9; // doubles per atom in exchange and restart buffers
 
   FixDembreak(class LAMMPS*, int, char**);
   ~FixDembreak() override;
@@ -98,11 +98,15 @@ public:
   [[nodiscard]] bool wants_step(int i, int j) const;
   void step(const event& e);
   [[nodiscard]] double sibling_scale(int i, int j);
+  /// True in the first step of a fragment (owned or ghost): its contacts then start from the
+  /// overlaps of placement, which are no loading (SPEC §10 counts δ(t) − δ(t − dt) only after).
+  [[nodiscard]] bool fresh(int i) const;
   void add_wall(FixDembreakWall* wall);
 
   // --- for the store (dembreak_lammps::store) ---
   friend struct dembreak::particle_store_traits<dembreak_lammps::store>;
   std::vector<dembreak::particle_state> states;
+  std::vector<double> birth;      // step at which a fragment was inserted, −1 for others
   std::vector<int> type_material; // per type: index into the model's materials, −1: NULL
   dembreak::particle_state ghost_scratch;
   std::vector<int> removed;

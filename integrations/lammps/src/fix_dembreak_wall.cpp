@@ -64,7 +64,9 @@ FixDembreakWall::~FixDembreakWall() {
   atom->delete_callback(id, Atom::RESTART);
 }
 
-int FixDembreakWall::setmask() { return POST_FORCE; }
+int FixDembreakWall::setmask() {
+  return POST_FORCE;
+}
 
 void FixDembreakWall::init() {
   if (!atom->radius_flag || !atom->rmass_flag || !atom->omega_flag)
@@ -86,9 +88,13 @@ void FixDembreakWall::init() {
                                            {youngs_, poisson_}, restitution_, friction_));
 }
 
-void FixDembreakWall::setup(int vflag) { post_force(vflag); }
+void FixDembreakWall::setup(int vflag) {
+  post_force(vflag);
+}
 
-double FixDembreakWall::gap(int i) const { return side_ * (atom->x[i][axis_] - position_); }
+double FixDembreakWall::gap(int i) const {
+  return side_ * (atom->x[i][axis_] - position_);
+}
 
 void FixDembreakWall::post_force(int) {
   double** v = atom->v;
@@ -123,8 +129,11 @@ void FixDembreakWall::post_force(int) {
     h.touching = touching;
     const vec3 w(omega[i][0], omega[i][1], omega[i][2]);
     const vec3 v_rel = vec3(v[i][0], v[i][1], v[i][2]) - radius[i] * w.cross(n);
-    const double previous_overlap = h.overlap;
-    const auto res = law::evaluate(constants_[atom->type[i]], radius[i], rmass[i], overlap, n, v_rel, dt, 1.0, h);
+    // A fragment's first step: the overlap of placement is no loading (SPEC §10).
+    const double previous_overlap =
+        !touching && fix_ != nullptr && fix_->fresh(i) ? overlap : h.overlap;
+    const auto res = law::evaluate(constants_[atom->type[i]], radius[i], rmass[i], overlap, n,
+                                   v_rel, dt, 1.0, h);
     const auto wall = FixDembreak::body_type::geometry(k_wall);
 
     if (overlap <= 0.0) { // the contact ends (SPEC §11)

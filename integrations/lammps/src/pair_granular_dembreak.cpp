@@ -227,7 +227,7 @@ void PairGranularDembreak::compute(int eflag, int vflag) {
       const vec3 wi(omega[i][0], omega[i][1], omega[i][2]);
       const vec3 wj(omega[j][0], omega[j][1], omega[j][2]);
       const vec3 v_rel = vec3(v[i][0] - v[j][0], v[i][1] - v[j][1], v[i][2] - v[j][2]) -
-                              (radius[i] * wi + radius[j] * wj).cross(n);
+                         (radius[i] * wi + radius[j] * wj).cross(n);
       const double r_star = radius[i] * radius[j] / radsum;
       const double m_star = rmass[i] * rmass[j] / (rmass[i] + rmass[j]);
       const auto& k = at(type[i], type[j]);
@@ -251,7 +251,9 @@ void PairGranularDembreak::compute(int eflag, int vflag) {
 
       if (touch[jj] == 0 && fix_ != nullptr)
         fix_->begin({.first = fix_->body(i), .second = fix_->body(j), .normal = n});
-      const double previous_overlap = h.overlap;
+      // A fragment's first step: the overlaps of placement are no loading (SPEC §10).
+      const bool placed = touch[jj] == 0 && fix_ != nullptr && (fix_->fresh(i) || fix_->fresh(j));
+      const double previous_overlap = placed ? overlap : h.overlap;
       const double scale = fix_ != nullptr ? fix_->sibling_scale(i, j) : 1.0; // SPEC §9
       const auto res = law::evaluate(c, r_star, m_star, overlap, n, v_rel, dt, scale, h);
       store(h, slot);

@@ -10,8 +10,12 @@ using namespace LAMMPS_NS;
 
 namespace {
 
-Pair* make_pair(LAMMPS* lmp) { return new PairGranularDembreak(lmp); }
-Fix* make_fix(LAMMPS* lmp, int argc, char** argv) { return new FixDembreak(lmp, argc, argv); }
+Pair* make_pair(LAMMPS* lmp) {
+  return new PairGranularDembreak(lmp);
+}
+Fix* make_fix(LAMMPS* lmp, int argc, char** argv) {
+  return new FixDembreak(lmp, argc, argv);
+}
 Fix* make_wall(LAMMPS* lmp, int argc, char** argv) {
   return new FixDembreakWall(lmp, argc, argv);
 }

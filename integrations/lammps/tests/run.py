@@ -1,0 +1,301 @@
+#!/usr/bin/env python3
+"""Tests of the dembreak LAMMPS plugin (ctest label `lammps`).
+
+  run.py collision --lmp LMP --plugin SO --np N --root REPO
+      binary oblique collision: dissipated energy reported at the contact end = kinetic
+      (translational + rotational) energy lost, relative error <= 1e-3 at dt = 1e-6 s and
+      falling when dt halves (SPEC §13).
+  run.py contacts  --lmp LMP --plugin SO --np N --root REPO
+      a bed poured onto a wall in a periodic box: contact begins - ends = open contacts (library
+      count) = live contacts (by geometry) at every output, on N ranks.
+  run.py cascade   --lmp LMP --plugin SO --np N --root REPO
+      the same pellets with the default sibling coefficient 0.2: fragments break in cascades;
+      contact begins - ends = open = live contacts every 50 steps.
+  run.py breakage  --lmp LMP --plugin SO --root REPO [--np-list 1 2]
+      pellets shot at a steel plate: the same broken particles, the same fragments (uid, size)
+      and a balanced ledger on 1 and 2 ranks (SPEC §8, §11).
+"""
+import argparse
+import csv
+import math
+import os
+import re
+import subprocess
+import sys
+import tempfile
+
+STDBUF = ["stdbuf", "-oL"]
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+
+HEADER = """units si
+atom_style sphere
+newton off
+comm_modify vel yes
+atom_modify map array
+"""
+
+
+def run_lammps(args, np, text, workdir, variables=None):
+    path = os.path.join(workdir, "in.lmp")
+    with open(path, "w") as f:
+        f.write(text)
+    cmd = STDBUF + [args.lmp, "-in", path, "-log", os.path.join(workdir, "log.lammps"), "-echo", "none"]
+    for k, v in (variables or {}).items():
+        cmd += ["-var", k, str(v)]
+    if np > 1:
+        cmd = ["mpirun", "-np", str(np), "--oversubscribe"] + cmd
+    env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
+               OMPI_MCA_rmaps_base_oversubscribe="1")
+    out = subprocess.run(cmd, cwd=workdir, env=env, capture_output=True, text=True)
+    if out.returncode != 0:
+        sys.stderr.write(out.stdout[-4000:] + out.stderr[-4000:])
+        raise SystemExit(f"lammps failed ({out.returncode}): {' '.join(cmd)}")
+    return out.stdout
+
+
+def results(stdout):
+    """The `RESULT key value ...` lines of a run, as a list of dicts."""
+    rows = []
+    for line in stdout.splitlines():
+        if line.startswith("RESULT "):
+            f = line.split()[1:]
+            rows.append({f[i]: float(f[i + 1]) for i in range(0, len(f) - 1, 2)})
+    return rows
+
+
+COLLISION = HEADER + """boundary f f f
+region box block -0.1 0.1 -0.1 0.1 -0.1 0.1
+create_box 1 box
+create_atoms 1 single -0.021 0 0
+create_atoms 1 single 0.021 0.01 0
+set atom * diameter 0.04
+set atom * density 4000
+set atom 1 vx 1.0
+set atom 2 vx -1.0
+set atom 1 omega 0 0 20
+plugin load ${plugin}
+pair_style granular/dembreak
+pair_coeff * * 5e9 0.25 0.5 0.3
+fix B all dembreak ${material} seed 1
+fix I all nve/sphere
+timestep ${dt}
+compute ke all ke
+compute rot all erotate/sphere
+variable ek equal c_ke+c_rot
+thermo_style custom step c_ke c_rot f_B[6] f_B[7] f_B[10]
+thermo 1000
+run 0
+variable k0 equal ${ek}
+run ${n}
+print "RESULT lost $(v_k0-v_ek:%.17g) dissipated $(f_B[10]:%.17g) ends $(f_B[7])"
+"""
+
+
+def collision(args):
+    material = os.path.join(HERE, "materials", "unbreakable.json")
+    errors = []
+    for dt in (1e-6, 5e-7):
+        with tempfile.TemporaryDirectory() as d:
+            out = run_lammps(args, args.np, COLLISION, d, {
+                "plugin": args.plugin, "material": material, "dt": dt,
+                "n": int(round(3e-3 / dt))})
+        r = results(out)[-1]
+        err = abs(r["dissipated"] - r["lost"]) / r["lost"]
+        print(f"dt = {dt:g} s: kinetic energy lost {r['lost']:.9g} J, dissipated "
+              f"{r['dissipated']:.9g} J, relative error {err:.3g}, contact ends {r['ends']:g}")
+        if r["ends"] != 2:
+            raise SystemExit("FAIL: expected one contact end per particle side (2)")
+        errors.append(err)
+    if errors[0] > 1e-3:
+        raise SystemExit(f"FAIL: relative error {errors[0]:.3g} > 1e-3 at dt = 1e-6 s")
+    if not errors[1] < errors[0]:
+        raise SystemExit("FAIL: the error does not shrink with dt")
+    print("PASS")
+
+
+CONTACTS = HEADER + """boundary p p f
+region box block 0 0.1 0 0.1 -0.001 0.4 units box
+create_box 1 box
+lattice sc 0.0115
+region fill block 0 0.1 0 0.1 0.006 0.15 units box
+create_atoms 1 region fill
+variable d atom 0.009+0.0025*random(0,1,4567)
+set atom * diameter v_d
+set atom * density 4000
+variable vx atom 2.0*(random(0,1,91)-0.5)
+variable vy atom 2.0*(random(0,1,92)-0.5)
+variable vz atom -2.0*random(0,1,93)
+set atom * vx v_vx vy v_vy vz v_vz
+plugin load ${plugin}
+pair_style granular/dembreak
+pair_coeff * * 5e9 0.25 0.4 0.5
+neighbor 0.0005 bin
+neigh_modify delay 0 every 1 check yes
+fix B all dembreak ${material} seed 3
+fix floor all dembreak/wall zplane lo 0.0 210e9 0.3 0.4 0.5
+fix G all gravity 9.81 vector 0 0 -1
+fix I all nve/sphere
+timestep 1e-6
+variable diff equal f_B[6]-f_B[7]
+thermo_style custom step atoms f_B[6] f_B[7] v_diff f_B[8] f_B[9]
+thermo ${every}
+fix P all print ${every} "RESULT step $(step) begins $(f_B[6]) ends $(f_B[7]) open $(f_B[8]) live $(f_B[9])" screen yes
+run ${n}
+"""
+
+
+def contacts(args):
+    material = os.path.join(HERE, "materials", "unbreakable.json")
+    with tempfile.TemporaryDirectory() as d:
+        out = run_lammps(args, args.np, CONTACTS, d, {
+            "plugin": args.plugin, "material": material, "n": args.steps, "every": 500})
+        builds = re.findall(r"Neighbor list builds = (\d+)", out)
+    rows = results(out)
+    bad = [r for r in rows if not (r["begins"] - r["ends"] == r["open"] == r["live"])]
+    peak = max(r["live"] for r in rows)
+    print(f"{len(rows)} outputs on {args.np} rank(s), {builds[-1] if builds else '?'} neighbour "
+          f"builds, up to {peak:g} live contacts, {rows[-1]['begins']:g} begins, "
+          f"{rows[-1]['ends']:g} ends")
+    if bad:
+        for r in bad[:5]:
+            print("mismatch:", r)
+        raise SystemExit("FAIL: begins - ends != live contacts")
+    if peak < 100:
+        raise SystemExit("FAIL: too few contacts to test anything")
+    print("PASS")
+
+
+def pellets_data(path, n=5, spacing=0.06, d=0.0106, speed=20.0):
+    """Pellets above the plate with explicit IDs (uids), the same for any number of ranks."""
+    half = 0.5 * n * spacing
+    with open(path, "w") as f:
+        f.write("pellets\n\n%d atoms\n1 atom types\n\n" % (n * n))
+        f.write(f"{-half} {half} xlo xhi\n{-half} {half} ylo yhi\n-0.01 0.2 zlo zhi\n\n")
+        f.write("Atoms # sphere\n\n")
+        k = 0
+        for i in range(n):
+            for j in range(n):
+                k += 1
+                x = -half + (i + 0.5) * spacing
+                y = -half + (j + 0.5) * spacing
+                f.write(f"{k} 1 {d} 4000 {x} {y} {0.5 * d + 0.002 + 0.0003 * ((i * n + j) % 7)}\n")
+        f.write("\nVelocities\n\n")
+        k = 0
+        for i in range(n):
+            for j in range(n):
+                k += 1
+                f.write(f"{k} 0 0 {-speed} 0 0 0\n")
+
+
+BREAKAGE = HEADER + """boundary m m m
+read_data ${data}
+plugin load ${plugin}
+pair_style granular/dembreak
+pair_coeff * * 5e9 0.25 0.39 0.5
+neighbor 0.001 bin
+neigh_modify delay 0 every 1 check yes
+fix B all dembreak ${material} seed 11 min_size 0.003 sibling ${sibling} file ${prefix}
+fix floor all dembreak/wall zplane lo 0.0 210e9 0.3 0.39 0.5
+fix I all nve/sphere
+timestep 2.5e-7
+thermo_style custom step atoms f_B[1] f_B[2] f_B[3] f_B[4] f_B[5] f_B[11]
+thermo 1000
+run ${n}
+print "RESULT broken $(f_B[1]) fragments $(f_B[2]) fines $(f_B[3]:%.17g) lost $(f_B[4]:%.17g) ledger $(f_B[5]:%.17g) begins $(f_B[6]) ends $(f_B[7]) open $(f_B[8]) live $(f_B[9])"
+"""
+
+
+def cascade(args):
+    """Heavy breakage (sibling coefficient 0.2 with the library's overlapping placement): contact
+    begins - ends = open = live at every 50 steps, on N ranks, while particles break in cascades."""
+    material = os.path.join(args.root, "examples", "materials", "iron_ore_pellet.json")
+    text = BREAKAGE.replace("thermo 1000\n", "thermo 1000\nfix P all print 50 \"RESULT step "
+                            "$(step) broken $(f_B[1]) begins $(f_B[6]) ends $(f_B[7]) open "
+                            "$(f_B[8]) live $(f_B[9])\" screen yes\n")
+    with tempfile.TemporaryDirectory() as d:
+        data = os.path.join(d, "pellets.data")
+        pellets_data(data)
+        out = run_lammps(args, args.np, text, d, {
+            "plugin": args.plugin, "material": material, "data": data,
+            "prefix": os.path.join(d, "out"), "n": args.steps, "sibling": 0.2})
+    rows = [r for r in results(out) if "step" in r]
+    bad = [r for r in rows if not (r["begins"] - r["ends"] == r["open"] == r["live"])]
+    print(f"{len(rows)} outputs on {args.np} rank(s), {rows[-1]['broken']:g} broken, "
+          f"{rows[-1]['begins']:g} contact begins")
+    if bad:
+        for r in bad[:5]:
+            print("mismatch:", r)
+        raise SystemExit("FAIL: begins - ends != live contacts under breakage")
+    if rows[-1]["broken"] < 50:
+        raise SystemExit("FAIL: expected a breakage cascade")
+    print("PASS")
+
+
+def read_csv(path):
+    with open(path) as f:
+        return list(csv.DictReader(f))
+
+
+def breakage(args):
+    material = os.path.join(args.root, "examples", "materials", "iron_ore_pellet.json")
+    runs = {}
+    for np in args.np_list:
+        with tempfile.TemporaryDirectory() as d:
+            data = os.path.join(d, "pellets.data")
+            pellets_data(data)
+            out = run_lammps(args, np, BREAKAGE, d, {
+                "plugin": args.plugin, "material": material, "data": data,
+                "prefix": os.path.join(d, "out"), "n": args.steps, "sibling": args.sibling})
+            r = results(out)[-1]
+            runs[np] = (r, read_csv(os.path.join(d, "out.particles.csv")),
+                        read_csv(os.path.join(d, "out.breakages.csv")))
+        print(f"{np} rank(s): {r['broken']:g} broken, {r['fragments']:g} fragments, fines "
+              f"{r['fines']:.6g} kg, lost {r['lost']:.3g} kg, ledger error {r['ledger']:.3g}, "
+              f"contacts begins-ends {r['begins'] - r['ends']:g} open {r['open']:g} live {r['live']:g}")
+        if r["broken"] < 1:
+            raise SystemExit("FAIL: nothing broke; the scenario tests nothing")
+        if r["ledger"] > 1e-12:
+            raise SystemExit("FAIL: ledger error above 1e-12")
+        if not (r["begins"] - r["ends"] == r["open"] == r["live"]):
+            raise SystemExit("FAIL: contact counts disagree")
+    base = args.np_list[0]
+    r0, p0, b0 = runs[base]
+    for np in args.np_list[1:]:
+        r1, p1, b1 = runs[np]
+        broken0 = [(b["uid"], b["fragments"]) for b in b0]
+        broken1 = [(b["uid"], b["fragments"]) for b in b1]
+        if broken0 != broken1:
+            raise SystemExit(f"FAIL: broken particles differ between {base} and {np} ranks")
+        sizes0 = [(p["uid"], float(p["diameter"])) for p in p0]
+        sizes1 = [(p["uid"], float(p["diameter"])) for p in p1]
+        if sizes0 != sizes1:
+            raise SystemExit(f"FAIL: particles (uid, size) differ between {base} and {np} ranks")
+        if abs(r0["fines"] - r1["fines"]) > 1e-12 * max(r0["fines"], 1e-30):
+            raise SystemExit("FAIL: fines differ")
+        dx = max(math.dist([float(a[k]) for k in "xyz"], [float(b[k]) for k in "xyz"])
+                 for a, b in zip(p0, p1))
+        print(f"{base} vs {np} ranks: same {len(b0)} broken particles, same {len(p0)} particles "
+              f"(uid, size); largest position difference {dx:.3g} m")
+    print("PASS")
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("case", choices=["collision", "contacts", "breakage", "cascade"])
+    ap.add_argument("--lmp", required=True)
+    ap.add_argument("--plugin", required=True)
+    ap.add_argument("--root", required=True)
+    ap.add_argument("--np", type=int, default=1)
+    ap.add_argument("--np-list", type=int, nargs="+", default=[1, 2])
+    ap.add_argument("--steps", type=int, default=0)
+    ap.add_argument("--sibling", type=float, default=0.001)
+    args = ap.parse_args()
+    if args.steps == 0:
+        args.steps = {"collision": 0, "contacts": 20000, "breakage": 8000, "cascade": 4000}[args.case]
+    {"collision": collision, "contacts": contacts, "breakage": breakage,
+     "cascade": cascade}[args.case](args)
+
+
+if __name__ == "__main__":
+    main()
