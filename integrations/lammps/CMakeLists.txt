@@ -46,6 +46,12 @@ target_compile_definitions(dembreakplugin PRIVATE LAMMPS_SMALLBIG LAMMPS_EXCEPTI
 target_link_libraries(dembreakplugin PRIVATE dembreak::dembreak dembreak_warnings
   nlohmann_json::nlohmann_json MPI::MPI_CXX "${LAMMPS_BUILD_DIR}/liblammps.so")
 
+# The library's analytic drop test (examples/embed), the reference of the pellet-drop test.
+find_package(CLI11 CONFIG REQUIRED)
+add_executable(dembreak_embed "${DEMBREAK_ROOT}/examples/embed/embed.cpp")
+target_link_libraries(dembreak_embed PRIVATE dembreak::dembreak nlohmann_json::nlohmann_json
+  CLI11::CLI11)
+
 # --- tests (label lammps) ---------------------------------------------------------------------
 enable_testing()
 set(LMP "${LAMMPS_BUILD_DIR}/lmp")
@@ -59,6 +65,9 @@ foreach(np 1 2)
   list(APPEND LAMMPS_TESTS lammps.collision_energy.np${np} lammps.contact_count.np${np}
     lammps.contact_count_breakage.np${np})
 endforeach()
+add_test(NAME lammps.pellet_drops.np2
+  COMMAND "${RUN}" pellets --np 2 --embed $<TARGET_FILE:dembreak_embed> ${COMMON})
+list(APPEND LAMMPS_TESTS lammps.pellet_drops.np2)
 add_test(NAME lammps.breakage_ranks COMMAND "${RUN}" breakage --np-list 1 2 ${COMMON})
 list(APPEND LAMMPS_TESTS lammps.breakage_ranks)
 set_tests_properties(${LAMMPS_TESTS} PROPERTIES LABELS lammps)

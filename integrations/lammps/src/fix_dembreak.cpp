@@ -65,6 +65,8 @@ dembreak::particle_state& traits::state(store& s, id_type i) {
   return s.fix->ghost_scratch;
 }
 void traits::remove(store& s, id_type i) {
+  if (i >= s.fix->atom->nlocal || !s.fix->states[static_cast<std::size_t>(i)].pending)
+    s.fix->error->one(FLERR, "fix dembreak: a queued breakage names an atom that is not queued");
   // Deleted after apply_pending returns, so that no other index moves meanwhile.
   s.fix->removed.push_back(i);
   s.fix->parent = i;
@@ -423,6 +425,13 @@ void FixDembreak::close_contacts_of_pending() {
 }
 
 void FixDembreak::break_pending() {
+  // The model queued local indices; they must still name the queued atoms.
+  std::size_t flagged = 0;
+  for (int i = 0; i < atom->nlocal; i++)
+    flagged += states[static_cast<std::size_t>(i)].pending ? 1 : 0;
+  if (flagged != model_->pending())
+    error->one(FLERR, "fix dembreak: atoms were reordered while breakages were pending; "
+                      "put `run 0` before commands such as delete_atoms between runs");
   close_contacts_of_pending();
   removed.clear();
   inserted.clear();
@@ -592,6 +601,7 @@ void FixDembreak::unpack_restart(int nlocal, int nth) {
   for (int k = 0; k < nth; k++)
     m += static_cast<int>(extra[nlocal][m]);
   states[static_cast<std::size_t>(nlocal)] = unpack_state(&extra[nlocal][m + 1]);
+  states[static_cast<std::size_t>(nlocal)].pending = false; // the model's queue is not restored
   birth[static_cast<std::size_t>(nlocal)] = extra[nlocal][m + 9];
 }
 

@@ -11,6 +11,9 @@
   run.py cascade   --lmp LMP --plugin SO --np N --root REPO
       the same pellets with the default sibling coefficient 0.2: fragments break in cascades;
       contact begins - ends = open = live contacts every 50 steps.
+  run.py pellets   --lmp LMP --plugin SO --np N --root REPO --embed EMBED
+      80 pellets dropped 10 times from 8 m (SPEC §12, IV.2): cumulative broken per impact vs the
+      library's analytic drop test with the dissipated energy LAMMPS measured.
   run.py breakage  --lmp LMP --plugin SO --root REPO [--np-list 1 2]
       pellets shot at a steel plate: the same broken particles, the same fragments (uid, size)
       and a balanced ledger on 1 and 2 ranks (SPEC §8, §11).
@@ -232,6 +235,45 @@ def cascade(args):
     print("PASS")
 
 
+def pellets(args):
+    """Pellet drops (SPEC §12, IV.2) in LAMMPS against the library's own drop test (embed): the
+    dissipated specific energy per impact is measured in LAMMPS with an unbreakable pellet, then
+    embed applies it analytically to the same 80 uids; cumulative broken per impact must agree
+    within 3 binomial standard deviations (in practice they are nearly identical)."""
+    case = os.path.join(HERE, "..", "cases", "pellet_drops.lmp")
+    with open(case) as f:
+        text = f.read()
+    pellet = os.path.join(args.root, "examples", "materials", "iron_ore_pellet.json")
+    unbreakable = os.path.join(HERE, "materials", "unbreakable.json")
+    n, impacts = 80, 10
+    mass = 4000 * math.pi / 6 * 0.0106 ** 3
+    with tempfile.TemporaryDirectory() as d:
+        out = run_lammps(args, args.np, text, d, {"plugin": args.plugin, "material": unbreakable,
+                                                  "impacts": 1, "out": os.path.join(d, "u")})
+        energy = float(re.findall(r"IMPACT 1 .* dissipated (\S+)", out)[0]) / (n * mass)
+        out = run_lammps(args, args.np, text, d, {"plugin": args.plugin, "material": pellet,
+                                                  "impacts": impacts, "out": os.path.join(d, "p")})
+    lmp = [int(m) for m in re.findall(r"IMPACT \d+ broken (\d+)", out)]
+    emb = subprocess.run([args.embed, "--material", pellet, "--size", "0.0106",
+                          "--specific-energy", repr(energy), "--particles", str(n),
+                          "--impacts", str(impacts), "--seed", "1"],
+                         capture_output=True, text=True, check=True).stdout
+    ref = [int(m) for m in re.findall(r'"broken": (\d+)', emb)]
+    print(f"dissipated specific energy per impact {energy:.5g} J/kg "
+          f"(theory (1 - 0.39^2) g h = {(1 - 0.39 ** 2) * 9.81 * 8.0:.5g})")
+    print("impact   " + " ".join(f"{k + 1:3d}" for k in range(impacts)))
+    print("LAMMPS   " + " ".join(f"{b:3d}" for b in lmp))
+    print("embed    " + " ".join(f"{b:3d}" for b in ref))
+    for k, (a, b) in enumerate(zip(lmp, ref)):
+        p = max((a + b) / (2 * n), 1 / n)
+        bound = 3 * math.sqrt(2 * n * p * (1 - p)) + 1
+        if abs(a - b) > bound:
+            raise SystemExit(f"FAIL: impact {k + 1}: {a} vs {b} broken (bound {bound:.1f})")
+    if len(lmp) != impacts or len(ref) != impacts:
+        raise SystemExit("FAIL: missing impacts")
+    print("PASS")
+
+
 def read_csv(path):
     with open(path) as f:
         return list(csv.DictReader(f))
@@ -282,7 +324,7 @@ def breakage(args):
 
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("case", choices=["collision", "contacts", "breakage", "cascade"])
+    ap.add_argument("case", choices=["collision", "contacts", "breakage", "cascade", "pellets"])
     ap.add_argument("--lmp", required=True)
     ap.add_argument("--plugin", required=True)
     ap.add_argument("--root", required=True)
@@ -290,11 +332,13 @@ def main():
     ap.add_argument("--np-list", type=int, nargs="+", default=[1, 2])
     ap.add_argument("--steps", type=int, default=0)
     ap.add_argument("--sibling", type=float, default=0.001)
+    ap.add_argument("--embed", help="the library's drop-test host (examples/embed)")
     args = ap.parse_args()
     if args.steps == 0:
-        args.steps = {"collision": 0, "contacts": 20000, "breakage": 8000, "cascade": 4000}[args.case]
+        args.steps = {"collision": 0, "contacts": 20000, "breakage": 8000, "cascade": 4000,
+                      "pellets": 0}[args.case]
     {"collision": collision, "contacts": contacts, "breakage": breakage,
-     "cascade": cascade}[args.case](args)
+     "cascade": cascade, "pellets": pellets}[args.case](args)
 
 
 if __name__ == "__main__":
