@@ -292,15 +292,6 @@ void FixDembreak::end(const event& e, bool count_energy) {
   }
 }
 
-bool FixDembreak::wants_step(int i, int j) const {
-  const int nlocal = atom->nlocal;
-  const auto many = [&](int k) {
-    return k >= 0 && k < nlocal && type_material[static_cast<std::size_t>(atom->type[k])] >= 0 &&
-           states[static_cast<std::size_t>(k)].contacts >= 2;
-  };
-  return many(i) || many(j);
-}
-
 void FixDembreak::step(const event& e) {
   try {
     model_->on_contact_step(store_, e); // SPEC §10
@@ -314,9 +305,7 @@ bool FixDembreak::fresh(int i) const {
          birth[static_cast<std::size_t>(i)] == static_cast<double>(update->ntimestep);
 }
 
-double FixDembreak::sibling_scale(int i, int j) {
-  if (!siblings_exist_)
-    return 1.0;
+double FixDembreak::sibling_scale_slow(int i, int j) {
   if (!body(i).is_particle || !body(j).is_particle)
     return 1.0;
   return model_->sibling_force_scale(store_, i, j);

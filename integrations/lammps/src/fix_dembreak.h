@@ -95,9 +95,16 @@ public:
   [[nodiscard]] body_type body(int i) const;
   void begin(const event& e);
   void end(const event& e, bool count_energy);
-  [[nodiscard]] bool wants_step(int i, int j) const;
+  /// Whether a contact of i and j (−1: a wall) needs on_contact_step (SPEC §10): a particle of
+  /// it has ≥ 2 contacts (the library counts contacts of breakable particles only).
+  [[nodiscard]] bool wants_step(int i, int j, int nlocal) const {
+    return states[static_cast<std::size_t>(i)].contacts >= 2 ||
+           (j >= 0 && j < nlocal && states[static_cast<std::size_t>(j)].contacts >= 2);
+  }
   void step(const event& e);
-  [[nodiscard]] double sibling_scale(int i, int j);
+  [[nodiscard]] double sibling_scale(int i, int j) {
+    return siblings_exist_ ? sibling_scale_slow(i, j) : 1.0;
+  }
   /// True in the first step of a fragment (owned or ghost): its contacts then start from the
   /// overlaps of placement, which are no loading (SPEC §10 counts δ(t) − δ(t − dt) only after).
   [[nodiscard]] bool fresh(int i) const;
@@ -114,6 +121,7 @@ public:
   std::vector<int> inserted;
 
 private:
+  double sibling_scale_slow(int i, int j);
   void initialise_new_atoms();
   void break_pending();
   void close_contacts_of_pending();

@@ -158,7 +158,8 @@ void FixDembreakWall::post_force(int) {
     s[10] = h.e_tang;
     s[11] = h.overlap;
     s[12] = 1.0;
-    if (fix_ != nullptr && fix_->wants_step(i, -1)) { // SPEC §10: the full overlap vs geometry
+    // SPEC §10: the full overlap against geometry; only loading steps add compression energy.
+    if (fix_ != nullptr && overlap > previous_overlap && fix_->wants_step(i, -1, atom->nlocal)) {
       event e{.first = fix_->body(i), .second = wall, .normal = n};
       e.normal_force = res.normal_force;
       e.overlap_change = overlap - previous_overlap;

@@ -258,7 +258,8 @@ void PairGranularDembreak::compute(int eflag, int vflag) {
       const auto res = law::evaluate(c, r_star, m_star, overlap, n, v_rel, dt, scale, h);
       store(h, slot);
       touch[jj] = 1;
-      if (fix_ != nullptr && fix_->wants_step(i, j)) { // SPEC §10
+      // SPEC §10; only loading steps (δ grows) add compression energy, so only they are reported.
+      if (fix_ != nullptr && overlap > previous_overlap && fix_->wants_step(i, j, nlocal)) {
         event e{.first = fix_->body(i), .second = fix_->body(j), .normal = n};
         e.normal_force = res.normal_force;
         e.overlap_change = overlap - previous_overlap;
