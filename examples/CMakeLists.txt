@@ -25,3 +25,14 @@ target_link_libraries(minidem_engine INTERFACE
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
   target_compile_options(minidem_engine INTERFACE -Wno-restrict)
 endif()
+
+add_executable(minidem minidem/minidem.cpp)
+target_link_libraries(minidem PRIVATE minidem_engine dembreak_warnings CLI11::CLI11)
+if(DEMBREAK_BUILD_TESTS)
+  # The example scenario runs: nine copper-ore spheres dropped at 25 m/s on a steel plate.
+  add_test(NAME examples.minidem_drop
+    COMMAND minidem run "${CMAKE_CURRENT_SOURCE_DIR}/scenarios/drop.json"
+      --out "${CMAKE_CURRENT_BINARY_DIR}/minidem_drop" --threads 2 --seed 1)
+  set_tests_properties(examples.minidem_drop PROPERTIES LABELS "examples;minidem"
+    PASS_REGULAR_EXPRESSION "\"broken\":[1-9][0-9]*,.*\"particles_end\":[0-9]+")
+endif()

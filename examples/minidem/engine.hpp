@@ -54,6 +54,9 @@ struct engine_options {
   double time_step = 0.0;          // s; 0: rayleigh_fraction · T_R of the smallest particle
   double rayleigh_fraction = 0.05; // -, SPEC §9: 5 % for drops, 1 % for the confined DWT
   int threads = 1;
+  // Report the energy of contacts between overlapping siblings (SPEC §9) to the model as impact
+  // and compression energy; off by default: it is the release of the placement overlap.
+  bool sibling_energy_breaks = false;
   std::optional<std::pair<vec3, vec3>> bounds; // m, particles leaving this box are lost
 };
 
@@ -190,6 +193,8 @@ public:
   [[nodiscard]] std::size_t neighbour_builds() const noexcept { return list_.builds; }
   [[nodiscard]] const model_type* model() const noexcept { return model_.get(); }
   [[nodiscard]] const neighbour_list& neighbours() const noexcept { return list_; }
+  /// The time step of the last step (s).
+  [[nodiscard]] double last_time_step() const noexcept { return dt_; }
   /// The time step of the next step (s).
   [[nodiscard]] double time_step() {
     if (structure_changed_)
@@ -450,7 +455,9 @@ private:
     force_[c] = r.force;
     normal_[c] = n;
     normal_force_[c] = r.normal_force;
-    overlap_change_[c] = h.overlap - before;
+    // δ(t) − δ(t − dt); a contact that begins already overlapping (fragments placed inside their
+    // parent, SPEC §9) did not load by its whole overlap in one step: count the approach only.
+    overlap_change_[c] = was ? h.overlap - before : std::min(h.overlap, -v_rel.dot(n) * dt_);
     std::uint8_t s = none;
     if (was && !h.touching)
       s = ended;
@@ -501,8 +508,13 @@ private:
     dissipated_.tangential += et;
     if (model_) {
       auto ev = make_event(e, n);
-      ev.e_norm = en;
-      ev.e_tang = et;
+      // The energy of a contact between siblings is the release of their placement overlap
+      // (SPEC §9), not an impact: by default it does not count towards their breakage.
+      const bool siblings = !e.with_body && model_->sibling_force_scale(particles_, e.i, e.j) < 1.0;
+      if (!siblings || options_.sibling_energy_breaks) {
+        ev.e_norm = en;
+        ev.e_tang = et;
+      }
       model_->on_contact_end(particles_, ev);
     }
     h.e_norm = h.e_tang = 0.0;
@@ -522,8 +534,13 @@ private:
           model_->on_contact_begin(particles_, make_event(e, normal_[c]));
         // SPEC §10: per-step report for particles with ≥ 2 contacts. Only loading steps
         // (Δδ > 0) add compression energy, so the others are not reported.
-        if ((s & loading) && (particles_.state[e.i].contacts >= 2 ||
-                              (!e.with_body && particles_.state[e.j].contacts >= 2))) {
+        // Sibling repulsion (SPEC §9) is the release of the placement overlap, not compression.
+        if ((s & loading) &&
+            (particles_.state[e.i].contacts >= 2 ||
+             (!e.with_body && particles_.state[e.j].contacts >= 2)) &&
+            (options_.sibling_energy_breaks || e.with_body ||
+             particles_.state[e.i].sibling_group == 0 ||
+             model_->sibling_force_scale(particles_, e.i, e.j) == 1.0)) {
           auto ev = make_event(e, normal_[c]);
           ev.normal_force = normal_force_[c];
           ev.overlap_change = overlap_change_[c];

@@ -1,0 +1,118 @@
+// minidem: the reference DEM engine of dembreak (issue 5, DESIGN "The reference mini-DEM").
+//
+//   minidem run SCENARIO.json --out DIR [--threads N] [--seed S]
+//
+// Writes DIR/particles_<step>.csv and .vtk snapshots (every output.every steps, and the last),
+// DIR/summary.json, and with breakage DIR/breakages.csv and DIR/damages.csv; optionally
+// DIR/final.data (LAMMPS data, atom_style sphere). A progress line goes to stderr.
+#include "lammps_data.hpp"
+#include "output.hpp"
+#include "scenario.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include <unistd.h>
+
+namespace {
+
+int run(const std::string& file, const std::filesystem::path& out, int threads,
+        std::optional<std::uint64_t> seed) {
+  using clock = std::chrono::steady_clock;
+  auto s = minidem::scenario::read(file);
+  if (threads > 0)
+    s.engine.threads = threads;
+  if (seed)
+    s.model.seed = *seed;
+  std::filesystem::create_directories(out);
+  auto eng = minidem::scenario::build(s);
+  const std::size_t start_count = eng.store().count();
+  const std::size_t steps =
+      s.duration ? std::size_t(std::ceil(*s.duration / eng.time_step())) : s.steps;
+
+  const auto snapshot = [&] {
+    if (s.output.csv)
+      minidem::output::write_csv(minidem::output::numbered(out, "particles", eng.steps(), "csv"),
+                                 eng.store());
+    if (s.output.vtk)
+      minidem::output::write_vtk(minidem::output::numbered(out, "particles", eng.steps(), "vtk"),
+                                 eng.store(), eng.time());
+  };
+  if (s.output.every > 0)
+    snapshot();
+
+  const auto t0 = clock::now();
+  auto last = t0;
+  std::size_t particle_steps = 0, last_step = 0;
+  const bool tty = isatty(2) != 0;
+  for (std::size_t k = 0; (s.duration ? eng.time() < *s.duration : k < steps); ++k) {
+    particle_steps += eng.store().count();
+    eng.step();
+    if (s.output.every > 0 && eng.steps() % s.output.every == 0)
+      snapshot();
+    const auto now = clock::now();
+    if (now - last > std::chrono::seconds(1)) {
+      const double dt = std::chrono::duration<double>(now - last).count();
+      const double rate = double(eng.steps() - last_step) / dt;
+      const double left =
+          s.duration ? (*s.duration - eng.time()) / eng.time_step() : double(steps - k - 1);
+      std::fprintf(stderr, "%sstep %zu  %.0f steps/s  %zu particles  %zu broken  ETA %.0f s%s",
+                   tty ? "\r" : "", eng.steps(), rate, eng.store().count(), eng.broken(),
+                   rate > 0 ? left / rate : 0.0, tty ? "   " : "\n");
+      last = now;
+      last_step = eng.steps();
+    }
+  }
+  const double wall = std::chrono::duration<double>(clock::now() - t0).count();
+  if (tty)
+    std::fprintf(stderr, "\n");
+  if (s.output.every == 0 || eng.steps() % s.output.every != 0)
+    snapshot();
+  if (s.output.lammps) {
+    std::vector<double> densities;
+    for (const auto& m : eng.materials())
+      densities.push_back(m.density);
+    minidem::lammps_data::write(out / "final.data", eng.store(), int(eng.materials().size()),
+                                s.box_lo, s.box_hi, densities);
+  }
+  if (const auto* m = eng.model()) {
+    std::ofstream b(out / "breakages.csv"), d(out / "damages.csv");
+    m->log().write_breakages_csv(b);
+    m->log().write_damages_csv(d);
+  }
+  const auto summary = minidem::output::summary(eng, start_count, wall, particle_steps);
+  std::ofstream(out / "summary.json") << summary.dump(2) << '\n';
+  std::cout << summary.dump() << '\n';
+  return 0;
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app("minidem: the reference DEM engine of dembreak");
+  app.require_subcommand(1);
+  auto* cmd = app.add_subcommand("run", "run a scenario");
+  std::string scenario_file, out_dir;
+  int threads = 0;
+  std::uint64_t seed = 0;
+  cmd->add_option("scenario", scenario_file, "scenario file (JSON)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--out", out_dir, "output directory")->required();
+  cmd->add_option("--threads", threads, "threads of the force loop (default: the scenario's, 1)")
+      ->check(CLI::Range(1, 1024));
+  auto* seed_opt = cmd->add_option("--seed", seed, "seed of the breakage model");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    return run(scenario_file, out_dir, threads,
+               seed_opt->count() ? std::optional<std::uint64_t>(seed) : std::nullopt);
+  } catch (const std::exception& e) {
+    std::cerr << "minidem: " << e.what() << '\n';
+    return 2;
+  }
+}

@@ -1,0 +1,102 @@
+// Outputs of minidem: particle snapshots as CSV and legacy VTK (POLYDATA points with radius,
+// velocity, material and uid, for ParaView's Glyph filter), and the run summary as JSON.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "engine.hpp"
+
+namespace minidem::output {
+
+inline std::string numbered(const std::filesystem::path& dir, const char* stem, std::size_t k,
+                            const char* ext) {
+  char name[64];
+  std::snprintf(name, sizeof name, "%s_%08zu.%s", stem, k, ext);
+  return (dir / name).string();
+}
+
+inline std::ofstream open(const std::string& file) {
+  std::ofstream out(file);
+  if (!out)
+    throw std::runtime_error("minidem: cannot write " + file);
+  out.precision(10);
+  return out;
+}
+
+/// id,uid,material,radius,mass,x,y,z,vx,vy,vz,wx,wy,wz of the alive particles.
+inline void write_csv(const std::string& file, const particles& p) {
+  auto out = open(file);
+  out << "id,uid,material,radius,mass,x,y,z,vx,vy,vz,wx,wy,wz\n";
+  for (std::size_t k = 0; k < p.slots(); ++k) {
+    if (!p.alive[k])
+      continue;
+    out << k << ',' << p.state[k].uid << ',' << p.material[k] << ',' << p.radius[k] << ','
+        << p.mass[k];
+    for (const auto* v : {&p.position[k], &p.velocity[k], &p.angular_velocity[k]})
+      out << ',' << (*v)[0] << ',' << (*v)[1] << ',' << (*v)[2];
+    out << '\n';
+  }
+}
+
+/// Legacy VTK POLYDATA: one vertex per alive particle.
+inline void write_vtk(const std::string& file, const particles& p, double time) {
+  auto out = open(file);
+  const std::size_t n = p.count();
+  out << "# vtk DataFile Version 3.0\nminidem particles t = " << time
+      << "\nASCII\nDATASET POLYDATA\nPOINTS " << n << " double\n";
+  for (std::size_t k = 0; k < p.slots(); ++k)
+    if (p.alive[k])
+      out << p.position[k][0] << ' ' << p.position[k][1] << ' ' << p.position[k][2] << '\n';
+  out << "VERTICES " << n << ' ' << 2 * n << '\n';
+  for (std::size_t k = 0; k < n; ++k)
+    out << "1 " << k << '\n';
+  out << "POINT_DATA " << n << "\nSCALARS radius double 1\nLOOKUP_TABLE default\n";
+  for (std::size_t k = 0; k < p.slots(); ++k)
+    if (p.alive[k])
+      out << p.radius[k] << '\n';
+  out << "SCALARS material int 1\nLOOKUP_TABLE default\n";
+  for (std::size_t k = 0; k < p.slots(); ++k)
+    if (p.alive[k])
+      out << p.material[k] << '\n';
+  out << "VECTORS velocity double\n";
+  for (std::size_t k = 0; k < p.slots(); ++k)
+    if (p.alive[k])
+      out << p.velocity[k][0] << ' ' << p.velocity[k][1] << ' ' << p.velocity[k][2] << '\n';
+}
+
+/// The summary of a run (issue 5: steps, simulated_time, particles, broken, mass, energies, speed).
+inline nlohmann::json summary(const engine& e, std::size_t particles_start, double wall_time,
+                              std::size_t particle_steps) {
+  double banked = 0.0, lost = 0.0;
+  if (const auto* m = e.model()) {
+    const auto t = m->ledger().totals();
+    banked = t.banked;
+    lost = t.lost;
+  }
+  const auto d = e.dissipated();
+  return {
+      {"steps", e.steps()},
+      {"simulated_time", e.time()},
+      {"time_step", e.last_time_step()},
+      {"particles_start", particles_start},
+      {"particles_end", e.store().count()},
+      {"broken", e.broken()},
+      {"mass",
+       {{"initial", e.added_mass()},
+        {"particles", e.particle_mass()},
+        {"fines", banked},
+        {"lost", lost + e.removed_mass()}}},
+      {"dissipated_energy", {{"normal", d.normal}, {"tangential", d.tangential}}},
+      {"kinetic_energy", e.kinetic_energy()},
+      {"neighbour_builds", e.neighbour_builds()},
+      {"threads", e.options().threads},
+      {"wall_time", wall_time},
+      {"particle_steps_per_second", wall_time > 0.0 ? double(particle_steps) / wall_time : 0.0}};
+}
+
+} // namespace minidem::output

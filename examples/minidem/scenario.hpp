@@ -1,0 +1,335 @@
+// Scenario files of minidem (JSON; README of examples/minidem is this header). Unknown keys and
+// out-of-range values are errors that name the file and the key (dembreak::io::json_object).
+//
+// {
+//   "materials": [{"file": "../materials/copper_ore.json"}],   paths relative to the scenario
+//   "contact": {"restitution": 0.5, "friction": 0.5},          particle–particle
+//   "gravity": [0, 0, -9.81],
+//   "time_step": {"rayleigh_fraction": 0.05} | {"dt": 1e-5},
+//   "skin": 0.001,                                               m
+//   "bounds": {"min": [x, y, z], "max": [x, y, z]},              optional: leaving it = lost
+//   "walls": [{"name": "floor", "point": [0,0,0], "normal": [0,0,1],
+//              "velocity": [0,0,0], "travel": 0.01,              optional: a piston
+//              "youngs_modulus": 2.1e11, "poisson_ratio": 0.3, "restitution": 0.5,
+//              "friction": 0.5}],
+//   "impactors": [{"name": "ball", "centre": [..], "radius": 0.05, "density": 7850,
+//                  "velocity": [..], "youngs_modulus": .., "poisson_ratio": .., "restitution": ..,
+//                  "friction": ..}],
+//   "particles": [{"type": "lattice", "origin": [..], "counts": [nx, ny, nz], "spacing": 0.011,
+//                  "radius": 0.005, "jitter": 0.0, "velocity": [..], "material": 0},
+//                 {"type": "list", "particles": [{"position": [..], "radius": .., "velocity": [..],
+//                  "material": 0}]},
+//                 {"type": "lammps_data", "file": "bed.data", "material": 0}],
+//   "run": {"steps": 1000} | {"time": 0.01},
+//   "output": {"every": 100, "csv": true, "vtk": true, "lammps_data": false},
+//   "breakage": {"enabled": true, "seed": 1, "min_size": 0.0, "min_relative_size": 0.0,
+//                "sibling_coefficient": 0.2, "families_per_t10": 100}
+// }
+// With "breakage" absent or "enabled": false, minidem is a plain DEM.
+#pragma once
+
+#include <dembreak/io/json.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engine.hpp"
+#include "lammps_data.hpp"
+
+namespace minidem::scenario {
+
+using dembreak::io::json_object;
+
+struct output_options {
+  std::size_t every = 0; // steps between snapshots (0: only the last)
+  bool csv = true, vtk = true, lammps = false;
+};
+
+struct scenario {
+  std::vector<dembreak::material> materials;
+  engine_options engine;
+  std::vector<body> bodies;
+  std::vector<particle_init> particles;
+  std::size_t steps = 0;
+  std::optional<double> duration; // s, instead of steps
+  output_options output;
+  bool breakage = false;
+  dembreak::model_options model;
+  vec3 box_lo = vec3::Zero(), box_hi = vec3::Zero(); // for LAMMPS output
+};
+
+namespace detail {
+
+inline vec3 vector3(const json_object& o, std::string_view key, std::optional<vec3> fallback = {}) {
+  if (!o.has(key)) {
+    if (fallback)
+      return *fallback;
+    o.fail(key, "an array of three numbers (the key is missing)");
+  }
+  const auto v = o.array<double>(key);
+  if (v.size() != 3)
+    o.fail(key, "an array of three numbers");
+  return {v[0], v[1], v[2]};
+}
+
+/// A number in [lo, hi] (or (lo, hi] when open_lo).
+inline double ranged(const json_object& o, std::string_view key, double lo, double hi,
+                     std::optional<double> fallback = {}, bool open_lo = false) {
+  const double v = fallback && !o.has(key) ? *fallback : o.number(key);
+  if (!std::isfinite(v) || v > hi || v < lo || (open_lo && v == lo))
+    o.fail(key, "a number in " + std::string(open_lo ? "(" : "[") + std::to_string(lo) + ", " +
+                    std::to_string(hi) + "], got " + std::to_string(v));
+  return v;
+}
+
+inline std::size_t count(const json_object& o, std::string_view key, double hi,
+                         std::optional<double> fallback = {}) {
+  const double v = ranged(o, key, 0.0, hi, fallback);
+  if (v != std::floor(v))
+    o.fail(key, "a whole number");
+  return static_cast<std::size_t>(v);
+}
+
+inline bool flag(const json_object& o, std::string_view key, bool fallback) {
+  const auto& v = o.member(key);
+  if (v.is_null())
+    return fallback;
+  if (!v.is_boolean())
+    o.fail(key, "true or false");
+  return v.get<bool>();
+}
+
+inline json_object element(const json_object& parent, std::string_view key,
+                           const nlohmann::json& item, std::size_t k, const std::string& source) {
+  (void)parent;
+  return {item, source, std::string(key) + "[" + std::to_string(k) + "]"};
+}
+
+constexpr double huge = 1e300;
+
+inline void read_contact_constants(const json_object& o, body& b) {
+  b.elastic.youngs_modulus = ranged(o, "youngs_modulus", 0.0, huge, 2.1e11, true);
+  b.elastic.poisson_ratio = ranged(o, "poisson_ratio", -0.999, 0.499, 0.3);
+  b.restitution = ranged(o, "restitution", 0.0, 1.0, 0.5, true);
+  b.friction = ranged(o, "friction", 0.0, huge, 0.5);
+}
+
+} // namespace detail
+
+/// Reads a scenario file.
+[[nodiscard]] inline scenario read(const std::filesystem::path& file) {
+  using namespace detail;
+  const auto j = dembreak::io::read_json(file);
+  const std::string src = file.string();
+  const auto dir = file.parent_path();
+  const json_object top(j, src, "");
+  top.allow_only({"materials", "contact", "gravity", "time_step", "skin", "bounds", "walls",
+                  "impactors", "particles", "run", "output", "breakage", "threads"});
+  scenario s;
+
+  const auto& mats = top.member("materials");
+  if (!mats.is_array() || mats.empty())
+    top.fail("materials", "a non-empty array of {\"file\": ...}");
+  for (std::size_t k = 0; k < mats.size(); ++k) {
+    const auto m = element(top, "materials", mats[k], k, src);
+    m.allow_only({"file"});
+    auto mat = dembreak::io::read_material(dir / m.string("file"));
+    if (!mat.density || !mat.elastic)
+      m.fail("file", "a material with 'density' and 'elastic'");
+    s.materials.push_back(std::move(mat));
+  }
+  const double nm = double(s.materials.size()) - 1.0;
+
+  if (top.has("contact")) {
+    const auto c = top.object("contact");
+    c.allow_only({"restitution", "friction"});
+    s.engine.restitution = ranged(c, "restitution", 0.0, 1.0, 0.5, true);
+    s.engine.friction = ranged(c, "friction", 0.0, huge, 0.5);
+  }
+  s.engine.gravity = vector3(top, "gravity", vec3(0.0, 0.0, -9.81));
+  if (top.has("time_step")) {
+    const auto t = top.object("time_step");
+    t.allow_only({"rayleigh_fraction", "dt"});
+    if (t.has("dt"))
+      s.engine.time_step = ranged(t, "dt", 0.0, 1.0, {}, true);
+    s.engine.rayleigh_fraction = ranged(t, "rayleigh_fraction", 0.0, 1.0, 0.05, true);
+  }
+  s.engine.skin = ranged(top, "skin", 0.0, huge, 1e-3, true);
+  s.engine.threads = int(count(top, "threads", 1024, 1));
+  if (top.has("bounds")) {
+    const auto b = top.object("bounds");
+    b.allow_only({"min", "max"});
+    s.engine.bounds = std::pair{vector3(b, "min"), vector3(b, "max")};
+  }
+
+  const auto& walls = top.member("walls");
+  if (!walls.is_null() && !walls.is_array())
+    top.fail("walls", "an array");
+  for (std::size_t k = 0; walls.is_array() && k < walls.size(); ++k) {
+    const auto w = element(top, "walls", walls[k], k, src);
+    w.allow_only({"name", "point", "normal", "velocity", "travel", "youngs_modulus",
+                  "poisson_ratio", "restitution", "friction"});
+    body b;
+    b.kind = body::shape::plane;
+    b.name = w.has("name") ? w.string("name") : "wall" + std::to_string(k);
+    b.wall.point = vector3(w, "point");
+    b.wall.normal = vector3(w, "normal");
+    if (!(b.wall.normal.norm() > 0.0))
+      w.fail("normal", "a non-zero vector");
+    b.wall.velocity = vector3(w, "velocity", vec3::Zero());
+    b.wall.travel = ranged(w, "travel", 0.0, huge, huge);
+    read_contact_constants(w, b);
+    s.bodies.push_back(b);
+  }
+  const auto& imps = top.member("impactors");
+  if (!imps.is_null() && !imps.is_array())
+    top.fail("impactors", "an array");
+  for (std::size_t k = 0; imps.is_array() && k < imps.size(); ++k) {
+    const auto w = element(top, "impactors", imps[k], k, src);
+    w.allow_only({"name", "centre", "radius", "density", "velocity", "fixed", "youngs_modulus",
+                  "poisson_ratio", "restitution", "friction"});
+    body b;
+    b.kind = body::shape::sphere;
+    b.name = w.has("name") ? w.string("name") : "impactor" + std::to_string(k);
+    b.ball.centre = vector3(w, "centre");
+    b.ball.radius = ranged(w, "radius", 0.0, huge, {}, true);
+    const double rho = ranged(w, "density", 0.0, huge, 7850.0, true);
+    b.ball.mass = rho * 4.0 / 3.0 * std::numbers::pi * std::pow(b.ball.radius, 3);
+    b.ball.velocity = vector3(w, "velocity", vec3::Zero());
+    b.ball.fixed = flag(w, "fixed", false);
+    read_contact_constants(w, b);
+    s.bodies.push_back(b);
+  }
+
+  const auto& sources = top.member("particles");
+  if (!sources.is_array() || sources.empty())
+    top.fail("particles", "a non-empty array of particle sources");
+  vec3 lo = vec3::Constant(huge), hi = vec3::Constant(-huge);
+  bool have_box = false;
+  for (std::size_t k = 0; k < sources.size(); ++k) {
+    const auto p = element(top, "particles", sources[k], k, src);
+    const std::string type = p.string("type");
+    if (type == "lattice") {
+      p.allow_only({"type", "origin", "counts", "spacing", "radius", "jitter", "velocity",
+                    "material", "seed"});
+      const vec3 origin = vector3(p, "origin");
+      const auto n = p.array<double>("counts");
+      if (n.size() != 3 || n[0] < 1 || n[1] < 1 || n[2] < 1)
+        p.fail("counts", "three whole numbers >= 1");
+      const double spacing = ranged(p, "spacing", 0.0, huge, {}, true);
+      const double r = ranged(p, "radius", 0.0, huge, {}, true);
+      const double jitter = ranged(p, "jitter", 0.0, huge, 0.0);
+      const vec3 v = vector3(p, "velocity", vec3::Zero());
+      const auto mat = std::uint32_t(count(p, "material", nm, 0));
+      std::uint64_t state = count(p, "seed", 1e15, 1) * 0x9E3779B97F4A7C15ull + 1;
+      const auto uniform = [&] { // splitmix64 → [-1, 1)
+        std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
+        z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+        z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+        return double((z ^ (z >> 31)) >> 11) * 0x1.0p-52 - 1.0;
+      };
+      for (std::size_t z = 0; z < std::size_t(n[2]); ++z)
+        for (std::size_t y = 0; y < std::size_t(n[1]); ++y)
+          for (std::size_t x = 0; x < std::size_t(n[0]); ++x) {
+            vec3 pos = origin + spacing * vec3(double(x), double(y), double(z));
+            for (int a = 0; a < 3; ++a)
+              pos[a] += jitter * uniform();
+            s.particles.push_back({.position = pos, .velocity = v, .radius = r, .material = mat});
+          }
+    } else if (type == "list") {
+      p.allow_only({"type", "particles"});
+      const auto& list = p.member("particles");
+      if (!list.is_array())
+        p.fail("particles", "an array");
+      for (std::size_t q = 0; q < list.size(); ++q) {
+        const json_object e(list[q], src,
+                            "particles[" + std::to_string(k) + "].particles[" + std::to_string(q) +
+                                "]");
+        e.allow_only({"position", "radius", "velocity", "angular_velocity", "material"});
+        s.particles.push_back({.position = vector3(e, "position"),
+                               .velocity = vector3(e, "velocity", vec3::Zero()),
+                               .angular_velocity = vector3(e, "angular_velocity", vec3::Zero()),
+                               .radius = ranged(e, "radius", 0.0, huge, {}, true),
+                               .material = std::uint32_t(count(e, "material", nm, 0))});
+      }
+    } else if (type == "lammps_data") {
+      p.allow_only({"type", "file", "material"});
+      const auto d = lammps_data::read(dir / p.string("file"));
+      const auto mat = p.has("material") ? std::optional(count(p, "material", nm)) : std::nullopt;
+      for (const auto& a : d.atoms) {
+        const auto m = mat ? *mat : std::size_t(a.type - 1);
+        if (a.type < 1 || double(m) > nm)
+          p.fail("file", "atom types 1.." + std::to_string(s.materials.size()) +
+                             " (one per material), or give \"material\"");
+        s.particles.push_back({.position = a.position,
+                               .velocity = a.velocity,
+                               .angular_velocity = a.angular_velocity,
+                               .radius = 0.5 * a.diameter,
+                               .density = a.density,
+                               .material = std::uint32_t(m)});
+      }
+      lo = lo.cwiseMin(d.lo);
+      hi = hi.cwiseMax(d.hi);
+      have_box = true;
+    } else {
+      p.fail("type", "one of lattice, list, lammps_data (got '" + type + "')");
+    }
+  }
+  if (!have_box)
+    for (const auto& p : s.particles) {
+      lo = lo.cwiseMin(p.position - vec3::Constant(p.radius));
+      hi = hi.cwiseMax(p.position + vec3::Constant(p.radius));
+    }
+  s.box_lo = lo;
+  s.box_hi = hi;
+
+  const auto run = top.object("run");
+  run.allow_only({"steps", "time"});
+  if (run.has("time"))
+    s.duration = ranged(run, "time", 0.0, huge, {}, true);
+  else
+    s.steps = count(run, "steps", 1e15);
+
+  if (top.has("output")) {
+    const auto o = top.object("output");
+    o.allow_only({"every", "csv", "vtk", "lammps_data"});
+    s.output.every = count(o, "every", 1e15, 0);
+    s.output.csv = flag(o, "csv", true);
+    s.output.vtk = flag(o, "vtk", true);
+    s.output.lammps = flag(o, "lammps_data", false);
+  }
+
+  if (top.has("breakage")) {
+    const auto b = top.object("breakage");
+    b.allow_only({"enabled", "seed", "min_size", "min_relative_size", "sibling_coefficient",
+                  "families_per_t10"});
+    s.breakage = flag(b, "enabled", true);
+    s.model.seed = count(b, "seed", 1e15, 0);
+    s.model.min_size = ranged(b, "min_size", 0.0, huge, 0.0);
+    s.model.families.min_relative_size = ranged(b, "min_relative_size", 0.0, 1.0, 0.0);
+    s.model.sibling_coefficient = ranged(b, "sibling_coefficient", 0.0, 1.0, 0.2, true);
+    if (b.has("families_per_t10"))
+      s.model.family_table.families = count(b, "families_per_t10", 100000);
+  }
+  return s;
+}
+
+/// The engine of a scenario (particles added, breakage switched on if asked).
+[[nodiscard]] inline engine build(const scenario& s) {
+  std::vector<material> mats;
+  for (const auto& m : s.materials)
+    mats.push_back({m.name, *m.density, {m.elastic->youngs_modulus, m.elastic->poisson_ratio}});
+  engine e(mats, s.engine);
+  if (s.breakage)
+    e.enable_breakage(s.materials, s.model);
+  for (const auto& b : s.bodies)
+    e.add_body(b);
+  for (const auto& p : s.particles)
+    e.add_particle(p);
+  return e;
+}
+
+} // namespace minidem::scenario
