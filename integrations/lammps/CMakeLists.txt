@@ -1,29 +1,41 @@
 # The dembreak LAMMPS plugin (pair granular/dembreak, fix dembreak, fix dembreak/wall), built
 # against a LAMMPS source tree and build (scripts/setup-lammps makes both).
 #
-#   cmake -S integrations/lammps -B build-lammps -DLAMMPS_SOURCE_DIR=.../src -DLAMMPS_BUILD_DIR=...
+#   cmake -S integrations/lammps -B build-lammps [-DLAMMPS_SOURCE_DIR=.../src -DLAMMPS_BUILD_DIR=...]
+#
+# Also reachable from the top level: cmake -DDEMBREAK_BUILD_LAMMPS=ON (after scripts/setup-lammps).
 cmake_minimum_required(VERSION 3.20...3.31)
 project(dembreak_lammps LANGUAGES CXX)
 
-set(LAMMPS_SOURCE_DIR "" CACHE PATH "LAMMPS src/ folder (headers)")
-set(LAMMPS_BUILD_DIR "" CACHE PATH "LAMMPS CMake build folder (liblammps.so, lmp)")
+# Defaults: the cache of scripts/setup-lammps.
+if(DEFINED ENV{DEMBREAK_LAMMPS_CACHE})
+  set(_lammps_cache "$ENV{DEMBREAK_LAMMPS_CACHE}")
+else()
+  set(_lammps_cache "$ENV{HOME}/.cache/dembreak-lammps")
+endif()
+file(GLOB _lammps_src LIST_DIRECTORIES true "${_lammps_cache}/lammps-*/src")
+list(SORT _lammps_src)
+list(POP_BACK _lammps_src _lammps_src_default)
+set(LAMMPS_SOURCE_DIR "${_lammps_src_default}" CACHE PATH "LAMMPS src/ folder (headers)")
+set(LAMMPS_BUILD_DIR "${_lammps_cache}/build" CACHE PATH
+  "LAMMPS CMake build folder (liblammps.so, lmp)")
 if(NOT EXISTS "${LAMMPS_SOURCE_DIR}/pair.h" OR NOT EXISTS "${LAMMPS_BUILD_DIR}/lmp")
   message(FATAL_ERROR "Set LAMMPS_SOURCE_DIR (with pair.h) and LAMMPS_BUILD_DIR (with lmp); "
-    "scripts/setup-lammps does both")
+    "scripts/setup-lammps builds both")
 endif()
 
-set(CMAKE_CXX_EXTENSIONS OFF)
-if(NOT CMAKE_BUILD_TYPE)
-  set(CMAKE_BUILD_TYPE Release)
-endif()
-
-# The library, its dependencies and its warning flags, from the repository root (tests off).
-set(DEMBREAK_BUILD_TESTS OFF CACHE BOOL "" FORCE)
-set(DEMBREAK_BUILD_BENCHMARKS OFF CACHE BOOL "" FORCE)
-set(DEMBREAK_BUILD_EXAMPLES OFF CACHE BOOL "" FORCE)
-set(DEMBREAK_BUILD_TOOLS OFF CACHE BOOL "" FORCE)
 get_filename_component(DEMBREAK_ROOT "${CMAKE_CURRENT_SOURCE_DIR}/../.." ABSOLUTE)
 if(NOT TARGET dembreak::dembreak)
+  # Standalone: the library, its dependencies and its warning flags from the repository root,
+  # with its own tests, benchmarks, examples and tools off.
+  set(CMAKE_CXX_EXTENSIONS OFF)
+  if(NOT CMAKE_BUILD_TYPE)
+    set(CMAKE_BUILD_TYPE Release)
+  endif()
+  set(DEMBREAK_BUILD_TESTS OFF CACHE BOOL "" FORCE)
+  set(DEMBREAK_BUILD_BENCHMARKS OFF CACHE BOOL "" FORCE)
+  set(DEMBREAK_BUILD_EXAMPLES OFF CACHE BOOL "" FORCE)
+  set(DEMBREAK_BUILD_TOOLS OFF CACHE BOOL "" FORCE)
   add_subdirectory("${DEMBREAK_ROOT}" dembreak EXCLUDE_FROM_ALL)
 endif()
 find_package(nlohmann_json 3 REQUIRED)
@@ -49,6 +61,7 @@ target_link_libraries(dembreakplugin PRIVATE dembreak::dembreak dembreak_warning
 # The library's analytic drop test (examples/embed), the reference of the pellet-drop test.
 find_package(CLI11 CONFIG REQUIRED)
 add_executable(dembreak_embed "${DEMBREAK_ROOT}/examples/embed/embed.cpp")
+set_target_properties(dembreak_embed PROPERTIES CXX_STANDARD 20 CXX_EXTENSIONS OFF)
 target_link_libraries(dembreak_embed PRIVATE dembreak::dembreak nlohmann_json::nlohmann_json
   CLI11::CLI11)
 
