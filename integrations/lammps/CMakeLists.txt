@@ -81,6 +81,8 @@ endforeach()
 add_test(NAME lammps.pellet_drops.np2
   COMMAND "${RUN}" pellets --np 2 --embed $<TARGET_FILE:dembreak_embed> ${COMMON})
 list(APPEND LAMMPS_TESTS lammps.pellet_drops.np2)
+add_test(NAME lammps.restart.np2 COMMAND "${RUN}" restart --np 2 ${COMMON})
+list(APPEND LAMMPS_TESTS lammps.restart.np2)
 add_test(NAME lammps.breakage_ranks COMMAND "${RUN}" breakage --np-list 1 2 ${COMMON})
 list(APPEND LAMMPS_TESTS lammps.breakage_ranks)
 set_tests_properties(${LAMMPS_TESTS} PROPERTIES LABELS lammps)

@@ -14,6 +14,8 @@
   run.py pellets   --lmp LMP --plugin SO --np N --root REPO --embed EMBED
       80 pellets dropped 10 times from 8 m (SPEC §12, IV.2): cumulative broken per impact vs the
       library's analytic drop test with the dissipated energy LAMMPS measured.
+  run.py restart   --lmp LMP --plugin SO --np N --root REPO
+      the breakage scenario through write_restart / read_restart vs one run.
   run.py breakage  --lmp LMP --plugin SO --root REPO [--np-list 1 2]
       pellets shot at a steel plate: the same broken particles, the same fragments (uid, size)
       and a balanced ledger on 1 and 2 ranks (SPEC §8, §11).
@@ -274,6 +276,57 @@ def pellets(args):
     print("PASS")
 
 
+RESTART_HEAD = """units si
+atom_style sphere
+newton off
+comm_modify vel yes
+atom_modify map array
+plugin load ${plugin}
+read_restart ${restart}
+pair_style granular/dembreak
+pair_coeff * * 5e9 0.25 0.39 0.5
+"""
+
+
+def restart(args):
+    """The breakage scenario run 2 x N/2 steps through write_restart / read_restart (on N ranks)
+    against one run of N steps: same broken particles, same particles (uid, size), contact
+    counts consistent across the restart, Ef within 1e-5 (the trajectories differ by rounding:
+    the restart rebuilds neighbour lists in another order)."""
+    material = os.path.join(args.root, "examples", "materials", "iron_ore_pellet.json")
+    tail = BREAKAGE[BREAKAGE.index("neighbor 0.001 bin"):]
+    with tempfile.TemporaryDirectory() as d:
+        data = os.path.join(d, "pellets.data")
+        pellets_data(data)
+        common = {"plugin": args.plugin, "material": material, "data": data, "sibling": 0.001,
+                  "restart": os.path.join(d, "r.restart")}
+        full = results(run_lammps(args, args.np, BREAKAGE, d, dict(
+            common, prefix=os.path.join(d, "full"), n=args.steps)))[-1]
+        run_lammps(args, args.np, BREAKAGE.replace("run ${n}", "run ${n}\nwrite_restart ${restart}"),
+                   d, dict(common, prefix=os.path.join(d, "p1"), n=args.steps // 2))
+        part = results(run_lammps(args, args.np, RESTART_HEAD + tail.replace("run ${n}", "run ${n} upto"),
+                                  d, dict(common, prefix=os.path.join(d, "p2"), n=args.steps)))[-1]
+        a = read_csv(os.path.join(d, "full.particles.csv"))
+        b = read_csv(os.path.join(d, "p2.particles.csv"))
+        ba = [x["uid"] for x in read_csv(os.path.join(d, "full.breakages.csv"))]
+        bb = sorted(set(x["uid"] for x in read_csv(os.path.join(d, "p1.breakages.csv")) +
+                        read_csv(os.path.join(d, "p2.breakages.csv"))))
+    print(f"one run: {full['broken']:g} broken, {full['begins']:g} begins, {full['ends']:g} ends; "
+          f"restarted: {part['broken']:g} broken, {part['begins']:g} begins, {part['ends']:g} ends")
+    if [(x["uid"], x["diameter"]) for x in a] != [(x["uid"], x["diameter"]) for x in b]:
+        raise SystemExit("FAIL: particles differ after the restart")
+    if sorted(ba) != bb or full["broken"] != part["broken"]:
+        raise SystemExit("FAIL: broken particles differ after the restart")
+    if not (part["begins"] - part["ends"] == part["open"] == part["live"]):
+        raise SystemExit("FAIL: contact counts disagree after the restart")
+    worst = max(abs(float(x["fracture_energy"]) / float(y["fracture_energy"]) - 1)
+                for x, y in zip(a, b))
+    print(f"same {len(a)} particles and {len(ba)} broken; largest relative Ef difference {worst:.2g}")
+    if worst > 1e-5:
+        raise SystemExit("FAIL: Ef differs after the restart")
+    print("PASS")
+
+
 def read_csv(path):
     with open(path) as f:
         return list(csv.DictReader(f))
@@ -324,7 +377,8 @@ def breakage(args):
 
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("case", choices=["collision", "contacts", "breakage", "cascade", "pellets"])
+    ap.add_argument("case", choices=["collision", "contacts", "breakage", "cascade", "pellets",
+                                     "restart"])
     ap.add_argument("--lmp", required=True)
     ap.add_argument("--plugin", required=True)
     ap.add_argument("--root", required=True)
@@ -336,9 +390,9 @@ def main():
     args = ap.parse_args()
     if args.steps == 0:
         args.steps = {"collision": 0, "contacts": 20000, "breakage": 8000, "cascade": 4000,
-                      "pellets": 0}[args.case]
+                      "pellets": 0, "restart": 4000}[args.case]
     {"collision": collision, "contacts": contacts, "breakage": breakage,
-     "cascade": cascade, "pellets": pellets}[args.case](args)
+     "cascade": cascade, "pellets": pellets, "restart": restart}[args.case](args)
 
 
 if __name__ == "__main__":
