@@ -46,6 +46,7 @@ int run(const std::string& file, const std::filesystem::path& out, int threads,
   if (s.output.every > 0)
     snapshot();
 
+  eng.run(s.warmup); // untimed (benchmarks)
   const auto t0 = clock::now();
   auto last = t0;
   std::size_t particle_steps = 0, last_step = 0;

@@ -20,7 +20,7 @@
 //                 {"type": "list", "particles": [{"position": [..], "radius": .., "velocity": [..],
 //                  "material": 0}]},
 //                 {"type": "lammps_data", "file": "bed.data", "material": 0}],
-//   "run": {"steps": 1000} | {"time": 0.01},
+//   "run": {"steps": 1000} | {"time": 0.01}, optional "warmup": 500 (untimed steps first),
 //   "output": {"every": 100, "csv": true, "vtk": true, "lammps_data": false},
 //   "breakage": {"enabled": true, "seed": 1, "min_size": 0.0, "min_relative_size": 0.0,
 //                "sibling_coefficient": 0.2, "families_per_t10": 100}
@@ -55,6 +55,7 @@ struct scenario {
   std::vector<particle_init> particles;
   std::size_t steps = 0;
   std::optional<double> duration; // s, instead of steps
+  std::size_t warmup = 0;         // steps run before the timed ones (not in wall_time)
   output_options output;
   bool breakage = false;
   dembreak::model_options model;
@@ -287,7 +288,8 @@ inline void read_contact_constants(const json_object& o, body& b) {
   s.box_hi = hi;
 
   const auto run = top.object("run");
-  run.allow_only({"steps", "time"});
+  run.allow_only({"steps", "time", "warmup"});
+  s.warmup = count(run, "warmup", 1e15, 0);
   if (run.has("time"))
     s.duration = ranged(run, "time", 0.0, huge, {}, true);
   else

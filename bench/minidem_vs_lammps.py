@@ -1,0 +1,178 @@
+#!/usr/bin/env python3
+"""minidem against LAMMPS on a settled bed (issue 5, bench/README.md "minidem vs LAMMPS").
+
+    bench/minidem_vs_lammps.py [--build build] [--repeats 3] [--sizes 20 40] [--out DIR]
+
+Monodisperse spheres d = 10 mm, 2700 kg/m³, E = 1e8 Pa, ν = 0.3, e = 0.5, μ = 0.5, gravity, a box
+with a floor and four side walls, dt = 1e-5 s, skin 1 mm. The bed is built once per size by
+settling a jittered simple-cubic lattice (n×n×25) with minidem and written as a LAMMPS data file
+(atom_style sphere); both engines start from that file, run 500 warm-up steps and 2000 timed
+ones. The engines are run interleaved, each case repeated and the best kept; the table gives
+particle-steps per second and the ratios. Installs the Debian package lammps if it is missing.
+"""
+import argparse
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+PEERS = os.path.join(ROOT, "bench", "peers")
+RADIUS, SPACING, LAYERS = 0.005, 0.0105, 25
+WARMUP, TIMED = 500, 2000
+
+
+def ensure_lammps():
+    if shutil.which("lmp"):
+        return
+    print("installing the Debian package lammps", file=sys.stderr)
+    sudo = [] if os.geteuid() == 0 else ["sudo"]
+    subprocess.run(sudo + ["apt-get", "install", "-y", "--no-install-recommends", "lammps"],
+                   check=True, env=dict(os.environ, DEBIAN_FRONTEND="noninteractive"))
+
+
+def walls(side):
+    wall = {"youngs_modulus": 1e8, "poisson_ratio": 0.3, "restitution": 0.5, "friction": 0.5}
+    return [dict(wall, name="floor", point=[0, 0, 0], normal=[0, 0, 1]),
+            dict(wall, name="x-", point=[0, 0, 0], normal=[1, 0, 0]),
+            dict(wall, name="x+", point=[side, 0, 0], normal=[-1, 0, 0]),
+            dict(wall, name="y-", point=[0, 0, 0], normal=[0, 1, 0]),
+            dict(wall, name="y+", point=[0, side, 0], normal=[0, -1, 0])]
+
+
+def scenario(side, particles, steps, warmup=0, breakage=False, lammps_out=False):
+    s = {"materials": [{"file": os.path.join(PEERS, "bench_material.json")}],
+         "contact": {"restitution": 0.5, "friction": 0.5},
+         "gravity": [0, 0, -9.81],
+         "time_step": {"dt": 1e-5},
+         "skin": 0.001,
+         "walls": walls(side),
+         "particles": [particles],
+         "run": {"steps": steps, "warmup": warmup},
+         "output": {"every": 0, "csv": False, "vtk": False, "lammps_data": lammps_out}}
+    if breakage:
+        s["breakage"] = {"enabled": True, "seed": 1}
+    return s
+
+
+def minidem(build, scen, out, threads):
+    os.makedirs(out, exist_ok=True)
+    path = os.path.join(out, "scenario.json")
+    with open(path, "w") as f:
+        json.dump(scen, f, indent=1)
+    subprocess.run([os.path.join(build, "examples", "minidem"), "run", path, "--out", out,
+                    "--threads", str(threads)], check=True, stdout=subprocess.DEVNULL,
+                   stderr=subprocess.DEVNULL)
+    with open(os.path.join(out, "summary.json")) as f:
+        return json.load(f)
+
+
+def settled_bed(build, n, work):
+    """The settled bed of n×n×LAYERS spheres as a LAMMPS data file (built once, cached)."""
+    side = n * SPACING + 0.0005
+    data = os.path.join(work, f"bed_{n}x{n}x{LAYERS}.data")
+    if os.path.exists(data):
+        return data, side
+    lattice = {"type": "lattice", "origin": [RADIUS + 0.0005] * 2 + [RADIUS + 0.0003],
+               "counts": [n, n, LAYERS], "spacing": SPACING, "radius": RADIUS,
+               "jitter": 0.0002, "material": 0, "seed": 1}
+    out = os.path.join(work, f"settle_{n}")
+    t = time.time()
+    s = minidem(build, scenario(side, lattice, 30000, lammps_out=True), out, threads=2)
+    print(f"settled {n}x{n}x{LAYERS} in {time.time() - t:.0f} s, kinetic energy "
+          f"{s['kinetic_energy']:.3g} J", file=sys.stderr)
+    with open(os.path.join(out, "final.data")) as f:
+        text = f.read()
+    top = LAYERS * SPACING + 0.02
+    text = re.sub(r".* xlo xhi\n", f"0 {side} xlo xhi\n", text)
+    text = re.sub(r".* ylo yhi\n", f"0 {side} ylo yhi\n", text)
+    text = re.sub(r".* zlo zhi\n", f"0 {top} zlo zhi\n", text)
+    with open(data, "w") as f:
+        f.write(text)
+    return data, side
+
+
+def lammps(data, side, ranks, work):
+    cmd = ["lmp", "-in", os.path.join(PEERS, "lammps_bed.in"), "-var", "data", data,
+           "-var", "side", str(side), "-log", "none", "-screen", "none"]
+    log = os.path.join(work, f"lammps_{ranks}.log")
+    cmd[-4:-2] = ["-log", log]
+    if ranks > 1:
+        cmd = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", str(ranks)] + cmd
+    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                   env=dict(os.environ, OMP_NUM_THREADS="1"))
+    with open(log) as f:
+        loops = re.findall(r"Loop time of ([0-9.eE+-]+) on \d+ procs for (\d+) steps with (\d+) atoms",
+                           f.read())
+    seconds, steps, atoms = loops[-1]
+    return int(steps) * int(atoms) / float(seconds), int(atoms)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--build", default=os.path.join(ROOT, "build"))
+    ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--sizes", type=int, nargs="+", default=[20, 40])
+    ap.add_argument("--out", default=os.path.join(ROOT, "build", "bench-minidem"))
+    args = ap.parse_args()
+    ensure_lammps()
+    os.makedirs(args.out, exist_ok=True)
+    results = {}
+    for n in args.sizes:
+        data, side = settled_bed(args.build, n, args.out)
+        source = {"type": "lammps_data", "file": data, "material": 0}
+        cases = {
+            "minidem 1 thread": lambda t: minidem(args.build, scenario(side, source, TIMED, WARMUP),
+                                                  os.path.join(args.out, "run"), 1),
+            "lammps 1 rank": lambda t: lammps(data, side, 1, args.out),
+            "minidem 2 threads": lambda t: minidem(args.build, scenario(side, source, TIMED, WARMUP),
+                                                   os.path.join(args.out, "run"), 2),
+            "lammps 2 ranks": lambda t: lammps(data, side, 2, args.out),
+            "minidem 1 thread, breakage hooks": lambda t: minidem(
+                args.build, scenario(side, source, TIMED, WARMUP, breakage=True),
+                os.path.join(args.out, "run"), 1),
+        }
+        best = {k: 0.0 for k in cases}
+        atoms = 0
+        for r in range(args.repeats):
+            for name, run in cases.items():  # interleaved: one of each per repeat
+                res = run(r)
+                if isinstance(res, tuple):
+                    rate, atoms = res
+                else:
+                    rate = res["particle_steps_per_second"]
+                    if name.endswith("hooks") and res["broken"] != 0:
+                        print(f"warning: {res['broken']} particles broke", file=sys.stderr)
+                best[name] = max(best[name], rate)
+                print(f"{n}x{n}x{LAYERS} repeat {r + 1} {name}: {rate / 1e6:.2f} M particle-steps/s",
+                      file=sys.stderr)
+        results[n] = {"particles": atoms, "best": best}
+
+    print("\n| bed | engine | best M particle-steps/s |")
+    print("|---|---|---|")
+    for n, r in results.items():
+        for name, rate in r["best"].items():
+            print(f"| {r['particles']} | {name} | {rate / 1e6:.2f} |")
+    print("\n| bed | minidem/LAMMPS 1 core (goal ≥ 2, done ≥ 1.5) | minidem 1→2 threads (goal ≥ 1.7) "
+          "| LAMMPS 1→2 ranks | hooks cost (goal ≤ 3 %) |")
+    print("|---|---|---|---|---|")
+    for n, r in results.items():
+        b = r["best"]
+        print(f"| {r['particles']} | {b['minidem 1 thread'] / b['lammps 1 rank']:.2f} "
+              f"| {b['minidem 2 threads'] / b['minidem 1 thread']:.2f} "
+              f"| {b['lammps 2 ranks'] / b['lammps 1 rank']:.2f} "
+              f"| {100 * (1 - b['minidem 1 thread, breakage hooks'] / b['minidem 1 thread']):.1f} % |")
+    if len(results) >= 2:
+        ns = sorted(results)
+        small, large = results[ns[0]]["best"], results[ns[-1]]["best"]
+        print(f"\nper-particle cost, {results[ns[-1]]['particles']} vs {results[ns[0]]['particles']} "
+              f"(goal within 15 %): {small['minidem 1 thread'] / large['minidem 1 thread']:.2f}x")
+    with open(os.path.join(args.out, "results.json"), "w") as f:
+        json.dump(results, f, indent=1)
+
+
+if __name__ == "__main__":
+    main()
