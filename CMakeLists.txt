@@ -22,6 +22,8 @@ option(DEMBREAK_BUILD_BENCHMARKS "Build dembreak's benchmarks" ${PROJECT_IS_TOP_
 option(DEMBREAK_BUILD_EXAMPLES "Build dembreak's examples (minidem, embed)" ${PROJECT_IS_TOP_LEVEL})
 option(DEMBREAK_BUILD_TOOLS "Build the dembreak-calc command-line tool" ${PROJECT_IS_TOP_LEVEL})
 option(DEMBREAK_SANITIZE "Build dembreak's own targets with ASan+UBSan" OFF)
+option(DEMBREAK_BUILD_LAMMPS
+  "Build the LAMMPS plugin (integrations/lammps; needs scripts/setup-lammps first)" OFF)
 
 # dembreak's own targets are compiled as ISO C++20 (-std=c++20, not gnu++20).
 if(PROJECT_IS_TOP_LEVEL AND NOT DEFINED CMAKE_CXX_EXTENSIONS)
@@ -78,6 +80,9 @@ if(DEMBREAK_BUILD_EXAMPLES AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/examples/CMak
 endif()
 if(DEMBREAK_BUILD_TOOLS)
   add_subdirectory(tools)
+endif()
+if(DEMBREAK_BUILD_LAMMPS)
+  add_subdirectory(integrations/lammps)
 endif()
 
 # --- install + export -------------------------------------------------------------------------

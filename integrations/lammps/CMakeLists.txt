@@ -46,7 +46,9 @@ add_library(dembreakplugin MODULE
   src/pair_granular_dembreak.cpp
   src/fix_dembreak.cpp
   src/fix_dembreak_wall.cpp)
-set_target_properties(dembreakplugin PROPERTIES PREFIX "" SUFFIX ".so")
+# Only lammpsplugin_init is exported; hidden symbols also let the compiler inline the contact law.
+set_target_properties(dembreakplugin PROPERTIES PREFIX "" SUFFIX ".so"
+  CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 target_compile_features(dembreakplugin PRIVATE cxx_std_20)
 # LAMMPS headers as system headers: the warnings are ours to fix, not theirs.
 target_include_directories(dembreakplugin SYSTEM PRIVATE "${LAMMPS_SOURCE_DIR}")

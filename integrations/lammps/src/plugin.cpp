@@ -22,7 +22,8 @@ Fix* make_wall(LAMMPS* lmp, int argc, char** argv) {
 
 } // namespace
 
-extern "C" void lammpsplugin_init(void* lmp, void* handle, void* regfunc) {
+extern "C" __attribute__((visibility("default"))) void lammpsplugin_init(void* lmp, void* handle,
+                                                                         void* regfunc) {
   auto reg = reinterpret_cast<lammpsplugin_regfunc>(regfunc);
   lammpsplugin_t p{};
   p.version = LAMMPS_VERSION;
