@@ -115,6 +115,9 @@ public:
                                   "friction >= 0");
     bodies_.push_back(b);
     bodies_.back().wall.normal.normalize();
+    // k = Y/(1 − ν²) of the body, as the model sees geometry (eq. III.4).
+    body_stiffness_.push_back(b.elastic.youngs_modulus /
+                              (1.0 - b.elastic.poisson_ratio * b.elastic.poisson_ratio));
     for (const auto& m : materials_)
       body_constants_.push_back(
           contact_law::pair_constants::make(m.elastic, b.elastic, b.restitution, b.friction));
@@ -417,7 +420,7 @@ private:
       const std::size_t j = e.j;
       const vec3 d = p.position[i] - p.position[j];
       const double dist2 = d.squaredNorm(), reach = p.radius[i] + p.radius[j];
-      if (dist2 >= reach * reach && !h.touching) {
+      if (dist2 >= reach * reach && !list_.open[c]) {
         force_[c].setZero();
         normal_[c].setZero();
         status_[c] = none;
@@ -436,7 +439,7 @@ private:
     } else {
       const auto& b = bodies_[e.j];
       const auto t = b.contact_with(p.position[i], p.radius[i]);
-      if (t.overlap <= 0.0 && !h.touching) {
+      if (t.overlap <= 0.0 && !list_.open[c]) {
         force_[c].setZero();
         normal_[c].setZero();
         status_[c] = none;
@@ -449,7 +452,7 @@ private:
       m_star = harmonic(p.mass[i], t.mass);
       k = &body_constants_[e.j * nm + p.material[i]];
     }
-    const bool was = h.touching;
+    const bool was = list_.open[c] != 0;
     const double before = h.overlap;
     const auto r = contact_law::evaluate(*k, r_star, m_star, overlap, n, v_rel, dt_, scale, h);
     force_[c] = r.force;
@@ -459,6 +462,7 @@ private:
     // parent, SPEC §9) did not load by its whole overlap in one step: count the approach only.
     overlap_change_[c] = was ? h.overlap - before : std::min(h.overlap, -v_rel.dot(n) * dt_);
     std::uint8_t s = none;
+    list_.open[c] = h.touching ? 1 : 0;
     if (was && !h.touching)
       s = ended;
     else if (!was && h.touching)
@@ -493,11 +497,8 @@ private:
 
   event make_event(const pair_entry& e, const vec3& n) const {
     return {.first = body_of::particle(e.i),
-            .second = e.with_body
-                          ? body_of::geometry(bodies_[e.j].elastic.youngs_modulus /
-                                              (1.0 - bodies_[e.j].elastic.poisson_ratio *
-                                                         bodies_[e.j].elastic.poisson_ratio))
-                          : body_of::particle(e.j),
+            .second =
+                e.with_body ? body_of::geometry(body_stiffness_[e.j]) : body_of::particle(e.j),
             .normal = n};
   }
 
@@ -593,6 +594,7 @@ private:
   std::vector<std::uint8_t> status_;
   std::vector<std::vector<std::uint32_t>> events_; // per thread, in pair order
   std::vector<std::uint32_t> body_pairs_;
+  std::vector<double> body_stiffness_; // Pa, per body
   energy_split dissipated_;
   double time_ = 0.0, dt_ = 0.0;
   double added_mass_ = 0.0, removed_mass_ = 0.0;

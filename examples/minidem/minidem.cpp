@@ -49,7 +49,7 @@ int run(const std::string& file, const std::filesystem::path& out, int threads,
   eng.run(s.warmup); // untimed (benchmarks)
   const auto t0 = clock::now();
   auto last = t0;
-  std::size_t particle_steps = 0, last_step = 0;
+  std::size_t particle_steps = 0, last_step = eng.steps();
   const bool tty = isatty(2) != 0;
   for (std::size_t k = 0; (s.duration ? eng.time() < *s.duration : k < steps); ++k) {
     particle_steps += eng.store().count();

@@ -36,6 +36,7 @@ class neighbour_list {
 public:
   std::vector<pair_entry> pairs;
   std::vector<contact_law::history> history; // one per pair
+  std::vector<std::uint8_t> open;            // history[c].touching, kept apart for the hot loop
   // Incidence (CSR): the pairs of particle p are incidence[start[p] .. start[p+1]); an entry is
   // 2·pair + (1 if p is the pair's j).
   std::vector<std::uint32_t> start;
@@ -124,6 +125,9 @@ public:
         dropped.emplace_back(pairs[o], history[o]);
     pairs = std::move(fresh);
     history = std::move(carried);
+    open.resize(history.size());
+    for (std::size_t k = 0; k < history.size(); ++k)
+      open[k] = history[k].touching ? 1 : 0;
     build_incidence(n);
     return dropped;
   }
@@ -133,8 +137,10 @@ public:
   void forget(std::size_t id) {
     if (id + 1 >= start.size())
       return;
-    for (std::uint32_t k = start[id]; k < start[id + 1]; ++k)
+    for (std::uint32_t k = start[id]; k < start[id + 1]; ++k) {
       history[incidence[k] >> 1] = {};
+      open[incidence[k] >> 1] = 0;
+    }
   }
 
 private:
