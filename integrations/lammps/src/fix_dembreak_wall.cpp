@@ -110,6 +110,7 @@ void FixDembreakWall::post_force(int) {
   n[axis_] = side_; // from the wall to the particle
   const double k_wall = youngs_ / (1.0 - poisson_ * poisson_);
   using event = FixDembreak::event;
+  const bool setup = update->setupflag != 0;
 
   for (int i = 0; i < atom->nlocal; i++) {
     if (!(mask[i] & groupbit))
@@ -132,8 +133,15 @@ void FixDembreakWall::post_force(int) {
     // A fragment's first step: the overlap of placement is no loading (SPEC §10).
     const double previous_overlap =
         !touching && fix_ != nullptr && fix_->fresh(i) ? overlap : h.overlap;
+    // A run's setup is no time step: contacts open and close, forces come from the stored
+    // state, but δ_t and the energies do not advance (dt = 0, nothing stored).
+    law::history before = h;
     const auto res = law::evaluate(constants_[atom->type[i]], radius[i], rmass[i], overlap, n,
-                                   v_rel, dt, 1.0, h);
+                                   v_rel, setup ? 0.0 : dt, 1.0, h);
+    if (setup && overlap > 0.0) {
+      h = before;
+      h.touching = true;
+    }
     const auto wall = FixDembreak::body_type::geometry(k_wall);
 
     if (overlap <= 0.0) { // the contact ends (SPEC §11)
@@ -159,7 +167,8 @@ void FixDembreakWall::post_force(int) {
     s[11] = h.overlap;
     s[12] = 1.0;
     // SPEC §10: the full overlap against geometry; only loading steps add compression energy.
-    if (fix_ != nullptr && overlap > previous_overlap && fix_->wants_step(i, -1, atom->nlocal)) {
+    if (!setup && fix_ != nullptr && overlap > previous_overlap &&
+        fix_->wants_step(i, -1, atom->nlocal)) {
       event e{.first = fix_->body(i), .second = wall, .normal = n};
       e.normal_force = res.normal_force;
       e.overlap_change = overlap - previous_overlap;

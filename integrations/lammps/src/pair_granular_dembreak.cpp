@@ -207,6 +207,19 @@ void PairGranularDembreak::compute(int eflag, int vflag) {
   int** firsttouch = fix_history_->firstflag;
   double** firsthistory = fix_history_->firstvalue;
   using event = dembreak::contact_event<int>;
+  const bool setup = update->setupflag != 0;
+  // Force and torque of a contact on i (and, newton off, on j only when j is owned).
+  const auto add_force = [&](int i, int j, const vec3& n, const vec3& fc) {
+    const vec3 tq = n.cross(fc);
+    for (int k = 0; k < 3; k++) {
+      f[i][k] += fc[k];
+      torque[i][k] -= radius[i] * tq[k];
+      if (j < nlocal) {
+        f[j][k] -= fc[k];
+        torque[j][k] -= radius[j] * tq[k];
+      }
+    }
+  };
 
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
@@ -235,8 +248,11 @@ void PairGranularDembreak::compute(int eflag, int vflag) {
       const double overlap = radsum - r;
       law::history h = load(slot, touch[jj] != 0);
 
+      // A run's setup is no time step: contacts open and close, forces come from the stored
+      // state, but δ_t and the energies do not advance (dt = 0).
+      const double step_dt = setup ? 0.0 : dt;
       if (overlap <= 0.0) { // the contact ends: its last trapezoid, then report (SPEC §11)
-        law::evaluate(c, r_star, m_star, overlap, n, v_rel, dt, 1.0, h);
+        law::evaluate(c, r_star, m_star, overlap, n, v_rel, step_dt, 1.0, h);
         if (fix_ != nullptr) {
           event e{.first = fix_->body(i), .second = fix_->body(j)};
           e.e_norm = std::max(h.e_norm, 0.0);
@@ -255,6 +271,13 @@ void PairGranularDembreak::compute(int eflag, int vflag) {
       const bool placed = touch[jj] == 0 && fix_ != nullptr && (fix_->fresh(i) || fix_->fresh(j));
       const double previous_overlap = placed ? overlap : h.overlap;
       const double scale = fix_ != nullptr ? fix_->sibling_scale(i, j) : 1.0; // SPEC §9
+      if (setup) {
+        law::history copy = h;
+        add_force(i, j, n,
+                  law::evaluate(c, r_star, m_star, overlap, n, v_rel, 0.0, scale, copy).force);
+        touch[jj] = 1;
+        continue;
+      }
       const auto res = law::evaluate(c, r_star, m_star, overlap, n, v_rel, dt, scale, h);
       store(h, slot);
       touch[jj] = 1;
@@ -266,24 +289,10 @@ void PairGranularDembreak::compute(int eflag, int vflag) {
         fix_->step(e);
       }
 
-      const vec3& fc = res.force;
-      const vec3 tq = n.cross(fc);
-      f[i][0] += fc[0];
-      f[i][1] += fc[1];
-      f[i][2] += fc[2];
-      torque[i][0] -= radius[i] * tq[0];
-      torque[i][1] -= radius[i] * tq[1];
-      torque[i][2] -= radius[i] * tq[2];
-      if (j < nlocal) { // newton off: a ghost's own rank adds its share
-        f[j][0] -= fc[0];
-        f[j][1] -= fc[1];
-        f[j][2] -= fc[2];
-        torque[j][0] -= radius[j] * tq[0];
-        torque[j][1] -= radius[j] * tq[1];
-        torque[j][2] -= radius[j] * tq[2];
-      }
+      add_force(i, j, n, res.force);
       if (evflag)
-        ev_tally_xyz(i, j, nlocal, 0, 0.0, 0.0, fc[0], fc[1], fc[2], d[0], d[1], d[2]);
+        ev_tally_xyz(i, j, nlocal, 0, 0.0, 0.0, res.force[0], res.force[1], res.force[2], d[0],
+                     d[1], d[2]);
     }
   }
 }
