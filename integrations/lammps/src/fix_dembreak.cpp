@@ -361,8 +361,8 @@ void FixDembreak::pre_exchange() {
 void FixDembreak::close_contacts_of_pending() {
   NeighList* list = pair_->list;
   FixNeighHistory* history = pair_->neigh_history();
-  if (list == nullptr || history == nullptr || history->firstflag == nullptr)
-    return;
+  // A rank without atoms may have no per-pair history yet; it still joins every collective.
+  const bool pairs = list != nullptr && history != nullptr && history->firstflag != nullptr;
   const tagint* tag = atom->tag;
   double** x = atom->x;
   const int nlocal = atom->nlocal;
@@ -386,7 +386,7 @@ void FixDembreak::close_contacts_of_pending() {
     std::vector<tagint> going(all.begin(), all.end());
     std::sort(going.begin(), going.end());
     const auto goes = [&](int k) { return std::binary_search(going.begin(), going.end(), tag[k]); };
-    for (int ii = 0; ii < list->inum; ii++) {
+    for (int ii = 0; pairs && ii < list->inum; ii++) {
       const int i = list->ilist[ii];
       int* touch = history->firstflag[i];
       double* values = history->firstvalue[i];

@@ -119,9 +119,8 @@ void PairGranularDembreak::coeff(int narg, char** arg) {
   int count = 0;
   for (int i = ilo; i <= ihi; i++)
     for (int j = std::max(jlo, i); j <= jhi; j++) {
-      const coefficients k{c.e_star, c.g_star, c.damping, c.friction};
-      coeffs_[static_cast<std::size_t>(i * (atom->ntypes + 1) + j)] = k;
-      coeffs_[static_cast<std::size_t>(j * (atom->ntypes + 1) + i)] = k;
+      coeffs_[static_cast<std::size_t>(i * (atom->ntypes + 1) + j)] = c;
+      coeffs_[static_cast<std::size_t>(j * (atom->ntypes + 1) + i)] = c;
       youngs_[i] = yi;
       poisson_[i] = nui;
       youngs_[j] = yj;
@@ -243,8 +242,7 @@ void PairGranularDembreak::compute(int eflag, int vflag) {
                          (radius[i] * wi + radius[j] * wj).cross(n);
       const double r_star = radius[i] * radius[j] / radsum;
       const double m_star = rmass[i] * rmass[j] / (rmass[i] + rmass[j]);
-      const auto& k = at(type[i], type[j]);
-      const law::pair_constants c{k.e_star, k.g_star, k.damping, k.friction};
+      const law::pair_constants& c = at(type[i], type[j]);
       const double overlap = radsum - r;
       law::history h = load(slot, touch[jj] != 0);
 

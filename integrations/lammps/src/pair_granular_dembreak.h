@@ -13,6 +13,8 @@
 
 #include "pair.h"
 
+#include <minidem/contact_law.hpp>
+
 #include <vector>
 
 namespace LAMMPS_NS {
@@ -47,9 +49,7 @@ public:
   [[nodiscard]] long count_overlaps() const;
 
 private:
-  struct coefficients {
-    double e_star, g_star, damping, friction;
-  };
+  using coefficients = minidem::contact_law::pair_constants; // made by pair_constants::make
   void allocate();
   [[nodiscard]] const coefficients& at(int i, int j) const {
     return coeffs_[static_cast<std::size_t>(i * (ntypes_ + 1) + j)];

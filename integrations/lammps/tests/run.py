@@ -16,6 +16,8 @@
       library's analytic drop test with the dissipated energy LAMMPS measured.
   run.py restart   --lmp LMP --plugin SO --np N --root REPO
       the breakage scenario through write_restart / read_restart vs one run.
+  run.py impactor  --lmp LMP --plugin SO --root REPO [--np-list 1 2]
+      a steel ball (NULL type) onto three pellets, 1 vs 2 ranks (one rank without atoms).
   run.py breakage  --lmp LMP --plugin SO --root REPO [--np-list 1 2]
       pellets shot at a steel plate: the same broken particles, the same fragments (uid, size)
       and a balanced ledger on 1 and 2 ranks (SPEC §8, §11).
@@ -327,6 +329,78 @@ def restart(args):
     print("PASS")
 
 
+IMPACTOR_DATA = """impactor
+
+4 atoms
+2 atom types
+
+-0.1 0.1 xlo xhi
+-0.1 0.1 ylo yhi
+-0.01 0.2 zlo zhi
+
+Atoms # sphere
+
+1 1 0.0106 4000 0 0 0.0053
+2 1 0.0106 4000 0.0106 0 0.0053
+3 1 0.0106 4000 0.0053 0.0092 0.0053
+4 2 0.03 7800 0.0053 0.003 0.03
+
+Velocities
+
+1 0 0 0 0 0 0
+2 0 0 0 0 0 0
+3 0 0 0 0 0 0
+4 0 0 -15 0 0 0
+"""
+
+IMPACTOR = HEADER + """boundary m m m
+read_data ${data}
+plugin load ${plugin}
+pair_style granular/dembreak
+pair_coeff 1 1 5e9 0.25 0.39 0.5
+pair_coeff 1 2 5e9 0.25 214.76e9 0.3 0.39 0.5
+pair_coeff 2 2 214.76e9 0.3 0.39 0.5
+neighbor 0.001 bin
+neigh_modify delay 0 every 1 check yes
+fix B all dembreak ${material} NULL seed 5 min_size 0.002 sibling 0.001 file ${prefix}
+fix floor all dembreak/wall zplane lo 0.0 214.76e9 0.3 0.39 0.5
+fix G all gravity 9.81 vector 0 0 -1
+fix I all nve/sphere
+timestep 2.5e-7
+thermo 1000
+fix P all print 200 "RESULT step $(step) broken $(f_B[1]) begins $(f_B[6]) ends $(f_B[7]) open $(f_B[8]) live $(f_B[9]) ledger $(f_B[5])" screen yes
+run 6000
+"""
+
+
+def impactor(args):
+    """A steel ball (a NULL type: geometry for the energy split) at 15 m/s onto three pellets on
+    a plate, on 1 and 2 ranks (one rank starts with no atoms): contact counts consistent every
+    200 steps, a balanced ledger, and the same breakages on both."""
+    material = os.path.join(args.root, "examples", "materials", "iron_ore_pellet.json")
+    finals = {}
+    for np in args.np_list:
+        with tempfile.TemporaryDirectory() as d:
+            data = os.path.join(d, "impactor.data")
+            with open(data, "w") as f:
+                f.write(IMPACTOR_DATA)
+            rows = [r for r in results(run_lammps(args, np, IMPACTOR, d, {
+                "plugin": args.plugin, "material": material, "data": data,
+                "prefix": os.path.join(d, "out")})) if "step" in r]
+            broken = [b["uid"] for b in read_csv(os.path.join(d, "out.breakages.csv"))]
+        bad = [r for r in rows if not (r["begins"] - r["ends"] == r["open"] == r["live"])]
+        print(f"{np} rank(s): {rows[-1]['broken']:g} broken, {rows[-1]['begins']:g} contact "
+              f"begins, ledger error {rows[-1]['ledger']:.2g}, {len(bad)} count mismatches")
+        if bad or rows[-1]["ledger"] > 1e-12 or rows[-1]["broken"] < 3:
+            raise SystemExit("FAIL")
+        finals[np] = broken
+    base = args.np_list[0]
+    for np in args.np_list[1:]:
+        if finals[np] != finals[base]:
+            raise SystemExit(f"FAIL: breakages differ between {base} and {np} ranks")
+    print("PASS")
+
+
 def read_csv(path):
     with open(path) as f:
         return list(csv.DictReader(f))
@@ -378,7 +452,7 @@ def breakage(args):
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("case", choices=["collision", "contacts", "breakage", "cascade", "pellets",
-                                     "restart"])
+                                     "restart", "impactor"])
     ap.add_argument("--lmp", required=True)
     ap.add_argument("--plugin", required=True)
     ap.add_argument("--root", required=True)
@@ -390,9 +464,11 @@ def main():
     args = ap.parse_args()
     if args.steps == 0:
         args.steps = {"collision": 0, "contacts": 20000, "breakage": 8000, "cascade": 4000,
-                      "pellets": 0, "restart": 4000}[args.case]
+                      "pellets": 0, "restart": 4000,
+                      "impactor": 0}[args.case]
     {"collision": collision, "contacts": contacts, "breakage": breakage,
-     "cascade": cascade, "pellets": pellets, "restart": restart}[args.case](args)
+     "cascade": cascade, "pellets": pellets, "restart": restart,
+     "impactor": impactor}[args.case](args)
 
 
 if __name__ == "__main__":
