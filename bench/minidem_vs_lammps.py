@@ -118,6 +118,7 @@ def main():
     ap.add_argument("--sizes", type=int, nargs="+", default=[20, 40])
     ap.add_argument("--out", default=os.path.join(ROOT, "build", "bench-minidem"))
     args = ap.parse_args()
+    args.out, args.build = os.path.abspath(args.out), os.path.abspath(args.build)
     ensure_lammps()
     os.makedirs(args.out, exist_ok=True)
     results = {}

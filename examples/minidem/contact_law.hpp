@@ -64,15 +64,17 @@ namespace contact_law {
 
 /// Constants of one kind of interaction (a pair of materials, or a material and a body).
 struct pair_constants {
-  double e_star;   // Pa, E*
-  double g_star;   // Pa, G*
-  double damping;  // -, −2 √(5/6) β ≥ 0
-  double friction; // -, μ
+  double e_star;               // Pa, E*
+  double g_star;               // Pa, G*
+  double damping;              // -, −2 √(5/6) β ≥ 0
+  double friction;             // -, μ
+  double root_stiffness_ratio; // -, √(S_t/S_n) = √(4 G*/E*)
 
   static pair_constants make(const elastic_constants& a, const elastic_constants& b,
                              double restitution, double friction) {
-    return {effective_modulus(a, b), effective_shear_modulus(a, b),
-            -2.0 * std::sqrt(5.0 / 6.0) * damping_ratio(restitution), friction};
+    const double e_star = effective_modulus(a, b), g_star = effective_shear_modulus(a, b);
+    return {e_star, g_star, -2.0 * std::sqrt(5.0 / 6.0) * damping_ratio(restitution), friction,
+            std::sqrt(4.0 * g_star / e_star)};
   }
 };
 
@@ -119,7 +121,8 @@ inline result evaluate(const pair_constants& c, double r_star, double m_star, do
   const vec3 v_t = v_rel - v_n * n;
 
   const double f_elastic = (2.0 / 3.0) * s_n * overlap * scale; // (4/3) E* √R* δ^(3/2)
-  const double f_damping = -c.damping * std::sqrt(s_n * m_star) * v_n * scale;
+  const double root_n = std::sqrt(s_n * m_star);
+  const double f_damping = -c.damping * root_n * v_n * scale;
   const double f_n = f_elastic + f_damping;
 
   // δ_t: rotated into the current tangent plane (magnitude kept), then advanced by v_t dt.
@@ -132,7 +135,8 @@ inline result evaluate(const pair_constants& c, double r_star, double m_star, do
       d_t *= std::sqrt(old_norm2 / new_norm2);
   }
   d_t += v_t * dt;
-  const double c_t = c.damping * std::sqrt(s_t * m_star);
+  const double c_t =
+      c.damping * c.root_stiffness_ratio * root_n; // √(S_t m*) = √(S_t/S_n)·√(S_n m*)
   vec3 f_t = -s_t * d_t - c_t * v_t;
   const double limit = c.friction * std::max(f_n, 0.0);
   const double f_t_norm2 = f_t.squaredNorm();

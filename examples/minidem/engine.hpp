@@ -469,6 +469,8 @@ private:
       s = began;
     if (track_loading && h.touching && overlap_change_[c] > 0.0)
       s |= loading;
+    if (!track_loading)
+      s &= ended; // a plain DEM only needs the energies of ended contacts
     status_[c] = s;
   }
 

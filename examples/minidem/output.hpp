@@ -93,6 +93,7 @@ inline nlohmann::json summary(const engine& e, std::size_t particles_start, doub
         {"lost", lost + e.removed_mass()}}},
       {"dissipated_energy", {{"normal", d.normal}, {"tangential", d.tangential}}},
       {"kinetic_energy", e.kinetic_energy()},
+      {"open_contacts", e.contacts()},
       {"neighbour_builds", e.neighbour_builds()},
       {"threads", e.options().threads},
       {"wall_time", wall_time},
