@@ -1,21 +1,23 @@
 // The adapter between a host DEM engine and dembreak (SPEC §11, DESIGN "The adapter").
 //
 // A host specialises dembreak::particle_store_traits<Store> for its particle container; the
-// ParticleStore concept checks it. Valid expressions, with S the store, s an S&, cs a const S&,
-// id a traits::id_type and f a fragment<id_type>:
+// ParticleStore concept checks it. Valid expressions, with s a Store&, cs a const Store&, id a
+// traits::id_type and f a const fragment&:
 //
-// | expression                         | type                    | meaning |
-// |------------------------------------|-------------------------|----------------------------------|
-// | traits::id_type                    | regular, copyable       | the host's particle handle | |
-// traits::diameter(cs, id)           | double                  | m                                |
-// | traits::mass(cs, id)               | double                  | kg | | traits::position(cs, id)
-// | Eigen::Vector3d         | m                                | | traits::velocity(cs, id) |
-// Eigen::Vector3d         | m/s                              | | traits::angular_velocity(cs, id)
-// | Eigen::Vector3d         | rad/s                            | | traits::material(cs, id) |
-// std::size_t             | index into the model's materials | | traits::state(s, id) |
-// particle_state&         | the library's per-particle state | | traits::remove(s, id) | void |
-// delete a particle                | | traits::insert(s, f)               | id_type | add a
-// fragment, return its id    |
+// clang-format off
+// | expression                       | type              | meaning                           |
+// |----------------------------------|-------------------|-----------------------------------|
+// | traits::id_type                  | std::regular      | the host's particle handle        |
+// | traits::diameter(cs, id)         | double            | m                                 |
+// | traits::mass(cs, id)             | double            | kg                                |
+// | traits::position(cs, id)         | Eigen::Vector3d   | m                                 |
+// | traits::velocity(cs, id)         | Eigen::Vector3d   | m/s                               |
+// | traits::angular_velocity(cs, id) | Eigen::Vector3d   | rad/s                             |
+// | traits::material(cs, id)         | std::size_t       | index into the model's materials  |
+// | traits::state(s, id)             | particle_state&   | the library's per-particle state  |
+// | traits::remove(s, id)            | void              | delete a particle                 |
+// | traits::insert(s, f)             | id_type           | add a fragment, return its id     |
+// clang-format on
 //
 // contact_event<Id> is the aggregate a host fills at the end of a contact (dissipated energies)
 // and, for particles with two or more contacts, at every step (normal force, overlap change).
