@@ -12,9 +12,10 @@
 // non-zero uid); on_contact_begin / on_contact_end for every particle contact and every
 // particle–geometry contact; on_contact_step every step for the contacts of particles with two
 // or more contacts (state.contacts ≥ 2); the host multiplies the normal repulsion between
-// particles i and j by sibling_force_scale(store, i, j). A contact whose other particle was
-// removed by apply_pending is reported for the survivor only, the removed side given as
-// contact_body::geometry(its stiffness): the removed id is not passed back to the model.
+// particles i and j by sibling_force_scale(store, i, j). Contacts of a particle queued for
+// breakage (state.pending) are best ended before apply_pending, with both ids valid (the model
+// skips the pending side; minidem does this); one found only after the removal is reported for
+// the survivor, the removed side given as contact_body::geometry(its stiffness).
 #pragma once
 
 #include <Eigen/Core>
