@@ -39,6 +39,20 @@ void add_material(CLI::App* sub, std::string& file) {
   sub->add_option("--material", file, "material file (JSON)")->required();
 }
 
+void add_seed(CLI::App* sub, std::uint64_t& seed) {
+  sub->add_option("--seed", seed, "seed (0 to 2^64 - 1)")
+      ->required()
+      ->check(CLI::NonNegativeNumber);
+}
+
+void add_family_options(CLI::App* sub, families::params& p) {
+  sub->add_option("--ratio", p.ratio, "size ratio r of D_i = r^i")->capture_default_str();
+  sub->add_option("--classes", p.classes, "number of size classes n_c")->capture_default_str();
+  sub->add_option("--min-relative-size", p.min_relative_size,
+                  "classes below this fraction of the parent size are fines")
+      ->capture_default_str();
+}
+
 void positive_size(CLI::App* sub, double& d) {
   sub->add_option("--size", d, "particle diameter (m)")->required()->check(CLI::PositiveNumber);
 }
@@ -95,9 +109,7 @@ subcommand sample_command(CLI::App& app, options& o) {
   sub->add_option("--count", o.count, "number of samples")
       ->required()
       ->check(CLI::Range(0, 100000000));
-  sub->add_option("--seed", o.seed, "seed (0 to 2^64 - 1)")
-      ->required()
-      ->check(CLI::NonNegativeNumber);
+  add_seed(sub, o.seed);
   return {sub, [&o] {
             const auto at = fracture_energy::lognormal(load(o.material).fracture_energy).at(o.size);
             std::vector<double> samples(o.count);
@@ -201,15 +213,8 @@ subcommand families_command(CLI::App& app, options& o) {
   sub->add_option("--count", o.count, "number of families")
       ->required()
       ->check(CLI::Range(1, 10000000));
-  sub->add_option("--seed", o.seed, "seed (0 to 2^64 - 1)")
-      ->required()
-      ->check(CLI::NonNegativeNumber);
-  sub->add_option("--ratio", o.family.ratio, "size ratio r of D_i = r^i")->capture_default_str();
-  sub->add_option("--classes", o.family.classes, "number of size classes n_c")
-      ->capture_default_str();
-  sub->add_option("--min-relative-size", o.family.min_relative_size,
-                  "classes below this fraction of the parent size are fines")
-      ->capture_default_str();
+  add_seed(sub, o.seed);
+  add_family_options(sub, o.family);
   return {sub, [&o] {
             const appearance::incomplete_beta model(load(o.material).appearance);
             random::stream rng(o.seed, 0, 0);
@@ -231,17 +236,10 @@ subcommand family_table_command(CLI::App& app, options& o) {
   auto* material_file = sub->add_option("--material", o.material, "material file (JSON)");
   auto* out = sub->add_option("--out", o.out, "table file to write");
   auto* in = sub->add_option("--in", o.in, "table file to read");
-  sub->add_option("--seed", o.seed, "seed (0 to 2^64 - 1)")
-      ->required()
-      ->check(CLI::NonNegativeNumber);
+  add_seed(sub, o.seed);
   sub->add_option("--t10-step", o.table.t10_step, "grid spacing (%)")->capture_default_str();
   sub->add_option("--families", o.table.families, "families per grid value")->capture_default_str();
-  sub->add_option("--ratio", o.family.ratio, "size ratio r of D_i = r^i")->capture_default_str();
-  sub->add_option("--classes", o.family.classes, "number of size classes n_c")
-      ->capture_default_str();
-  sub->add_option("--min-relative-size", o.family.min_relative_size,
-                  "classes below this fraction of the parent size are fines")
-      ->capture_default_str();
+  add_family_options(sub, o.family);
   sub->add_flag("--stochastic", o.stochastic,
                 "stochastic rounding between grid values (with --in: instead of the file's rule)");
   auto* t10 = sub->add_option("--t10", o.t10, "t10 (%) to draw families for")

@@ -24,8 +24,7 @@ struct particle {
 using store = std::vector<particle>;
 
 // 2. The adapter: one traits specialisation (SPEC §11).
-template <>
-struct dembreak::particle_store_traits<store> {
+template <> struct dembreak::particle_store_traits<store> {
   using id_type = std::size_t;
   static double diameter(const store& s, id_type i) { return s[i].diameter; }
   static double mass(const store& s, id_type i) { return s[i].mass; }
@@ -38,8 +37,8 @@ struct dembreak::particle_store_traits<store> {
   static particle_state& state(store& s, id_type i) { return s[i].state; }
   static void remove(store& s, id_type i) { s[i].alive = false; }
   static id_type insert(store& s, const fragment& f) {
-    s.push_back({f.position, f.velocity, f.angular_velocity, f.diameter, f.mass, true, true,
-                 f.state});
+    s.push_back(
+        {f.position, f.velocity, f.angular_velocity, f.diameter, f.mass, true, true, f.state});
     return s.size() - 1;
   }
 };
@@ -62,7 +61,8 @@ int main(int argc, char** argv) {
 
   try {
     const auto m = dembreak::io::read_material(material_file);
-    if (!m.density) throw dembreak::parse_error(material_file + ": 'density' is needed here");
+    if (!m.density)
+      throw dembreak::parse_error(material_file + ": 'density' is needed here");
     // 3. The model: one material, defaults otherwise (fines bank, 100 families per t10).
     dembreak::breakage_model<store> model({m}, {.seed = seed});
 
@@ -76,11 +76,12 @@ int main(int argc, char** argv) {
     for (std::size_t k = 1; k <= impacts; ++k) {
       // 4. Each survivor hits steel: the contact's whole dissipated energy is E·m_p, normal.
       for (std::size_t i = 0; i < particles; ++i) {
-        if (!s[i].alive) continue;
+        if (!s[i].alive)
+          continue;
         dembreak::contact_event<std::size_t> hit{
             .first = dembreak::contact_body<std::size_t>::particle(i),
-            .second = dembreak::contact_body<std::size_t>::geometry(
-                model.options().energy_split.k_steel),
+            .second =
+                dembreak::contact_body<std::size_t>::geometry(model.options().energy_split.k_steel),
             .e_norm = specific_energy * s[i].mass};
         model.on_contact_begin(s, hit);
         model.on_contact_end(s, hit); // breakage test or damage
