@@ -14,6 +14,8 @@
 
 #include <minidem/contact_law.hpp>
 
+#include "history_slots.h"
+
 #include <cstring>
 
 using namespace LAMMPS_NS;
@@ -120,14 +122,7 @@ void FixDembreakWall::post_force(int) {
     const bool touching = s[12] != 0.0;
     if (overlap <= 0.0 && !touching)
       continue;
-    law::history h;
-    h.tangential_displacement = {s[0], s[1], s[2]};
-    h.normal_damping_force = {s[3], s[4], s[5]};
-    h.tangential_force = {s[6], s[7], s[8]};
-    h.e_norm = s[9];
-    h.e_tang = s[10];
-    h.overlap = s[11];
-    h.touching = touching;
+    law::history h = dembreak_lammps::load_history(s, touching);
     const vec3 w(omega[i][0], omega[i][1], omega[i][2]);
     const vec3 v_rel = vec3(v[i][0], v[i][1], v[i][2]) - radius[i] * w.cross(n);
     // A fragment's first step: the overlap of placement is no loading (SPEC §10).
@@ -157,14 +152,7 @@ void FixDembreakWall::post_force(int) {
     }
     if (!touching && fix_ != nullptr)
       fix_->begin({.first = fix_->body(i), .second = wall, .normal = n});
-    for (int k = 0; k < 3; ++k) {
-      s[k] = h.tangential_displacement[k];
-      s[3 + k] = h.normal_damping_force[k];
-      s[6 + k] = h.tangential_force[k];
-    }
-    s[9] = h.e_norm;
-    s[10] = h.e_tang;
-    s[11] = h.overlap;
+    dembreak_lammps::store_history(h, s);
     s[12] = 1.0;
     // SPEC §10: the full overlap against geometry; only loading steps add compression energy.
     if (!setup && fix_ != nullptr && overlap > previous_overlap &&

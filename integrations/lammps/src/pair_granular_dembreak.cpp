@@ -18,6 +18,8 @@
 
 #include <minidem/contact_law.hpp>
 
+#include "history_slots.h"
+
 #include <cmath>
 #include <cstring>
 
@@ -28,29 +30,6 @@ using vec3 = minidem::vec3;
 namespace {
 
 const char* const history_id = "NEIGH_HISTORY_GRDB";
-
-law::history load(const double* h, bool touching) {
-  law::history out;
-  out.tangential_displacement = {h[0], h[1], h[2]};
-  out.normal_damping_force = {h[3], h[4], h[5]};
-  out.tangential_force = {h[6], h[7], h[8]};
-  out.e_norm = h[9];
-  out.e_tang = h[10];
-  out.overlap = h[11];
-  out.touching = touching;
-  return out;
-}
-
-void store(const law::history& in, double* h) {
-  for (int k = 0; k < 3; ++k) {
-    h[k] = in.tangential_displacement[k];
-    h[3 + k] = in.normal_damping_force[k];
-    h[6 + k] = in.tangential_force[k];
-  }
-  h[9] = in.e_norm;
-  h[10] = in.e_tang;
-  h[11] = in.overlap;
-}
 
 } // namespace
 
@@ -244,7 +223,7 @@ void PairGranularDembreak::compute(int eflag, int vflag) {
       const double m_star = rmass[i] * rmass[j] / (rmass[i] + rmass[j]);
       const law::pair_constants& c = at(type[i], type[j]);
       const double overlap = radsum - r;
-      law::history h = load(slot, touch[jj] != 0);
+      law::history h = dembreak_lammps::load_history(slot, touch[jj] != 0);
 
       // A run's setup is no time step: contacts open and close, forces come from the stored
       // state, but δ_t and the energies do not advance (dt = 0).
@@ -277,7 +256,7 @@ void PairGranularDembreak::compute(int eflag, int vflag) {
         continue;
       }
       const auto res = law::evaluate(c, r_star, m_star, overlap, n, v_rel, dt, scale, h);
-      store(h, slot);
+      dembreak_lammps::store_history(h, slot);
       touch[jj] = 1;
       // SPEC §10; only loading steps (δ grows) add compression energy, so only they are reported.
       if (fix_ != nullptr && overlap > previous_overlap && fix_->wants_step(i, j, nlocal)) {

@@ -1,0 +1,34 @@
+// The contact history of SPEC §13 packed into 12 doubles of a FixNeighHistory slot (pair style)
+// or a per-atom wall slot (fix dembreak/wall): shared so that both read and write it alike.
+#pragma once
+
+#include <minidem/contact_law.hpp>
+
+namespace dembreak_lammps {
+
+inline constexpr int history_doubles = 12;
+
+inline minidem::contact_law::history load_history(const double* h, bool touching) {
+  minidem::contact_law::history out;
+  out.tangential_displacement = {h[0], h[1], h[2]};
+  out.normal_damping_force = {h[3], h[4], h[5]};
+  out.tangential_force = {h[6], h[7], h[8]};
+  out.e_norm = h[9];
+  out.e_tang = h[10];
+  out.overlap = h[11];
+  out.touching = touching;
+  return out;
+}
+
+inline void store_history(const minidem::contact_law::history& in, double* h) {
+  for (int k = 0; k < 3; ++k) {
+    h[k] = in.tangential_displacement[k];
+    h[3 + k] = in.normal_damping_force[k];
+    h[6 + k] = in.tangential_force[k];
+  }
+  h[9] = in.e_norm;
+  h[10] = in.e_tang;
+  h[11] = in.overlap;
+}
+
+} // namespace dembreak_lammps
