@@ -35,6 +35,12 @@ event against_steel(std::size_t id, double e_norm, double e_tang = 0.0,
           .normal = normal};
 }
 
+/// A contact end against steel dissipating `ratio` times particle id's capacity Ef·m_p.
+void hit(model_type& model, vector_store& s, std::size_t id, double ratio) {
+  const auto& p = s.particles[id];
+  model.on_contact_end(s, against_steel(id, ratio * p.mass * p.state.fracture_energy));
+}
+
 /// A store of n particles of random sizes, positions, velocities and spins, two materials.
 vector_store random_store(model_type& model, std::size_t n, std::uint64_t seed) {
   vector_store s;
@@ -324,8 +330,7 @@ TEST_CASE("siblings: scaled repulsion until a fragment overlaps no sibling (SPEC
   vector_store s;
   const auto id = s.add(20e-3, density);
   model.on_particle_created(s, id, 5);
-  model.on_contact_end(
-      s, against_steel(id, 50.0 * s.particles[id].mass * s.particles[id].state.fracture_energy));
+  hit(model, s, id, 50.0);
   model.apply_pending(s);
   REQUIRE(s.particles.size() > 3);
   // Fragments that overlap a sibling are in the parent's group, the others are free.
@@ -366,10 +371,8 @@ TEST_CASE("the event log writes CSV with a header and one row per event") {
   vector_store s;
   const auto id = s.add(20e-3, density);
   model.on_particle_created(s, id, 5);
-  model.on_contact_end(
-      s, against_steel(id, 0.1 * s.particles[id].mass * s.particles[id].state.fracture_energy));
-  model.on_contact_end(
-      s, against_steel(id, 50.0 * s.particles[id].mass * s.particles[id].state.fracture_energy));
+  hit(model, s, id, 0.1);
+  hit(model, s, id, 50.0);
   model.apply_pending(s);
   std::ostringstream breakage_csv, damage_csv;
   model.log().write_breakages_csv(breakage_csv);
