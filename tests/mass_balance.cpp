@@ -121,6 +121,24 @@ TEST_CASE("policies on one family with a known deficit") {
   CHECK(std::accumulate(mass.begin(), mass.end(), 0.0) == doctest::Approx(0.734375));
 }
 
+TEST_CASE("selectable runs the policy it names") {
+  // The same family as above: 0.734375 kg missing from 1 kg.
+  const families::classes c({0.5, 0.25}, {0.5, 0.2}, 0.3, std::vector<double>(40, 1.0 / 40));
+  const std::uint32_t counts[] = {2, 1};
+  const mass_balance::breakage b{1.0, 0.01, 0, &c, counts, 0.0};
+  mass_balance::bank bank(1, 0.5, {.top_size = 0.01, .classes = 60});
+  using mass_balance::policy_named;
+  const auto d = settle(mass_balance::selectable{policy_named("discard")}, b, bank);
+  CHECK(d.entry.lost == 0.734375);
+  CHECK(d.sizes.size() == 3);
+  const auto f = settle(mass_balance::selectable{policy_named("to_finest")}, b, bank);
+  CHECK(f.sizes.size() == 3 + 47);
+  const auto k = settle(mass_balance::selectable{policy_named("fines_bank")}, b, bank);
+  CHECK(k.entry.banked == doctest::Approx(0.734375).epsilon(1e-15));
+  CHECK(mass_balance::selectable{}.choice == mass_balance::selectable::policy::fines_bank);
+  CHECK_THROWS_WITH_AS(policy_named("finest"), doctest::Contains("'finest'"), invalid_parameter);
+}
+
 TEST_CASE("a surplus is recorded as negative loss, never banked") {
   const families::classes c({0.9}, {0.7}, 0.3, std::vector<double>(40, 1.0 / 40));
   const std::uint32_t counts[] = {2}; // 2·0.729 = 1.458 kg from 1 kg

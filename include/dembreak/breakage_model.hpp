@@ -145,15 +145,19 @@ public:
   using id_type = typename traits::id_type;
   using event = contact_event<id_type>;
 
-  /// Builds a family table per material (about 20 ms each with the defaults).
-  breakage_model(std::vector<material> materials, const model_options& options)
-      : breakage_model(materials, build_tables(materials, options), options) {}
+  using mass_balance_type = typename Config::mass_balance_model;
+
+  /// Builds a family table per material (about 20 ms each with the defaults). `balance` is the
+  /// mass-balance policy with its parameters (SPEC §8), e.g. a mass_balance::selectable.
+  breakage_model(std::vector<material> materials, const model_options& options,
+                 mass_balance_type balance = {})
+      : breakage_model(materials, build_tables(materials, options), options, balance) {}
 
   /// With family tables built before (e.g. read with io::read_family_table), one per material.
   breakage_model(const std::vector<material>& materials, std::vector<families::family_table> tables,
-                 const model_options& options)
+                 const model_options& options, mass_balance_type balance = {})
       : options_(options), split_(options.energy_split), packer_(options.packing),
-        fines_(materials.size(), options.families.ratio, options.bank) {
+        mass_balance_(balance), fines_(materials.size(), options.families.ratio, options.bank) {
     options_.validate();
     require(!materials.empty(), "materials", 0.0, "at least one material");
     require(tables.size() == materials.size(), "family tables", double(tables.size()),
@@ -443,7 +447,7 @@ private:
   model_options options_;
   typename Config::energy_split_model split_;
   typename Config::packer_model packer_;
-  typename Config::mass_balance_model mass_balance_{};
+  mass_balance_type mass_balance_;
   std::vector<material_model> materials_;
   mass_balance::bank fines_;
   mass_balance::ledger ledger_;

@@ -14,6 +14,8 @@
 #include <cmath>
 #include <cstdint>
 #include <span>
+#include <string>
+#include <string_view>
 #include <vector>
 
 #include "errors.hpp"
@@ -219,5 +221,35 @@ struct fines_bank {
     return {b.parent_mass, kept, banked, missing - banked};
   }
 };
+
+/// One of the three policies above, chosen at run time (for hosts that read it from an input file).
+struct selectable {
+  enum class policy { discard, to_finest, fines_bank };
+  policy choice = policy::fines_bank;
+
+  entry settle(const breakage& b, std::vector<double>& out, bank& fines) const {
+    switch (choice) {
+    case policy::discard:
+      return discard{}.settle(b, out, fines);
+    case policy::to_finest:
+      return to_finest{}.settle(b, out, fines);
+    case policy::fines_bank:
+      break;
+    }
+    return fines_bank{}.settle(b, out, fines);
+  }
+};
+
+/// The policy named `name` ("discard", "to_finest" or "fines_bank").
+inline selectable::policy policy_named(std::string_view name) {
+  if (name == "discard")
+    return selectable::policy::discard;
+  if (name == "to_finest")
+    return selectable::policy::to_finest;
+  if (name == "fines_bank")
+    return selectable::policy::fines_bank;
+  throw invalid_parameter("mass_balance = '" + std::string(name) +
+                          "' (valid: discard, to_finest, fines_bank)");
+}
 
 } // namespace dembreak::mass_balance
