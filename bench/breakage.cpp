@@ -46,9 +46,10 @@ void contact_end_damage(benchmark::State& state) {
 }
 BENCHMARK(contact_end_damage)->Arg(10)->Arg(1000);
 
-// A whole breakage: the contact end that breaks a 20.6 mm copper particle at 1 kWh/t
-// (t10 ≈ 20.6 %) and apply_pending. The fragments are dropped and the parent restored after
-// each event, so the store and the model are in steady state.
+// A whole breakage: the contact end that breaks a 20.6 mm copper particle at range(1) J/kg and
+// apply_pending. 3600 J/kg (1 kWh/t): t10 ≈ 20.6 %, about 26 fragments; 2160 J/kg (0.6 kWh/t):
+// t10 ≈ 13.3 %, about 20. The fragments are dropped and the parent restored after each event,
+// so the store and the model are in steady state.
 void breakage_event(benchmark::State& state) {
   breakage_model<store> model({copper_ore()}, {.seed = 1, .log_events = state.range(0) != 0});
   store s;
@@ -56,7 +57,7 @@ void breakage_event(benchmark::State& state) {
   s.add(20.6e-3, 2700.0);
   model.on_particle_created(s, 0, 1);
   const auto parent = s.particles[0];
-  const auto hit = against_steel(3600.0 * parent.mass);
+  const auto hit = against_steel(double(state.range(1)) * parent.mass);
   double fragments = 0.0;
   std::uint64_t uid = 1;
   const std::size_t before = dembreak::bench::allocation_count();
@@ -73,7 +74,7 @@ void breakage_event(benchmark::State& state) {
   state.counters["fragments_per_event"] = fragments / double(state.iterations());
   state.SetLabel(state.range(0) ? "with event log" : "without event log");
 }
-BENCHMARK(breakage_event)->Arg(0)->Arg(1);
+BENCHMARK(breakage_event)->ArgsProduct({{0, 1}, {3600, 2160}});
 
 } // namespace
 
