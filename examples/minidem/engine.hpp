@@ -28,6 +28,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "adapter.hpp"
@@ -66,9 +67,14 @@ struct energy_split {
   double tangential = 0.0;
 };
 
+/// The model's roles as minidem uses them: the defaults, with the mass balance chosen at run time.
+struct model_config : dembreak::default_config {
+  using mass_balance_model = dembreak::mass_balance::selectable;
+};
+
 class engine {
 public:
-  using model_type = dembreak::breakage_model<particles>;
+  using model_type = dembreak::breakage_model<particles, model_config>;
   using event = model_type::event;
   using body_of = dembreak::contact_body<std::size_t>;
 
@@ -98,12 +104,13 @@ public:
 
   /// Switches breakage on: one dembreak material per engine material, in the same order.
   /// Call before adding particles.
-  void enable_breakage(std::vector<dembreak::material> m, const dembreak::model_options& o) {
+  void enable_breakage(std::vector<dembreak::material> m, const dembreak::model_options& o,
+                       dembreak::mass_balance::selectable balance = {}) {
     if (m.size() != materials_.size())
       throw std::invalid_argument("minidem: one breakage material per material");
     if (particles_.count() > 0)
       throw std::logic_error("minidem: enable_breakage before adding particles");
-    model_ = std::make_unique<model_type>(std::move(m), o);
+    model_ = std::make_unique<model_type>(std::move(m), o, balance);
   }
 
   std::size_t add_body(const body& b) {
@@ -137,6 +144,7 @@ public:
       model_->on_particle_created(particles_, id, uid);
     else
       particles_.state[id].uid = uid;
+    particles_.origin[id] = uid;
     added_mass_ += particles_.mass[id];
     structure_changed_ = true;
     return id;
@@ -146,9 +154,27 @@ public:
   void remove_particle(std::size_t id) {
     if (id >= particles_.slots() || !particles_.alive[id])
       throw std::out_of_range("minidem: removing a particle that does not exist");
+    auto& st = particles_.state[id];
+    if (st.pending)
+      throw std::logic_error("minidem: removing a particle that breaks at the next step");
+    // Its contacts end without breaking or damaging it: the model skips pending particles
+    // (their partners still get their energies, SPEC §3).
+    st.pending = model_ != nullptr;
     end_contacts_of(id);
     removed_mass_ += particles_.mass[id];
     particles_.remove(id);
+    structure_changed_ = true;
+  }
+
+  /// Puts a particle somewhere else between steps, with new velocities; its contacts end first.
+  void relocate(std::size_t id, const vec3& position, const vec3& velocity,
+                const vec3& angular_velocity) {
+    if (id >= particles_.slots() || !particles_.alive[id])
+      throw std::out_of_range("minidem: relocating a particle that does not exist");
+    end_contacts_of(id);
+    particles_.position[id] = position;
+    particles_.velocity[id] = velocity;
+    particles_.angular_velocity[id] = angular_velocity;
     structure_changed_ = true;
   }
 
@@ -552,6 +578,20 @@ private:
       }
   }
 
+  /// Fragments inherit their parent's origin; their uids are derive_uid(parent, j) (SPEC §11),
+  /// their number is in the log from record `first` on (without the log, origins stay 0).
+  void inherit_origins(std::size_t first, std::unordered_map<std::uint64_t, std::uint64_t> parent) {
+    std::unordered_map<std::uint64_t, std::uint64_t> child;
+    const auto& log = model_->log().breakages;
+    for (std::size_t r = first; r < log.size(); ++r)
+      for (std::size_t j = 0; j < log[r].fragments; ++j)
+        child[dembreak::random::derive_uid(log[r].uid, j)] = parent[log[r].uid];
+    for (std::size_t k = 0; k < particles_.slots() && !child.empty(); ++k)
+      if (particles_.alive[k] && particles_.origin[k] == 0)
+        if (const auto it = child.find(particles_.state[k].uid); it != child.end())
+          particles_.origin[k] = it->second;
+  }
+
   /// Ends every open contact of particle `id` and clears its pairs' histories.
   void end_contacts_of(std::size_t id) {
     if (id + 1 >= list_.start.size())
@@ -567,17 +607,26 @@ private:
 
   void between_steps() {
     if (model_ && model_->pending() > 0) {
-      for (std::size_t k = 0; k < particles_.slots(); ++k)
-        if (particles_.alive[k] && particles_.state[k].pending)
-          end_contacts_of(k);
+      // Ending a parent's contacts may break a partner: repeat until no new parent appears.
+      std::unordered_map<std::uint64_t, std::uint64_t> origin; // uid → origin, of the parents
+      for (std::size_t queued = 0; queued != model_->pending();) {
+        queued = model_->pending();
+        for (std::size_t k = 0; k < particles_.slots(); ++k)
+          if (particles_.alive[k] && particles_.state[k].pending &&
+              origin.try_emplace(particles_.state[k].uid, particles_.origin[k]).second)
+            end_contacts_of(k);
+      }
+      const std::size_t logged = model_->log().breakages.size();
       broken_ += model_->apply_pending(particles_);
       structure_changed_ = true;
+      inherit_origins(logged, std::move(origin));
     }
     if (options_.bounds) {
       const auto& [lo, hi] = *options_.bounds;
       for (std::size_t k = 0; k < particles_.slots(); ++k)
-        if (particles_.alive[k] && ((particles_.position[k].array() < lo.array()).any() ||
-                                    (particles_.position[k].array() > hi.array()).any()))
+        if (particles_.alive[k] && !particles_.state[k].pending && // a parent leaves next step
+            ((particles_.position[k].array() < lo.array()).any() ||
+             (particles_.position[k].array() > hi.array()).any()))
           remove_particle(k);
     }
   }

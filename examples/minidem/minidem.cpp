@@ -2,8 +2,9 @@
 //
 //   minidem run SCENARIO.json --out DIR [--threads N] [--seed S]
 //
-// Writes DIR/particles_<step>.csv and .vtk snapshots (every output.every steps, and the last),
-// DIR/summary.json, and with breakage DIR/breakages.csv and DIR/damages.csv; optionally
+// Writes DIR/particles_<step>.csv and .vtk snapshots (the first, every output.every steps, and the
+// last), DIR/summary.json, with breakage DIR/breakages.csv, DIR/damages.csv and DIR/fines.csv
+// (the fines bank), with "cycles" DIR/cycles.csv (originals broken after each impact); optionally
 // DIR/final.data (LAMMPS data, atom_style sphere). A progress line goes to stderr.
 #include "lammps_data.hpp"
 #include "output.hpp"
@@ -43,8 +44,32 @@ int run(const std::string& file, const std::filesystem::path& out, int threads,
       minidem::output::write_vtk(minidem::output::numbered(out, "particles", eng.steps(), "vtk"),
                                  eng.store(), eng.time());
   };
-  if (s.output.every > 0)
-    snapshot();
+  snapshot();
+
+  // Repeated impacts (SPEC §12 IV.2): the original particles and how they started.
+  std::vector<std::pair<std::size_t, minidem::particle_init>> originals;
+  for (std::size_t k = 0; k < s.particles.size(); ++k)
+    originals.emplace_back(k, s.particles[k]); // build() gave them ids 0..n−1 in this order
+  std::ofstream cycles;
+  if (s.cycles > 0) {
+    cycles = minidem::output::open((out / "cycles.csv").string());
+    cycles << "cycle,time,broken,total\n";
+  }
+  std::size_t cycle = 0;
+  const auto end_cycle = [&] {
+    std::size_t intact = 0;
+    for (const auto& [id, init] : originals)
+      intact += eng.store().alive[id] && eng.store().state[id].uid == id + 1 ? 1 : 0;
+    cycles << ++cycle << ',' << eng.time() << ',' << originals.size() - intact << ','
+           << originals.size() << '\n';
+    const auto& p = eng.store();
+    for (std::size_t k = 0; k < p.slots(); ++k)
+      if (p.alive[k] && !p.state[k].pending && p.state[k].uid > originals.size())
+        eng.remove_particle(k); // a fragment
+    for (const auto& [id, init] : originals)
+      if (p.alive[id] && p.state[id].uid == id + 1)
+        eng.relocate(id, init.position, init.velocity, init.angular_velocity);
+  };
 
   eng.run(s.warmup); // untimed (benchmarks)
   const auto t0 = clock::now();
@@ -54,6 +79,8 @@ int run(const std::string& file, const std::filesystem::path& out, int threads,
   for (std::size_t k = 0; (s.duration ? eng.time() < *s.duration : k < steps); ++k) {
     particle_steps += eng.store().count();
     eng.step();
+    if (s.cycles > 0 && eng.time() >= double(cycle + 1) * s.cycle_period)
+      end_cycle();
     if (s.output.every > 0 && eng.steps() % s.output.every == 0)
       snapshot();
     const auto now = clock::now();
@@ -72,7 +99,7 @@ int run(const std::string& file, const std::filesystem::path& out, int threads,
   const double wall = std::chrono::duration<double>(clock::now() - t0).count();
   if (tty)
     std::fprintf(stderr, "\n");
-  if (s.output.every == 0 || eng.steps() % s.output.every != 0)
+  if (eng.steps() > 0 && (s.output.every == 0 || eng.steps() % s.output.every != 0))
     snapshot();
   if (s.output.lammps) {
     std::vector<double> densities;
@@ -85,6 +112,7 @@ int run(const std::string& file, const std::filesystem::path& out, int threads,
     std::ofstream b(out / "breakages.csv"), d(out / "damages.csv");
     m->log().write_breakages_csv(b);
     m->log().write_damages_csv(d);
+    minidem::output::write_fines_csv((out / "fines.csv").string(), m->fines(), eng.materials());
   }
   const auto summary = minidem::output::summary(eng, start_count, wall, particle_steps);
   std::ofstream(out / "summary.json") << summary.dump(2) << '\n';

@@ -28,18 +28,32 @@ inline std::ofstream open(const std::string& file) {
   return out;
 }
 
-/// id,uid,material,radius,mass,x,y,z,vx,vy,vz,wx,wy,wz of the alive particles.
+/// id,uid,origin,material,radius,mass,fracture_energy,x,y,z,vx,vy,vz,wx,wy,wz of the alive
+/// particles (origin: uid of the particle it was broken from; fracture_energy: Ef in J/kg, 0
+/// without breakage).
 inline void write_csv(const std::string& file, const particles& p) {
   auto out = open(file);
-  out << "id,uid,material,radius,mass,x,y,z,vx,vy,vz,wx,wy,wz\n";
+  out << "id,uid,origin,material,radius,mass,fracture_energy,x,y,z,vx,vy,vz,wx,wy,wz\n";
   for (std::size_t k = 0; k < p.slots(); ++k) {
     if (!p.alive[k])
       continue;
-    out << k << ',' << p.state[k].uid << ',' << p.material[k] << ',' << p.radius[k] << ','
-        << p.mass[k];
+    out << k << ',' << p.state[k].uid << ',' << p.origin[k] << ',' << p.material[k] << ','
+        << p.radius[k] << ',' << p.mass[k] << ',' << p.state[k].fracture_energy;
     for (const auto* v : {&p.position[k], &p.velocity[k], &p.angular_velocity[k]})
       out << ',' << (*v)[0] << ',' << (*v)[1] << ',' << (*v)[2];
     out << '\n';
+  }
+}
+
+/// material,upper_edge,mass of every class of the fines bank (SPEC §8), the pan's upper edge last.
+inline void write_fines_csv(const std::string& file, const dembreak::mass_balance::bank& bank,
+                            const std::vector<material>& materials) {
+  auto out = open(file);
+  out << "material,upper_edge,mass\n";
+  for (std::size_t m = 0; m < bank.materials(); ++m) {
+    const auto mass = bank.mass(m);
+    for (std::size_t k = 0; k < mass.size(); ++k)
+      out << materials[m].name << ',' << bank.upper_edge(k) << ',' << mass[k] << '\n';
   }
 }
 

@@ -44,6 +44,7 @@ public:
   std::vector<std::uint32_t> material;
   std::vector<std::uint8_t> alive;
   std::vector<dembreak::particle_state> state; // the breakage model's per-particle state
+  std::vector<std::uint64_t> origin;           // uid of the particle it was broken from at first
 
   /// Mass and momentum that entered and left through insert and remove (bookkeeping).
   struct flow {
@@ -86,6 +87,7 @@ public:
     material[id] = p.material;
     alive[id] = 1;
     state[id] = {};
+    origin[id] = 0;
     inserted.mass += m;
     inserted.momentum += m * p.velocity;
     return id;
@@ -122,6 +124,7 @@ private:
     material.resize(n);
     alive.resize(n);
     state.resize(n);
+    origin.resize(n);
   }
 
   std::vector<std::size_t> free_; // min-heap of free slots

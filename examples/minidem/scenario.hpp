@@ -16,14 +16,24 @@
 //                  "velocity": [..], "youngs_modulus": .., "poisson_ratio": .., "restitution": ..,
 //                  "friction": ..}],
 //   "particles": [{"type": "lattice", "origin": [..], "counts": [nx, ny, nz], "spacing": 0.011,
-//                  "radius": 0.005, "jitter": 0.0, "velocity": [..], "material": 0},
+//                  "radius": 0.005 | "radius_range": [0.0095, 0.0112] (uniform per particle),
+//                  "align": "centre" | "bottom" (origin z is the particles' lowest point),
+//                  "jitter": 0.0, "velocity": [..], "material": 0, "seed": 1,
+//                  "ball": {"radius": 0.04, "density": 7850, "gap": 0.0005,
+//                           "specific_energy": 900, contact constants as impactors}},
+//                  (a drop-weight ball per particle, "gap" above it along gravity, arriving
+//                  with kinetic energy specific_energy (J/kg) × the particle's mass)
 //                 {"type": "list", "particles": [{"position": [..], "radius": .., "velocity": [..],
 //                  "material": 0}]},
 //                 {"type": "lammps_data", "file": "bed.data", "material": 0}],
 //   "run": {"steps": 1000} | {"time": 0.01}, optional "warmup": 500 (untimed steps first),
+//   "cycles": {"count": 10, "period": 3e-4},  instead of "run": repeated impacts; at the end of
+//                  each period fragments are removed and the surviving original particles are
+//                  put back where they started, with their initial velocities (SPEC §12 IV.2)
 //   "output": {"every": 100, "csv": true, "vtk": true, "lammps_data": false},
 //   "breakage": {"enabled": true, "seed": 1, "min_size": 0.0, "min_relative_size": 0.0,
-//                "sibling_coefficient": 0.2, "families_per_t10": 100}
+//                "sibling_coefficient": 0.2, "families_per_t10": 100,
+//                "mass_balance": "fines_bank" | "to_finest" | "discard"}
 // }
 // With "breakage" absent or "enabled": false, minidem is a plain DEM.
 #pragma once
@@ -32,6 +42,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <numbers>
 #include <optional>
 #include <string>
 #include <vector>
@@ -56,9 +67,12 @@ struct scenario {
   std::size_t steps = 0;
   std::optional<double> duration; // s, instead of steps
   std::size_t warmup = 0;         // steps run before the timed ones (not in wall_time)
+  std::size_t cycles = 0;         // repeated impacts: number of periods (0: none)
+  double cycle_period = 0.0;
   output_options output;
   bool breakage = false;
   dembreak::model_options model;
+  dembreak::mass_balance::selectable mass_balance;
   vec3 box_lo = vec3::Zero(), box_hi = vec3::Zero(); // for LAMMPS output
 };
 
@@ -118,6 +132,18 @@ inline void read_contact_constants(const json_object& o, body& b) {
   b.friction = ranged(o, "friction", 0.0, huge, 0.5);
 }
 
+/// A steel-ball body from its radius, density and contact constants (centre and velocity unset).
+inline body impactor(const json_object& w, const std::string& fallback_name) {
+  body b;
+  b.kind = body::shape::sphere;
+  b.name = w.has("name") ? w.string("name") : fallback_name;
+  b.ball.radius = ranged(w, "radius", 0.0, huge, {}, true);
+  const double rho = ranged(w, "density", 0.0, huge, 7850.0, true);
+  b.ball.mass = rho * 4.0 / 3.0 * std::numbers::pi * std::pow(b.ball.radius, 3);
+  read_contact_constants(w, b);
+  return b;
+}
+
 } // namespace detail
 
 /// Reads a scenario file.
@@ -128,7 +154,7 @@ inline void read_contact_constants(const json_object& o, body& b) {
   const auto dir = file.parent_path();
   const json_object top(j, src, "");
   top.allow_only({"materials", "contact", "gravity", "time_step", "skin", "bounds", "walls",
-                  "impactors", "particles", "run", "output", "breakage", "threads"});
+                  "impactors", "particles", "run", "cycles", "output", "breakage", "threads"});
   scenario s;
 
   const auto& mats = top.member("materials");
@@ -192,16 +218,10 @@ inline void read_contact_constants(const json_object& o, body& b) {
     const auto w = element(top, "impactors", imps[k], k, src);
     w.allow_only({"name", "centre", "radius", "density", "velocity", "fixed", "youngs_modulus",
                   "poisson_ratio", "restitution", "friction"});
-    body b;
-    b.kind = body::shape::sphere;
-    b.name = w.has("name") ? w.string("name") : "impactor" + std::to_string(k);
+    body b = impactor(w, "impactor" + std::to_string(k));
     b.ball.centre = vector3(w, "centre");
-    b.ball.radius = ranged(w, "radius", 0.0, huge, {}, true);
-    const double rho = ranged(w, "density", 0.0, huge, 7850.0, true);
-    b.ball.mass = rho * 4.0 / 3.0 * std::numbers::pi * std::pow(b.ball.radius, 3);
     b.ball.velocity = vector3(w, "velocity", vec3::Zero());
     b.ball.fixed = flag(w, "fixed", false);
-    read_contact_constants(w, b);
     s.bodies.push_back(b);
   }
 
@@ -214,17 +234,40 @@ inline void read_contact_constants(const json_object& o, body& b) {
     const auto p = element(top, "particles", sources[k], k, src);
     const std::string type = p.string("type");
     if (type == "lattice") {
-      p.allow_only({"type", "origin", "counts", "spacing", "radius", "jitter", "velocity",
-                    "material", "seed"});
+      p.allow_only({"type", "origin", "counts", "spacing", "radius", "radius_range", "align",
+                    "jitter", "velocity", "material", "seed", "ball"});
       const vec3 origin = vector3(p, "origin");
       const auto n = p.array<double>("counts");
       if (n.size() != 3 || n[0] < 1 || n[1] < 1 || n[2] < 1)
         p.fail("counts", "three whole numbers >= 1");
       const double spacing = ranged(p, "spacing", 0.0, huge, {}, true);
-      const double r = ranged(p, "radius", 0.0, huge, {}, true);
+      std::pair<double, double> radii;
+      if (p.has("radius_range")) {
+        const auto r = p.array<double>("radius_range");
+        if (r.size() != 2 || !(r[0] > 0.0 && r[0] <= r[1] && r[1] < huge))
+          p.fail("radius_range", "[min, max] with 0 < min <= max (m)");
+        radii = {r[0], r[1]};
+      } else {
+        radii.first = radii.second = ranged(p, "radius", 0.0, huge, {}, true);
+      }
+      const std::string align = p.has("align") ? p.string("align") : "centre";
+      if (align != "centre" && align != "bottom")
+        p.fail("align", "\"centre\" or \"bottom\" (got '" + align + "')");
       const double jitter = ranged(p, "jitter", 0.0, huge, 0.0);
       const vec3 v = vector3(p, "velocity", vec3::Zero());
       const auto mat = std::uint32_t(count(p, "material", nm, 0));
+      std::optional<body> ball;
+      double ball_gap = 0.0, ball_energy = 0.0;
+      if (p.has("ball")) {
+        const auto w = p.object("ball");
+        w.allow_only({"radius", "density", "gap", "specific_energy", "youngs_modulus",
+                      "poisson_ratio", "restitution", "friction"});
+        ball = impactor(w, "ball");
+        ball_gap = ranged(w, "gap", 0.0, huge, 5e-4);
+        ball_energy = ranged(w, "specific_energy", 0.0, huge, {}, true);
+        if (!(s.engine.gravity.norm() > 0.0))
+          top.fail("gravity", "non-zero when a source has drop-weight balls");
+      }
       std::uint64_t state = count(p, "seed", 1e15, 1) * 0x9E3779B97F4A7C15ull + 1;
       const auto uniform = [&] { // splitmix64 → [-1, 1)
         std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
@@ -238,7 +281,26 @@ inline void read_contact_constants(const json_object& o, body& b) {
             vec3 pos = origin + spacing * vec3(double(x), double(y), double(z));
             for (int a = 0; a < 3; ++a)
               pos[a] += jitter * uniform();
+            const double r = radii.first + (radii.second - radii.first) * 0.5 * (uniform() + 1.0);
+            if (align == "bottom")
+              pos[2] += r;
             s.particles.push_back({.position = pos, .velocity = v, .radius = r, .material = mat});
+            if (ball) {
+              // Kinetic energy on arrival = specific_energy · m_p, counting the fall over the gap
+              // (the ball's actual potential energy, SPEC §12 IV.3.2).
+              const vec3 down = s.engine.gravity.normalized();
+              const double m_p =
+                  *s.materials[mat].density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+              const double k0 =
+                  ball_energy * m_p - ball->ball.mass * s.engine.gravity.norm() * ball_gap;
+              if (!(k0 > 0.0))
+                p.fail("ball", "a gap the ball falls less than the drop height over");
+              body b = *ball;
+              b.name = "ball " + std::to_string(s.particles.size() - 1);
+              b.ball.centre = pos - down * (r + ball_gap + b.ball.radius);
+              b.ball.velocity = down * std::sqrt(2.0 * k0 / b.ball.mass);
+              s.bodies.push_back(b);
+            }
           }
     } else if (type == "list") {
       p.allow_only({"type", "particles"});
@@ -287,13 +349,23 @@ inline void read_contact_constants(const json_object& o, body& b) {
   s.box_lo = lo;
   s.box_hi = hi;
 
-  const auto run = top.object("run");
-  run.allow_only({"steps", "time", "warmup"});
-  s.warmup = count(run, "warmup", 1e15, 0);
-  if (run.has("time"))
-    s.duration = ranged(run, "time", 0.0, huge, {}, true);
-  else
-    s.steps = count(run, "steps", 1e15);
+  if (top.has("cycles")) {
+    if (top.has("run"))
+      top.fail("run", "absent when \"cycles\" gives the run length");
+    const auto c = top.object("cycles");
+    c.allow_only({"count", "period"});
+    s.cycles = count(c, "count", 1e9);
+    s.cycle_period = ranged(c, "period", 0.0, huge, {}, true);
+    s.duration = double(s.cycles) * s.cycle_period;
+  } else {
+    const auto run = top.object("run");
+    run.allow_only({"steps", "time", "warmup"});
+    s.warmup = count(run, "warmup", 1e15, 0);
+    if (run.has("time"))
+      s.duration = ranged(run, "time", 0.0, huge, {}, true);
+    else
+      s.steps = count(run, "steps", 1e15);
+  }
 
   if (top.has("output")) {
     const auto o = top.object("output");
@@ -307,7 +379,7 @@ inline void read_contact_constants(const json_object& o, body& b) {
   if (top.has("breakage")) {
     const auto b = top.object("breakage");
     b.allow_only({"enabled", "seed", "min_size", "min_relative_size", "sibling_coefficient",
-                  "families_per_t10"});
+                  "families_per_t10", "mass_balance"});
     s.breakage = flag(b, "enabled", true);
     s.model.seed = count(b, "seed", 1e15, 0);
     s.model.min_size = ranged(b, "min_size", 0.0, huge, 0.0);
@@ -315,6 +387,13 @@ inline void read_contact_constants(const json_object& o, body& b) {
     s.model.sibling_coefficient = ranged(b, "sibling_coefficient", 0.0, 1.0, 0.2, true);
     if (b.has("families_per_t10"))
       s.model.family_table.families = count(b, "families_per_t10", 100000);
+    if (b.has("mass_balance")) {
+      try {
+        s.mass_balance.choice = dembreak::mass_balance::policy_named(b.string("mass_balance"));
+      } catch (const dembreak::invalid_parameter&) {
+        b.fail("mass_balance", "one of fines_bank, to_finest, discard");
+      }
+    }
   }
   return s;
 }
@@ -326,7 +405,7 @@ inline void read_contact_constants(const json_object& o, body& b) {
     mats.push_back({m.name, *m.density, {m.elastic->youngs_modulus, m.elastic->poisson_ratio}});
   engine e(mats, s.engine);
   if (s.breakage)
-    e.enable_breakage(s.materials, s.model);
+    e.enable_breakage(s.materials, s.model, s.mass_balance);
   for (const auto& b : s.bodies)
     e.add_body(b);
   for (const auto& p : s.particles)
