@@ -64,7 +64,8 @@ public:
     const std::size_t n = radii.size();
     if (n == 0)
       return;
-    // An orthonormal pair (u, w) spanning the plane ⟂ normal.
+    // `centres` holds offsets from c_p until the end. An orthonormal pair (u, w) spans the
+    // plane ⟂ normal.
     const Eigen::Vector3d u = normal.unitOrthogonal();
     const Eigen::Vector3d w = normal.cross(u);
     const std::size_t k_plane = std::min<std::size_t>(n, std::size_t(p_.in_plane));
@@ -72,52 +73,87 @@ public:
     for (std::size_t j = 0; j < k_plane; ++j) {
       const double angle = phase + 2.0 * std::numbers::pi * double(j) / double(k_plane);
       const double rho = k_plane == 1 ? 0.0 : reach(r_p, radii[j]);
-      centres[j] = c_p + rho * (std::cos(angle) * u + std::sin(angle) * w);
+      centres[j] = rho * (std::cos(angle) * u + std::sin(angle) * w);
     }
-    for (std::size_t j = k_plane; j < n; ++j) {
-      double best = std::numeric_limits<double>::infinity();
-      for (int t = 0; t < p_.candidates && best > 0.0; ++t) {
-        const Eigen::Vector3d c = c_p + uniform_in_ball(reach(r_p, radii[j]), rng);
-        const double o = overlap_with(c, radii[j], centres.first(j), radii.first(j), best);
-        if (o < best) {
-          best = o;
-          centres[j] = c;
-        }
-      }
-    }
-    centre_mass(c_p, r_p, radii, centres, k_plane < n ? k_plane : 0);
+    for (std::size_t j = k_plane; j < n; ++j)
+      centres[j] = best_candidate(r_p, radii.first(j + 1), centres.first(j), rng);
+    centre_mass(r_p, radii, centres, k_plane < n ? k_plane : 0);
+    for (auto& c : centres)
+      c += c_p;
   }
 
 private:
+  /// Four candidates on the 2^21 grid of the cube [−1, 1]³: odd integers s ∈ (−2^21, 2^21), the
+  /// point being s·2^−21 times the radius of the ball.
+  struct grid_points {
+    Eigen::Array4i x = Eigen::Array4i::Zero(), y = Eigen::Array4i::Zero(),
+                   z = Eigen::Array4i::Zero();
+  };
+  static constexpr std::int64_t side = std::int64_t{1} << 21;
+
   /// Largest allowed distance of a fragment centre from the parent's.
   static double reach(double r_p, double r) { return std::max(0.0, r_p - r); }
 
-  /// A uniform point in the ball of radius `rho` about the origin, by rejection from the cube
-  /// (6/π ≈ 1.9 tries on average). A candidate position needs no 53-bit coordinates: each try
-  /// takes its three from one 64-bit draw, 21 bits each (2^−20 of the parent radius).
-  static Eigen::Vector3d uniform_in_ball(double rho, random::stream& rng) {
-    constexpr std::uint64_t mask = (std::uint64_t{1} << 21) - 1;
-    constexpr double scale = 1.0 / double(std::uint64_t{1} << 20);
-    auto coordinate = [&](std::uint64_t bits, int k) {
-      return (double((bits >> (21 * k)) & mask) + 0.5) * scale - 1.0; // in (−1, 1)
-    };
-    Eigen::Vector3d p;
-    do {
-      const std::uint64_t bits = rng.bits();
-      p = {coordinate(bits, 0), coordinate(bits, 1), coordinate(bits, 2)};
-    } while (p.squaredNorm() > 1.0);
-    return rho * p;
+  /// The offset for the last of `radii` given the `placed` offsets of the others: the candidate
+  /// of least overlap sum with them, the earlier on a tie (so the first without overlap wins).
+  /// Candidates are scored four at a time, without branches.
+  Eigen::Vector3d best_candidate(double r_p, std::span<const double> radii,
+                                 std::span<const Eigen::Vector3d> placed,
+                                 random::stream& rng) const {
+    using lanes = Eigen::Array4d;
+    const double r = radii.back();
+    const double unit = reach(r_p, r) / double(side); // m per grid step
+    Eigen::Vector3d chosen = Eigen::Vector3d::Zero();
+    double best = std::numeric_limits<double>::infinity();
+    for (int first = 0; first < p_.candidates && best > 0.0; first += 4) {
+      const int m = std::min(4, p_.candidates - first);
+      const grid_points c = uniform_in_ball(m, rng);
+      const lanes x = c.x.cast<double>() * unit;
+      const lanes y = c.y.cast<double>() * unit;
+      const lanes z = c.z.cast<double>() * unit;
+      lanes sum = lanes::Zero();
+      for (std::size_t k = 0; k < placed.size(); ++k) {
+        const Eigen::Vector3d& q = placed[k];
+        const lanes d2 = (x - q.x()).square() + (y - q.y()).square() + (z - q.z()).square();
+        sum += ((r + radii[k]) - d2.sqrt()).max(0.0);
+      }
+      for (int t = 0; t < m; ++t)
+        if (sum[t] < best) {
+          best = sum[t];
+          chosen = {x[t], y[t], z[t]};
+        }
+    }
+    return chosen;
   }
 
-  /// Moves the mass centre onto c_p by shifting fragments `first`.. (mass ∝ r³), then shrinks
-  /// the offsets about c_p until every centre is within its bound (this keeps the mass centre).
-  static void centre_mass(const Eigen::Vector3d& c_p, double r_p, std::span<const double> radii,
-                          std::span<Eigen::Vector3d> centres, std::size_t first) {
+  /// `m` ≤ 4 uniform points in the unit ball by rejection from the cube (6/π ≈ 1.9 tries each on
+  /// average). A candidate position needs no 53-bit coordinates: each try takes its three from
+  /// one 64-bit draw, 21 bits each; the test |s|² ≤ 2^42 is exact in integers.
+  static grid_points uniform_in_ball(int m, random::stream& rng) {
+    grid_points c;
+    for (int t = 0; t < m;) { // a try is written to lane t and kept if inside the ball
+      const std::uint64_t bits = rng.bits();
+      auto coordinate = [&](int k) {
+        return 2 * std::int64_t((bits >> (21 * k)) & std::uint64_t(side - 1)) + 1 - side;
+      };
+      const std::int64_t x = coordinate(0), y = coordinate(1), z = coordinate(2);
+      c.x[t] = int(x);
+      c.y[t] = int(y);
+      c.z[t] = int(z);
+      t += x * x + y * y + z * z <= side * side ? 1 : 0;
+    }
+    return c;
+  }
+
+  /// Moves the mass centre onto the parent's by shifting `offsets` from `first` on (mass ∝ r³),
+  /// then shrinks all offsets until every centre is within its bound (this keeps the mass centre).
+  static void centre_mass(double r_p, std::span<const double> radii,
+                          std::span<Eigen::Vector3d> offsets, std::size_t first) {
     Eigen::Vector3d moment = Eigen::Vector3d::Zero();
     double shifted = 0.0;
     for (std::size_t j = 0; j < radii.size(); ++j) {
       const double m = radii[j] * radii[j] * radii[j];
-      moment += m * (centres[j] - c_p);
+      moment += m * offsets[j];
       if (j >= first)
         shifted += m;
     }
@@ -125,14 +161,15 @@ private:
     double scale = 1.0;
     for (std::size_t j = 0; j < radii.size(); ++j) {
       if (j >= first)
-        centres[j] -= shift;
-      const double d = (centres[j] - c_p).norm();
-      if (d > reach(r_p, radii[j]))
-        scale = std::min(scale, reach(r_p, radii[j]) / d);
+        offsets[j] -= shift;
+      const double bound = reach(r_p, radii[j]);
+      const double d2 = offsets[j].squaredNorm();
+      if (d2 > bound * bound)
+        scale = std::min(scale, bound / std::sqrt(d2));
     }
     if (scale < 1.0)
-      for (auto& c : centres)
-        c = c_p + scale * (c - c_p);
+      for (auto& o : offsets)
+        o *= scale;
   }
 
   params p_;
