@@ -117,11 +117,13 @@ private:
         const lanes d2 = (x - q.x()).square() + (y - q.y()).square() + (z - q.z()).square();
         sum += ((r + radii[k]) - d2.sqrt()).max(0.0);
       }
-      for (int t = 0; t < m; ++t)
-        if (sum[t] < best) {
-          best = sum[t];
-          chosen = {x[t], y[t], z[t]};
-        }
+      int pick = -1; // conditional moves rather than unpredictable branches
+      for (int t = 0; t < m; ++t) {
+        pick = sum[t] < best ? t : pick;
+        best = std::min(sum[t], best);
+      }
+      if (pick >= 0)
+        chosen = {x[pick], y[pick], z[pick]};
     }
     return chosen;
   }
