@@ -366,6 +366,46 @@ TEST_CASE("siblings: scaled repulsion until a fragment overlaps no sibling (SPEC
   CHECK(b.fragments == s.particles.size() - 1);
 }
 
+TEST_CASE("siblings: groups, largest overlap and stored energy match a pass over the fragments") {
+  model_type model({copper_ore(), pellet()}, {.seed = 13, .family_table = {.families = 20}});
+  auto s = random_store(model, 300, 7);
+  for (std::size_t id = 0; id < 300; ++id)
+    hit(model, s, id, 1.0 + 20.0 * double(id) / 300.0);
+  model.apply_pending(s);
+  std::vector<std::vector<std::size_t>> children(300);
+  for (std::size_t j = 300; j < s.particles.size(); ++j)
+    children.at(s.particles[j].parent).push_back(j);
+  std::size_t grouped = 0, free = 0;
+  for (const auto& b : model.log().breakages) {
+    const auto parent = std::size_t(b.uid - 1000); // random_store's uids
+    const auto& f = children.at(parent);
+    const auto& elastic = *model.material_of(b.material).elastic;
+    REQUIRE(f.size() == b.fragments);
+    double max_overlap = 0.0, stored = 0.0;
+    std::vector<bool> touches(f.size(), false);
+    for (std::size_t a = 0; a < f.size(); ++a)
+      for (std::size_t c = a + 1; c < f.size(); ++c) {
+        const auto& p = s.particles[f[a]];
+        const auto& q = s.particles[f[c]];
+        const double overlap = 0.5 * (p.diameter + q.diameter) - (p.position - q.position).norm();
+        if (overlap <= 0.0)
+          continue;
+        touches[a] = touches[c] = true;
+        max_overlap = std::max(max_overlap, overlap);
+        stored += hertz_energy{}(0.5 * p.diameter, 0.5 * q.diameter, overlap, elastic);
+      }
+    for (std::size_t a = 0; a < f.size(); ++a) {
+      CHECK(s.particles[f[a]].state.sibling_group == (touches[a] ? b.uid : 0u));
+      (touches[a] ? grouped : free) += 1;
+    }
+    CHECK(b.max_sibling_overlap == doctest::Approx(max_overlap).epsilon(1e-12));
+    CHECK(b.sibling_energy == doctest::Approx(stored).epsilon(1e-12));
+  }
+  CHECK(model.log().breakages.size() == 300);
+  CHECK(grouped > 1000);
+  CHECK(free > 10); // both outcomes occur
+}
+
 TEST_CASE("the event log writes CSV with a header and one row per event") {
   model_type model({copper_ore()}, {.seed = 12, .family_table = {.families = 10}});
   vector_store s;

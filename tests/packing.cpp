@@ -4,6 +4,7 @@
 #include <doctest/doctest.h>
 
 #include <algorithm>
+#include <iterator>
 #include <vector>
 
 using namespace dembreak;
@@ -74,15 +75,20 @@ TEST_CASE("two in the plane when asked, and a lone fragment at the centre") {
 }
 
 TEST_CASE("more candidates give less overlap (rejection sampling prefers less overlap)") {
-  const packing::overlap one({.candidates = 1});
-  const packing::overlap eight({.candidates = 8});
-  double with_one = 0.0, with_eight = 0.0;
-  for (std::uint64_t key = 0; key < 300; ++key) {
-    // Small fragments (as below the largest classes of a family), where free space exists.
-    with_one += total_overlap(place(one, key, {0, 0, 0}, 1.0, {0, 0, 1}, 0.05, 0.25));
-    with_eight += total_overlap(place(eight, key, {0, 0, 0}, 1.0, {0, 0, 1}, 0.05, 0.25));
+  // Candidates are scored in groups of four: 5 and 8 need a second group, 5 a partial one.
+  const int counts[] = {1, 2, 4, 5, 8};
+  double totals[std::size(counts)] = {};
+  for (std::size_t c = 0; c < std::size(counts); ++c) {
+    const packing::overlap packer({.candidates = counts[c]});
+    for (std::uint64_t key = 0; key < 300; ++key)
+      // Small fragments (as below the largest classes of a family), where free space exists.
+      totals[c] += total_overlap(place(packer, key, {0, 0, 0}, 1.0, {0, 0, 1}, 0.05, 0.25));
   }
-  CHECK(with_eight < 0.8 * with_one);
+  for (std::size_t c = 1; c < std::size(counts); ++c) {
+    CAPTURE(counts[c]);
+    CHECK(totals[c] < totals[c - 1]);
+  }
+  CHECK(totals[4] < 0.8 * totals[0]);
 }
 
 TEST_CASE("invalid packing parameters are rejected by name") {
