@@ -1,6 +1,6 @@
 // minidem: the reference DEM engine of dembreak (issue 5, DESIGN "The reference mini-DEM").
 //
-//   minidem run SCENARIO.json --out DIR [--threads N] [--seed S]
+//   minidem run SCENARIO.json --out DIR [--threads N] [--seed S] [--set /json/pointer=VALUE]...
 //
 // Writes DIR/particles_<step>.csv and .vtk snapshots (the first, every output.every steps, and the
 // last), DIR/summary.json, with breakage DIR/breakages.csv, DIR/damages.csv and DIR/fines.csv
@@ -23,14 +23,23 @@
 namespace {
 
 int run(const std::string& file, const std::filesystem::path& out, int threads,
-        std::optional<std::uint64_t> seed) {
+        std::optional<std::uint64_t> seed, const std::vector<std::string>& sets) {
   using clock = std::chrono::steady_clock;
-  auto s = minidem::scenario::read(file);
+  auto s = minidem::scenario::read(file, sets);
   if (threads > 0)
     s.engine.threads = threads;
   if (seed)
     s.model.seed = *seed;
   std::filesystem::create_directories(out);
+  { // The scenario as run (after --set), material files by absolute path, for post-processing.
+    auto j = minidem::scenario::load(file, sets);
+    for (auto& m : j["materials"])
+      m["file"] = std::filesystem::absolute(std::filesystem::path(file).parent_path() /
+                                            m["file"].get<std::string>())
+                      .lexically_normal()
+                      .string();
+    std::ofstream(out / "scenario.json") << j.dump(2) << '\n';
+  }
   auto eng = minidem::scenario::build(s);
   const std::size_t start_count = eng.store().count();
   const std::size_t steps =
@@ -136,10 +145,14 @@ int main(int argc, char** argv) {
   cmd->add_option("--threads", threads, "threads of the force loop (default: the scenario's, 1)")
       ->check(CLI::Range(1, 1024));
   auto* seed_opt = cmd->add_option("--seed", seed, "seed of the breakage model");
+  std::vector<std::string> sets;
+  cmd->add_option("--set", sets,
+                  "replace a scenario value first: /json/pointer=VALUE (JSON), e.g. "
+                  "/particles/0/counts=[50,40,1]");
   CLI11_PARSE(app, argc, argv);
   try {
     return run(scenario_file, out_dir, threads,
-               seed_opt->count() ? std::optional<std::uint64_t>(seed) : std::nullopt);
+               seed_opt->count() ? std::optional<std::uint64_t>(seed) : std::nullopt, sets);
   } catch (const std::exception& e) {
     std::cerr << "minidem: " << e.what() << '\n';
     return 2;

@@ -146,10 +146,31 @@ inline body impactor(const json_object& w, const std::string& fallback_name) {
 
 } // namespace detail
 
-/// Reads a scenario file.
-[[nodiscard]] inline scenario read(const std::filesystem::path& file) {
+/// The JSON of a scenario file after `sets` ("/json/pointer=VALUE", VALUE in JSON), each
+/// replacing one value, e.g. "/particles/0/ball/specific_energy=900".
+[[nodiscard]] inline nlohmann::json load(const std::filesystem::path& file,
+                                         const std::vector<std::string>& sets = {}) {
+  auto j = dembreak::io::read_json(file);
+  for (const auto& set : sets) {
+    const auto eq = set.find('=');
+    try {
+      if (eq == std::string::npos)
+        throw std::invalid_argument("no '='");
+      j[nlohmann::json::json_pointer(set.substr(0, eq))] =
+          nlohmann::json::parse(set.substr(eq + 1));
+    } catch (const std::exception& e) {
+      throw std::invalid_argument(file.string() + ": --set '" + set +
+                                  "' is not /json/pointer=JSON-value (" + e.what() + ")");
+    }
+  }
+  return j;
+}
+
+/// Reads a scenario file, with `sets` applied first (see load).
+[[nodiscard]] inline scenario read(const std::filesystem::path& file,
+                                   const std::vector<std::string>& sets = {}) {
   using namespace detail;
-  const auto j = dembreak::io::read_json(file);
+  const auto j = load(file, sets);
   const std::string src = file.string();
   const auto dir = file.parent_path();
   const json_object top(j, src, "");

@@ -1,0 +1,262 @@
+#!/usr/bin/env python3
+"""Checks minidem runs of the dissertation's verification cases against the theory (SPEC §12) and
+draws their figures. Each run folder gets validation.json, a list of
+{"metric", "value", "bound", "pass"} (bound null: recorded, not checked), and a PNG figure.
+
+  validate.py fracture_energy RUN         IV.1: KS test of the Ef given, per material and size
+  validate.py pellet_drops RUN [RUN...]   IV.2: cumulative broken per impact vs II.7-II.8
+  validate.py dwt RUN [RUN...]            IV.3.2: product size distribution vs III.6 + appearance
+
+RUN is a folder written by `minidem run` (it holds scenario.json, the scenario as run). The exit
+status is 1 if a checked metric fails. The theory is examples/validation/theory.py (scipy).
+"""
+import argparse
+import csv
+import json
+import math
+import sys
+from collections import defaultdict
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from scipy import stats  # noqa: E402
+
+import theory  # noqa: E402
+
+KS_ALPHA = 0.01
+SIGMAS = 3.0  # binomial standard deviations (IV.2)
+PSD_POINTS = 3.0  # percentage points (IV.3.2)
+T10_POINTS = 2.0
+LEDGER = 1e-12
+
+
+def rows(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def scenario(run):
+    s = json.loads((run / "scenario.json").read_text())
+    s["material_data"] = [json.loads(Path(m["file"]).read_text()) for m in s["materials"]]
+    return s
+
+
+def snapshots(run):
+    files = sorted(run.glob("particles_*.csv"))
+    if not files:
+        sys.exit(f"validate.py: {run} has no particles_*.csv (run minidem with output.csv true)")
+    return rows(files[0]), rows(files[-1])
+
+
+def check(metric, value, bound, ok):
+    return {"metric": metric, "value": value, "bound": bound, "pass": bool(ok)}
+
+
+def ledger_check(run):
+    s = json.loads((run / "summary.json").read_text())["mass"]
+    error = abs(s["initial"] - s["particles"] - s["fines"] - s["lost"]) / s["initial"]
+    return check("mass ledger: |initial - particles - fines - lost| / initial", error, LEDGER,
+                 error <= LEDGER)
+
+
+def finish(run, checks):
+    (run / "validation.json").write_text(json.dumps(checks, indent=2) + "\n")
+    for c in checks:
+        flag = "    " if c["bound"] is None else ("pass" if c["pass"] else "FAIL")
+        print(f"{flag}  {run.name}: {c['metric']} = {c['value']:.6g}"
+              + ("" if c["bound"] is None else f" (bound {c['bound']:.6g})"))
+    return all(c["pass"] for c in checks)
+
+
+def fracture_energy(run):
+    """IV.1: the Ef each particle was given (first snapshot) against II.1 truncated (III.1)."""
+    s = scenario(run)
+    first, _ = snapshots(run)
+    sets = defaultdict(list)
+    for r in first:
+        sets[(int(r["material"]), 2 * float(r["radius"]))].append(float(r["fracture_energy"]))
+    checks = []
+    fig, axes = plt.subplots(1, len(s["material_data"]), figsize=(11, 4.2))
+    for (mat, d), ef in sorted(sets.items()):
+        m = s["material_data"][mat]
+        test = stats.kstest(ef, lambda e: theory.fracture_energy_cdf(m, d, e))
+        checks.append(check(f"KS p-value, {m['name']}, d = {d * 1e3:g} mm, n = {len(ef)}",
+                            test.pvalue, KS_ALPHA, test.pvalue > KS_ALPHA))
+        ax = axes[mat]
+        e = np.sort(ef)
+        line = ax.plot(e, theory.fracture_energy_cdf(m, d, e) * 100, lw=1.5)[0]
+        ax.plot(e[::max(1, len(e) // 60)], (np.arange(1, len(e) + 1) / len(e) * 100)[::max(1, len(e) // 60)],
+                "o", ms=3, color=line.get_color(), label=f"{d * 1e3:g} mm")
+        ax.set(xscale="log", xlabel="specific fracture energy (J/kg)", ylabel="cumulative (%)",
+               title=m["name"])
+        ax.legend(title="points: minidem, lines: II.1")
+    fig.tight_layout()
+    fig.savefig(run / "fracture_energy.png", dpi=110)
+    return finish(run, checks + [ledger_check(run)])
+
+
+def impact_energies(run, n):
+    """Per original particle (uid 1..n), the specific energy (J/kg) of each impact in order:
+    damages give E_ef/m = x · Ef_before, Ef_before = Ef_after/(1 − D); the breakage gives e_ef/m."""
+    energies = defaultdict(list)
+    for r in rows(run / "damages.csv"):
+        uid = int(r["uid"])
+        if uid <= n:
+            energies[uid].append(float(r["ratio"]) * float(r["fracture_energy"])
+                                 / (1 - float(r["damage"])))
+    for r in rows(run / "breakages.csv"):
+        uid = int(r["uid"])
+        if uid <= n:
+            energies[uid].append(float(r["e_ef"]) / float(r["mass"]))
+    return energies
+
+
+def survival_thresholds(m, d, e, gamma):
+    """T[i, k]: particle i is broken within impacts 1..k+1 iff its initial Ef <= T[i, k] (II.7-II.8:
+    broken when E >= Ef, else Ef <- Ef (1 - D(E/Ef))). Bisection in log Ef, all particles at once."""
+    xs, ds = theory.damage_table(gamma)
+    trunc = m["fracture_energy"].get("truncation") or 4.0
+    n, impacts = e.shape
+    out = np.empty((n, impacts))
+    for k in range(impacts):
+        lo, hi = np.full(n, math.log(1e-9)), np.full(n, math.log(trunc * theory.e50(m, d) * 10))
+        for _ in range(80):
+            mid = 0.5 * (lo + hi)
+            ef, survives = np.exp(mid), np.ones(n, bool)
+            for j in range(k + 1):
+                survives &= e[:, j] < ef
+                x = np.where(survives, e[:, j] / ef, 0.0)
+                ef = ef * (1 - np.interp(x, xs, ds))
+            hi, lo = np.where(survives, mid, hi), np.where(survives, lo, mid)
+        out[:, k] = np.exp(hi)
+    return out
+
+
+def pellet_drops(runs):
+    ok = True
+    fig, ax = plt.subplots(figsize=(6, 4.2))
+    for run in runs:
+        s = scenario(run)
+        m = s["material_data"][0]
+        first, _ = snapshots(run)
+        n = len(first)
+        d = 2 * float(first[0]["radius"])
+        cycles = rows(run / "cycles.csv")
+        impacts = len(cycles)
+        energies = impact_energies(run, n)
+        counts = [len(energies[u]) for u in range(1, n + 1)]
+        e = np.full((n, impacts), np.nan)
+        for u in range(1, n + 1):
+            v = energies[u][:impacts]
+            e[u - 1, :len(v)] = v
+        # After a particle broke its later energies are unknown (and irrelevant to whether it broke
+        # by then); use that impact's mean over the particles still there.
+        mean = np.nanmean(e, axis=0)
+        e = np.where(np.isnan(e), mean, e)
+        p = theory.fracture_energy_cdf(m, d, survival_thresholds(m, d, e, m["damage"]["gamma"]))
+        expected, sd = p.sum(axis=0), np.sqrt((p * (1 - p)).sum(axis=0))
+        simulated = np.array([int(c["broken"]) for c in cycles])
+        height = float(s["particles"][0]["velocity"][2]) ** 2 / (2 * 9.81)
+        checks = [check(f"h = {height:.2f} m, impact {k + 1}: broken {simulated[k]} of {n}, theory "
+                        f"{expected[k]:.1f}; |difference| / sd", abs(simulated[k] - expected[k]) / sd[k],
+                        SIGMAS, abs(simulated[k] - expected[k]) <= SIGMAS * sd[k])
+                  for k in range(impacts)]
+        checks.append(check("impacts recorded per particle beyond the cycles (should be 0)",
+                            float(sum(max(0, c - impacts) for c in counts)), 0.0,
+                            all(c <= impacts for c in counts)))
+        checks.append(check("mean specific energy of impact 1 (J/kg)", float(mean[0]), None, True))
+        checks.append(ledger_check(run))
+        ok &= finish(run, checks)
+        k = np.arange(1, impacts + 1)
+        line = ax.plot(k, 100 * expected / n, lw=1.5, label=f"II.7-II.8, {height:.1f} m")[0]
+        ax.fill_between(k, 100 * (expected - SIGMAS * sd) / n, 100 * (expected + SIGMAS * sd) / n,
+                        color=line.get_color(), alpha=0.2, lw=0)
+        ax.plot(k, 100 * simulated / n, "o", color=line.get_color(), label=f"minidem, {height:.1f} m")
+    ax.set(xlabel="number of impacts", ylabel="cumulative broken (%)", ylim=(0, 100))
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(runs[0] / "pellet_drops.png", dpi=110)
+    return ok
+
+
+def dwt(runs):
+    ok = True
+    fig, ax = plt.subplots(figsize=(6.4, 4.6))
+    for run in runs:
+        s = scenario(run)
+        m = s["material_data"][0]
+        energy = float(s["particles"][0]["ball"]["specific_energy"])  # J/kg, exact per particle
+        first, last = snapshots(run)
+        size = {int(r["uid"]): 2 * float(r["radius"]) for r in first}
+        mass0 = {int(r["uid"]): float(r["mass"]) for r in first}
+        total = sum(mass0.values())
+        ratio = 2 ** -0.25
+        x = ratio ** np.arange(0, 9)  # sieves 1 ... 1/4 of each particle's own size
+        # Theory at the input energy: broken fraction F(E; d) times the appearance curve at t10(E).
+        th = sum(mass0[u] * theory.fracture_energy_cdf(m, size[u], energy)
+                 * theory.passing(m, theory.t10(m, size[u], energy), x) for u in size) / total
+        sim = np.zeros_like(x)
+        for r in last:
+            rel = 2 * float(r["radius"]) / size[int(r["origin"])]
+            sim += float(r["mass"]) * (rel < x * (1 - 1e-9))
+        summary = json.loads((run / "summary.json").read_text())["mass"]
+        sim = 100 * (sim + summary["fines"]) / total  # banked fines are below the smallest sieve
+        kwh = energy / 3600
+        checks = [check(f"{kwh:g} kWh/t: passing at {xi:.3f} d, minidem {si:.2f} %, theory {ti:.2f} %;"
+                        " |difference| (points)", abs(si - ti), PSD_POINTS, abs(si - ti) <= PSD_POINTS)
+                  for xi, si, ti in zip(x[:-1], sim[:-1], th[:-1])]  # above the finest class
+        breaks = [r for r in rows(run / "breakages.csv") if int(r["uid"]) in size]
+        rule = defaultdict(int)
+        for r in breaks:
+            rule[r["rule"]] += 1
+        for name in ("impact", "compression"):
+            checks.append(check(f"{kwh:g} kWh/t: originals broken by the {name} rule", rule[name],
+                                None, True))
+        used = [float(r["e_ef"]) / float(r["mass"]) for r in breaks]
+        if breaks:
+            checks.append(check(f"{kwh:g} kWh/t: mean specific energy used for t10 (J/kg; input "
+                                f"{energy:g})", float(np.mean(used)), None, True))
+        checks.append(check(f"{kwh:g} kWh/t: mass lost (% of initial)", 100 * summary["lost"] / total,
+                            None, True))
+        if s["breakage"].get("mass_balance", "fines_bank") == "fines_bank" and breaks:
+            t10_used = sum(float(r["mass"]) * theory.t10(m, float(r["size"]), e)
+                           for r, e in zip(breaks, used)) / sum(float(r["mass"]) for r in breaks)
+            fine = sum(float(r["mass"]) for r in last
+                       if 2 * float(r["radius"]) < 0.1 * size[int(r["origin"])])
+            mean_d = np.mean([float(r["size"]) for r in breaks])
+            for r in rows(run / "fines.csv"):  # bank classes below d/10 (upper edge)
+                fine += float(r["mass"]) * (float(r["upper_edge"]) <= 0.1 * mean_d)
+            t10_sim = 100 * fine / sum(float(r["mass"]) for r in breaks)
+            checks.append(check(f"{kwh:g} kWh/t: t10 of fragments + banked fines {t10_sim:.2f} %, "
+                                f"III.6 at the energies used {t10_used:.2f} %; |difference| (points)",
+                                abs(t10_sim - t10_used), T10_POINTS, abs(t10_sim - t10_used) <= T10_POINTS))
+        checks.append(ledger_check(run))
+        ok &= finish(run, checks)
+        line = ax.plot(x * 20.6, th, lw=1.5, label=f"theory {kwh:g} kWh/t")[0]
+        ax.plot(x * 20.6, sim, "o", color=line.get_color(), label=f"minidem {kwh:g} kWh/t")
+    ax.set(xscale="log", yscale="log", xlabel="size (mm, for a 20.6 mm particle)",
+           ylabel="cumulative passing (%)", ylim=(1, 100))
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(runs[0] / "dwt.png", dpi=110)
+    return ok
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
+    ap.add_argument("case", choices=["fracture_energy", "pellet_drops", "dwt"])
+    ap.add_argument("runs", nargs="+", type=Path)
+    a = ap.parse_args()
+    if a.case == "fracture_energy":
+        ok = all([fracture_energy(r) for r in a.runs])
+    else:
+        ok = {"pellet_drops": pellet_drops, "dwt": dwt}[a.case](a.runs)
+    sys.exit(0 if ok else 1)
+
+
+if __name__ == "__main__":
+    main()
