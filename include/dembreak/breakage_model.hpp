@@ -417,12 +417,14 @@ private:
     }
     double max_overlap = 0.0;
     double stored = 0.0;
-    if (options_.log_events)
+    if (options_.log_events) {
+      const elastic_params elastic = *mm.parameters.elastic; // a local: stays in registers
       for (const auto& [i, j] : std::span(touching_).first(touching)) {
         const double overlap = radii_[i] + radii_[j] - (centres_[i] - centres_[j]).norm();
         max_overlap = std::max(max_overlap, overlap);
-        stored += energy(radii_[i], radii_[j], overlap, *mm.parameters.elastic);
+        stored += energy(radii_[i], radii_[j], overlap, elastic);
       }
+    }
 
     traits::remove(s, p.id);
     mass_balance::exact_sum inserted;
