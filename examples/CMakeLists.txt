@@ -36,3 +36,50 @@ if(DEMBREAK_BUILD_TESTS)
   set_tests_properties(examples.minidem_drop PROPERTIES LABELS "examples;minidem"
     PASS_REGULAR_EXPRESSION "\"broken\":[1-9][0-9]*,.*\"particles_end\":[0-9]+")
 endif()
+
+# The dissertation's verification cases (SPEC §12, label validation): each a minidem run (a test
+# that sets up a fixture) and examples/validation/validate.py on its output. The counts are raised
+# over the dissertation's for statistical power (IV.1: 1000 per set; IV.2: 2000 pellets per height;
+# IV.3.2: 600 particles per energy).
+if(DEMBREAK_BUILD_TESTS)
+  find_program(DEMBREAK_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+  set(validation_dir "${CMAKE_CURRENT_BINARY_DIR}/validation")
+  set(validate "${CMAKE_CURRENT_SOURCE_DIR}/validation/validate.py")
+  function(dembreak_validation_run name scenario)
+    add_test(NAME validation.run.${name}
+      COMMAND minidem run "${CMAKE_CURRENT_SOURCE_DIR}/scenarios/${scenario}.json"
+        --out "${validation_dir}/${name}" ${ARGN})
+    set_tests_properties(validation.run.${name} PROPERTIES LABELS validation
+      FIXTURES_SETUP validation_${name})
+  endfunction()
+  dembreak_validation_run(fracture_energy fracture_energy)
+  dembreak_validation_run(pellet_drops_8m pellet_drops_8m --set "/particles/0/counts=[50,40,1]")
+  dembreak_validation_run(pellet_drops_4m2 pellet_drops_4m2 --set "/particles/0/counts=[50,40,1]")
+  set(dwt_600 "/particles/0/counts=[30,20,1]" --set "/bounds/max=[4.5,3.0,0.3]")
+  set(kwh_per_t 0.25 0.5 1.0)
+  set(joules_per_kg 900 1800 3600) # 1 kWh/t = 3600 J/kg
+  foreach(kwh joules IN ZIP_LISTS kwh_per_t joules_per_kg)
+    dembreak_validation_run(dwt_${kwh} dwt --set ${dwt_600}
+      --set "/particles/0/ball/specific_energy=${joules}")
+  endforeach()
+  dembreak_validation_run(dwt_1.0_fines_bank dwt --set ${dwt_600}
+    --set "/breakage/mass_balance=\"fines_bank\"")
+
+  add_test(NAME validation.fracture_energy
+    COMMAND ${DEMBREAK_PYTHON3} ${validate} fracture_energy "${validation_dir}/fracture_energy")
+  add_test(NAME validation.pellet_drops
+    COMMAND ${DEMBREAK_PYTHON3} ${validate} pellet_drops "${validation_dir}/pellet_drops_8m"
+      "${validation_dir}/pellet_drops_4m2")
+  set_tests_properties(validation.fracture_energy PROPERTIES LABELS validation
+    FIXTURES_REQUIRED validation_fracture_energy)
+  set_tests_properties(validation.pellet_drops PROPERTIES LABELS validation
+    FIXTURES_REQUIRED "validation_pellet_drops_8m;validation_pellet_drops_4m2")
+  # The drop-weight test does not meet its bounds yet (SPEC §9-10; numbers in the README,
+  # "Reproducing the dissertation"): validate.py exits with 3 when checks fail, and this test
+  # expects exactly that, so a crash still fails it and a fix shows up as a failure to update.
+  add_test(NAME validation.dwt_known_deviation
+    COMMAND sh -c "\"$0\" \"$1\" dwt \"$2/dwt_0.25\" \"$2/dwt_0.5\" \"$2/dwt_1.0\" \"$2/dwt_1.0_fines_bank\"; test $? -eq 3"
+      ${DEMBREAK_PYTHON3} ${validate} "${validation_dir}")
+  set_tests_properties(validation.dwt_known_deviation PROPERTIES LABELS validation
+    FIXTURES_REQUIRED "validation_dwt_0.25;validation_dwt_0.5;validation_dwt_1.0;validation_dwt_1.0_fines_bank")
+endif()

@@ -8,7 +8,8 @@ draws their figures. Each run folder gets validation.json, a list of
   validate.py dwt RUN [RUN...]            IV.3.2: product size distribution vs III.6 + appearance
 
 RUN is a folder written by `minidem run` (it holds scenario.json, the scenario as run). The exit
-status is 1 if a checked metric fails. The theory is examples/validation/theory.py (scipy).
+status is 3 if a checked metric fails (other errors exit with 1 or 2). The theory is
+examples/validation/theory.py (scipy).
 """
 import argparse
 import csv
@@ -255,7 +256,7 @@ def main():
         ok = all([fracture_energy(r) for r in a.runs])
     else:
         ok = {"pellet_drops": pellet_drops, "dwt": dwt}[a.case](a.runs)
-    sys.exit(0 if ok else 1)
+    sys.exit(0 if ok else 3)
 
 
 if __name__ == "__main__":
