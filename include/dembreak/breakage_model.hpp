@@ -27,7 +27,6 @@
 #include <ostream>
 #include <span>
 #include <string>
-#include <utility>
 #include <vector>
 
 #include "appearance.hpp"
@@ -396,34 +395,33 @@ private:
     packer_.place(c_p, 0.5 * d, p.normal.normalized(), radii_, rng, centres_); // §9
 
     // Sibling overlaps (§9): who starts in a sibling group, from squared distances without
-    // branches; the overlapping pairs are kept for the log, which reports the largest overlap and
-    // the elastic energy stored in all of them.
+    // branches; for the log, the largest overlap and the elastic energy stored in all of them,
+    // over the overlapping pairs of each row (kept in `touching_`).
     sibling_.assign(n, 0);
-    touching_.resize(std::max(touching_.size(), n * (n - 1) / 2));
-    std::size_t touching = 0;
-    for (std::uint32_t i = 0; i < n; ++i) {
+    touching_.resize(n);
+    double max_overlap = 0.0;
+    double stored = 0.0;
+    const elastic_params elastic = *mm.parameters.elastic; // a local: stays in registers
+    for (std::size_t i = 0; i < n; ++i) {
       const Eigen::Vector3d c = centres_[i];
       const double r = radii_[i];
       std::uint32_t touches = 0;
-      for (std::uint32_t j = i + 1; j < n; ++j) {
+      std::size_t row = 0;
+      for (std::size_t j = i + 1; j < n; ++j) {
         const double contact = r + radii_[j];
         const std::uint32_t t = (c - centres_[j]).squaredNorm() < contact * contact ? 1 : 0;
         touches |= t;
         sibling_[j] |= t;
-        touching_[touching] = {i, j};
-        touching += t;
+        touching_[row] = j;
+        row += t;
       }
       sibling_[i] |= touches;
-    }
-    double max_overlap = 0.0;
-    double stored = 0.0;
-    if (options_.log_events) {
-      const elastic_params elastic = *mm.parameters.elastic; // a local: stays in registers
-      for (const auto& [i, j] : std::span(touching_).first(touching)) {
-        const double overlap = radii_[i] + radii_[j] - (centres_[i] - centres_[j]).norm();
-        max_overlap = std::max(max_overlap, overlap);
-        stored += energy(radii_[i], radii_[j], overlap, elastic);
-      }
+      if (options_.log_events)
+        for (const std::size_t j : std::span(touching_).first(row)) {
+          const double overlap = r + radii_[j] - (c - centres_[j]).norm();
+          max_overlap = std::max(max_overlap, overlap);
+          stored += energy(r, radii_[j], overlap, elastic);
+        }
     }
 
     traits::remove(s, p.id);
@@ -470,8 +468,8 @@ private:
   // Scratch buffers of apply_pending, kept so that steady state allocates nothing.
   std::vector<double> sizes_, radii_;
   std::vector<Eigen::Vector3d> centres_;
-  std::vector<std::uint32_t> sibling_;                            // 1: overlaps a sibling
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> touching_; // overlapping sibling pairs
+  std::vector<std::uint32_t> sibling_; // 1: overlaps a sibling
+  std::vector<std::size_t> touching_;  // siblings overlapping the fragment of one row
 };
 
 } // namespace dembreak
