@@ -5,8 +5,10 @@
 
 #include <doctest/doctest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <string>
 
 using namespace minidem;
@@ -91,4 +93,49 @@ TEST_CASE("a LAMMPS data file (atom_style sphere) round-trips") {
   std::ofstream(dir / "bad.data") << "title\n\n2 atoms\n\nAtoms # sphere\n\n1 1 0.01 2700 0 0 0\n";
   CHECK_THROWS_WITH_AS(lammps_data::read(dir / "bad.data"), doctest::Contains("2 atoms"),
                        dembreak::parse_error);
+}
+
+TEST_CASE("drop-weight balls arrive with the specific energy times the particle's mass") {
+  // examples/scenarios/dwt.json: balls r = 40 mm of 7850 kg/m³, 0.5 mm above each particle,
+  // 3600 J/kg; particles 19.0–22.4 mm of 2700 kg/m³ resting on the anvil (z = 0).
+  const std::filesystem::path file = MINIDEM_SOURCE_DIR "/examples/scenarios/dwt.json";
+  const auto s = scenario::read(
+      file, {"/particles/0/counts=[3,2,1]", "/particles/0/ball/specific_energy=900"});
+  REQUIRE(s.particles.size() == 6);
+  REQUIRE(s.bodies.size() == 1 + 6); // the anvil, then one ball per particle
+  CHECK(s.mass_balance.choice == dembreak::mass_balance::selectable::policy::to_finest);
+  const double g = 9.81, gap = 5e-4;
+  const double m_ball = 7850.0 * 4.0 / 3.0 * std::numbers::pi * 0.04 * 0.04 * 0.04;
+  for (std::size_t k = 0; k < 6; ++k) {
+    const auto& p = s.particles[k];
+    const auto& b = s.bodies[1 + k].ball;
+    const double m_p = 2700.0 * 4.0 / 3.0 * std::numbers::pi * std::pow(p.radius, 3);
+    CHECK(p.radius >= 0.0095);
+    CHECK(p.radius <= 0.0112);
+    CHECK(p.position.z() == doctest::Approx(p.radius).epsilon(1e-14)); // bottom on the anvil
+    CHECK(b.mass == doctest::Approx(m_ball).epsilon(1e-14));
+    CHECK(b.centre.z() - p.position.z() == doctest::Approx(p.radius + gap + 0.04).epsilon(1e-12));
+    const double arrival = 0.5 * b.mass * b.velocity.squaredNorm() + b.mass * g * gap;
+    CHECK(arrival == doctest::Approx(900.0 * m_p).epsilon(1e-12));
+    CHECK(b.velocity.z() < 0.0);
+  }
+  CHECK(s.particles[0].radius != s.particles[1].radius); // drawn per particle
+}
+
+TEST_CASE("--set values and the mass balance are checked, naming the pointer or key") {
+  const std::filesystem::path file = MINIDEM_SOURCE_DIR "/examples/scenarios/dwt.json";
+  const auto message = [&](const std::string& set) {
+    try {
+      (void)scenario::read(file, {set});
+    } catch (const std::exception& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  CHECK(message("/particles/0/counts").find("'/particles/0/counts'") != std::string::npos);
+  CHECK(message("/particles/0/counts=[1,1") != "");
+  CHECK(message("/breakage/mass_balance=\"finest\"").find("breakage.mass_balance") !=
+        std::string::npos);
+  CHECK(message("/particles/0/ball/gap=10").find("ball") != std::string::npos); // gap > drop
+  CHECK(message("/cycles={\"count\": 2, \"period\": 1e-4}").find("run") != std::string::npos);
 }
