@@ -130,12 +130,8 @@ private:
 
   /// `m` ≤ 4 uniform points in the unit ball by rejection from the cube (6/π ≈ 1.9 tries each on
   /// average). A candidate position needs no 53-bit coordinates: each try takes its three from
-  /// one 64-bit draw, 21 bits each; the test |s|² ≤ 2^42 is exact in integers. The draws come
-  /// from a local copy of `stream` (the same numbers): the compiler then keeps its key in
-  /// registers and hoists the Philox key schedule out of the loop (GCC 12: 17 % fewer
-  /// instructions per 20-fragment breakage event).
-  static grid_points uniform_in_ball(int m, random::stream& stream) {
-    random::stream rng = stream;
+  /// one 64-bit draw, 21 bits each; the test |s|² ≤ 2^42 is exact in integers.
+  static grid_points uniform_in_ball(int m, random::stream& rng) {
     grid_points c;
     for (int t = 0; t < m;) { // a try is written to lane t and kept if inside the ball
       const std::uint64_t bits = rng.bits();
@@ -148,7 +144,6 @@ private:
       c.z[t] = int(z);
       t += x * x + y * y + z * z <= side * side ? 1 : 0;
     }
-    stream = rng;
     return c;
   }
 
