@@ -139,18 +139,42 @@ TEST_CASE("selectable runs the policy it names") {
   CHECK_THROWS_WITH_AS(policy_named("finest"), doctest::Contains("'finest'"), invalid_parameter);
 }
 
-TEST_CASE("a surplus is recorded as negative loss, never banked") {
+TEST_CASE("a surplus is trimmed by the finest fragments, or kept as negative loss") {
   const families::classes c({0.9}, {0.7}, 0.3, std::vector<double>(40, 1.0 / 40));
   const std::uint32_t counts[] = {2}; // 2·0.729 = 1.458 kg from 1 kg
   const mass_balance::breakage b{1.0, 0.01, 0, &c, counts, 0.0};
   mass_balance::bank bank(1, 0.9, {});
   std::vector<double> out;
-  const auto e = mass_balance::fines_bank{}.settle(b, out, bank);
+  // The SPEC's choice (keep_surplus): the surplus of 0.458 kg is negative loss, never banked.
+  auto e = mass_balance::fines_bank{true}.settle(b, out, bank);
   CHECK(e.banked == 0.0);
   CHECK(e.lost == doctest::Approx(-0.458));
   out.clear();
-  CHECK(mass_balance::to_finest{}.settle(b, out, bank).lost == doctest::Approx(-0.458));
+  CHECK(mass_balance::to_finest{true}.settle(b, out, bank).lost == doctest::Approx(-0.458));
   CHECK(out.size() == 2);
+  // The default: one fragment of 0.729 kg goes; fines_bank banks the 0.271 kg then missing,
+  // to_finest counts it as lost (0.271 < half of 0.729 rounds to no extra fragment).
+  out.clear();
+  e = mass_balance::fines_bank{}.settle(b, out, bank);
+  CHECK(out.size() == 1);
+  CHECK(e.banked == doctest::Approx(0.271).epsilon(1e-14));
+  CHECK(std::abs(e.lost) <= 1e-15);
+  out.clear();
+  CHECK(mass_balance::to_finest{}.settle(b, out, bank).lost == doctest::Approx(0.271));
+  CHECK(out.size() == 1);
+}
+
+TEST_CASE("to_finest keeps a parent with no class above the minimum whole") {
+  const families::classes c({0.5, 0.25}, {0.5, 0.2}, 0.3, std::vector<double>(40, 1.0 / 40));
+  const std::uint32_t counts[] = {2, 1};
+  // 10 mm parent, minimum 6 mm: no class (5 mm, 2.5 mm) is allowed.
+  const mass_balance::breakage b{1.0, 0.01, 0, &c, counts, 0.006};
+  mass_balance::bank bank(1, 0.5, {});
+  std::vector<double> out;
+  const auto e = mass_balance::to_finest{}.settle(b, out, bank);
+  CHECK(out == std::vector<double>{1.0});
+  CHECK(e.fragments == 1.0);
+  CHECK(e.lost == 0.0);
 }
 
 TEST_CASE("an absolute minimum drops the classes below it; fines_bank keeps them by size") {

@@ -13,6 +13,11 @@
 // makes — of the normal damping force (E_norm) and of the whole tangential force (E_tang: damping,
 // friction, and the work the Mindlin spring does not give back because S_t changes with δ). Over
 // a whole contact E_norm + E_tang is then the kinetic energy lost, to the integrator's O(dt²).
+//
+// Placement overlap (SPEC §9): a contact that begins deeper than one step of approach explains
+// (fragments placed inside their parent, against siblings, neighbours and walls alike) may start
+// from that overlap as a baseline δ0: the force then acts on δ − δ0, and δ0 follows δ down as
+// the bodies separate. Inserting fragments then creates no elastic energy.
 #pragma once
 
 #include <Eigen/Core>
@@ -86,6 +91,7 @@ struct history {
   double e_norm = 0.0;                         // J, normal dissipated energy so far
   double e_tang = 0.0;                         // J, tangential dissipated energy so far
   double overlap = 0.0;                        // m, δ of the last step
+  double baseline = 0.0;                       // m, δ0 of a contact that began overlapped
   bool touching = false;
 };
 
@@ -96,11 +102,13 @@ struct result {
 };
 
 /// One step of a contact: `n` points from j to i, `v_rel` is the velocity of i's contact point
-/// relative to j's at t + dt/2, `scale` multiplies the normal force (SPEC §9 siblings). Updates
-/// the history (and its energies); when `overlap` ≤ 0 the contact is open and the history is
-/// reset except for the energies, which take their last trapezoid.
+/// relative to j's at t + dt/2, `scale` multiplies the normal force (SPEC §9 siblings), with
+/// `baseline` a contact that begins overlapped starts from that overlap (see above). Updates the
+/// history (and its energies); when `overlap` ≤ 0 the contact is open and the history is reset
+/// except for the energies, which take their last trapezoid.
 inline result evaluate(const pair_constants& c, double r_star, double m_star, double overlap,
-                       const vec3& n, const vec3& v_rel, double dt, double scale, history& h) {
+                       const vec3& n, const vec3& v_rel, double dt, double scale, history& h,
+                       bool baseline = false) {
   const vec3 dx = v_rel * dt;
   if (overlap <= 0.0) {
     if (h.touching) {
@@ -110,17 +118,21 @@ inline result evaluate(const pair_constants& c, double r_star, double m_star, do
     h.tangential_displacement.setZero();
     h.normal_damping_force.setZero();
     h.tangential_force.setZero();
-    h.overlap = 0.0;
+    h.overlap = h.baseline = 0.0;
     h.touching = false;
     return {vec3::Zero(), 0.0};
   }
-  const double root = std::sqrt(r_star * overlap);
+  const double v_n = v_rel.dot(n);
+  if (!h.touching && baseline)
+    h.baseline = std::max(0.0, overlap + std::min(0.0, v_n) * dt); // beyond one step's approach
+  h.baseline = std::min(h.baseline, overlap);
+  const double delta = overlap - h.baseline; // δ − δ0, what the force acts on
+  const double root = std::sqrt(r_star * delta);
   const double s_n = 2.0 * c.e_star * root; // N/m
   const double s_t = 8.0 * c.g_star * root; // N/m
-  const double v_n = v_rel.dot(n);
   const vec3 v_t = v_rel - v_n * n;
 
-  const double f_elastic = (2.0 / 3.0) * s_n * overlap * scale; // (4/3) E* √R* δ^(3/2)
+  const double f_elastic = (2.0 / 3.0) * s_n * delta * scale; // (4/3) E* √R* δ^(3/2)
   const double root_n = std::sqrt(s_n * m_star);
   const double f_damping = -c.damping * root_n * v_n * scale;
   const double f_n = f_elastic + f_damping;

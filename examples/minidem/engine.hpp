@@ -58,6 +58,9 @@ struct engine_options {
   // Report the energy of contacts between overlapping siblings (SPEC §9) to the model as impact
   // and compression energy; off by default: it is the release of the placement overlap.
   bool sibling_energy_breaks = false;
+  // Contacts that begin overlapped (fragments, SPEC §9) start from that overlap as a baseline
+  // (contact_law.hpp), so that placement creates no energy; false: the full overlap repels.
+  bool overlap_baseline = true;
   std::optional<std::pair<vec3, vec3>> bounds; // m, particles leaving this box are lost
 };
 
@@ -280,8 +283,9 @@ public:
       if (!h.touching)
         continue;
       const auto g = pair_geometry(c);
-      const double root = std::sqrt(g.r_star * h.overlap);
-      e += 8.0 / 15.0 * g.constants->e_star * root * h.overlap * h.overlap +
+      const double delta = h.overlap - h.baseline;
+      const double root = std::sqrt(g.r_star * delta);
+      e += 8.0 / 15.0 * g.constants->e_star * root * delta * delta +
            0.5 * 8.0 * g.constants->g_star * root * h.tangential_displacement.squaredNorm();
     }
     return e;
@@ -480,7 +484,8 @@ private:
     }
     const bool was = list_.open[c] != 0;
     const double before = h.overlap;
-    const auto r = contact_law::evaluate(*k, r_star, m_star, overlap, n, v_rel, dt_, scale, h);
+    const auto r = contact_law::evaluate(*k, r_star, m_star, overlap, n, v_rel, dt_, scale, h,
+                                         options_.overlap_baseline);
     force_[c] = r.force;
     normal_[c] = n;
     normal_force_[c] = r.normal_force;

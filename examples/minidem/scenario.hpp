@@ -3,7 +3,8 @@
 //
 // {
 //   "materials": [{"file": "../materials/copper_ore.json"}],   paths relative to the scenario
-//   "contact": {"restitution": 0.5, "friction": 0.5},          particle–particle
+//   "contact": {"restitution": 0.5, "friction": 0.5,           particle–particle
+//               "overlap_baseline": true},                      fragments start force-free
 //   "gravity": [0, 0, -9.81],
 //   "time_step": {"rayleigh_fraction": 0.05} | {"dt": 1e-5},
 //   "skin": 0.001,                                               m
@@ -33,7 +34,8 @@
 //   "output": {"every": 100, "csv": true, "vtk": true, "lammps_data": false},
 //   "breakage": {"enabled": true, "seed": 1, "min_size": 0.0, "min_relative_size": 0.0,
 //                "sibling_coefficient": 0.2, "families_per_t10": 100,
-//                "mass_balance": "fines_bank" | "to_finest" | "discard"}
+//                "mass_balance": "fines_bank" | "to_finest" | "discard",
+//                "keep_surplus": false}  true: a family heavier than its parent is kept (SPEC §8)
 // }
 // With "breakage" absent or "enabled": false, minidem is a plain DEM.
 #pragma once
@@ -193,9 +195,10 @@ inline body impactor(const json_object& w, const std::string& fallback_name) {
 
   if (top.has("contact")) {
     const auto c = top.object("contact");
-    c.allow_only({"restitution", "friction"});
+    c.allow_only({"restitution", "friction", "overlap_baseline"});
     s.engine.restitution = ranged(c, "restitution", 0.0, 1.0, 0.5, true);
     s.engine.friction = ranged(c, "friction", 0.0, huge, 0.5);
+    s.engine.overlap_baseline = flag(c, "overlap_baseline", true);
   }
   s.engine.gravity = vector3(top, "gravity", vec3(0.0, 0.0, -9.81));
   if (top.has("time_step")) {
@@ -400,7 +403,7 @@ inline body impactor(const json_object& w, const std::string& fallback_name) {
   if (top.has("breakage")) {
     const auto b = top.object("breakage");
     b.allow_only({"enabled", "seed", "min_size", "min_relative_size", "sibling_coefficient",
-                  "families_per_t10", "mass_balance"});
+                  "families_per_t10", "mass_balance", "keep_surplus"});
     s.breakage = flag(b, "enabled", true);
     s.model.seed = count(b, "seed", 1e15, 0);
     s.model.min_size = ranged(b, "min_size", 0.0, huge, 0.0);
@@ -415,6 +418,7 @@ inline body impactor(const json_object& w, const std::string& fallback_name) {
         b.fail("mass_balance", "one of fines_bank, to_finest, discard");
       }
     }
+    s.mass_balance.keep_surplus = flag(b, "keep_surplus", false);
   }
   return s;
 }

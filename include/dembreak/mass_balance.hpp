@@ -160,6 +160,24 @@ inline double keep_fragments(const breakage& b, std::vector<double>& out, int& f
   return kept;
 }
 
+/// Removes the finest of the fragments appended from `first` on while the surplus of `kept` over
+/// the parent's mass exceeds `fraction` of the last one's mass; returns the new kept mass. A family
+/// can weigh more than its parent (SPEC §7 accepts batches, not families, within ±5 %); a policy
+/// that fills deficits but keeps surpluses makes mass on average (the SPEC's choice:
+/// keep_surplus = true).
+inline double trim_surplus(const breakage& b, std::vector<double>& out, std::size_t first,
+                           double kept, double fraction) {
+  while (out.size() > first) {
+    const double d = out.back();
+    const double mass = b.parent_mass * d * d * d;
+    if (kept - b.parent_mass <= fraction * mass)
+      break;
+    kept -= mass;
+    out.pop_back();
+  }
+  return kept;
+}
+
 /// The missing mass leaves the simulation: counted as lost.
 struct discard {
   entry settle(const breakage& b, std::vector<double>& out, bank&) const {
@@ -169,14 +187,25 @@ struct discard {
   }
 };
 
-/// The missing mass becomes extra fragments of the finest allowed size, as many as round to it;
-/// the remainder (less than half a fragment, either sign) is counted as lost.
+/// The missing mass becomes extra fragments of the finest allowed size, as many as round to it; a
+/// surplus removes the finest fragments, as many as round to it (unless keep_surplus); the
+/// remainder (less than half a fragment, either sign) is counted as lost. A parent with no class
+/// at or above the minimum size is itself the finest allowed size: one fragment of D = 1.
 struct to_finest {
+  bool keep_surplus = false;
+
   entry settle(const breakage& b, std::vector<double>& out, bank&) const {
     int finest = 0;
+    const std::size_t first = out.size();
     double kept = keep_fragments(b, out, finest);
+    if (finest < 0) {
+      out.push_back(1.0);
+      return {b.parent_mass, b.parent_mass, 0.0, 0.0};
+    }
+    if (!keep_surplus)
+      kept = trim_surplus(b, out, first, kept, 0.5);
     const double missing = b.parent_mass - kept;
-    if (finest >= 0 && missing > 0.0) {
+    if (missing > 0.0) {
       const double size = b.classes->size[std::size_t(finest)];
       const double mass = b.parent_mass * size * size * size;
       for (double extra = std::round(missing / mass); extra > 0.0; extra -= 1.0) {
@@ -189,11 +218,18 @@ struct to_finest {
 };
 
 /// The missing mass goes to the fines bank: fragments below the minimum at their own size, the
-/// rest spread over the finer classes by the appearance curve. A surplus is negative loss.
+/// rest spread over the finer classes by the appearance curve. A surplus first removes the finest
+/// fragments until there is none (their mass is then missing, and banked); with keep_surplus it
+/// is negative loss.
 struct fines_bank {
+  bool keep_surplus = false;
+
   entry settle(const breakage& b, std::vector<double>& out, bank& fines) const {
     int finest = 0;
-    const double kept = keep_fragments(b, out, finest);
+    const std::size_t first = out.size();
+    double kept = keep_fragments(b, out, finest);
+    if (!keep_surplus)
+      kept = trim_surplus(b, out, first, kept, 0.0);
     const double missing = b.parent_mass - kept;
     if (missing <= 0.0)
       return {b.parent_mass, kept, 0.0, missing};
@@ -226,17 +262,18 @@ struct fines_bank {
 struct selectable {
   enum class policy { discard, to_finest, fines_bank };
   policy choice = policy::fines_bank;
+  bool keep_surplus = false; // of to_finest and fines_bank
 
   entry settle(const breakage& b, std::vector<double>& out, bank& fines) const {
     switch (choice) {
     case policy::discard:
       return discard{}.settle(b, out, fines);
     case policy::to_finest:
-      return to_finest{}.settle(b, out, fines);
+      return to_finest{keep_surplus}.settle(b, out, fines);
     case policy::fines_bank:
       break;
     }
-    return fines_bank{}.settle(b, out, fines);
+    return fines_bank{keep_surplus}.settle(b, out, fines);
   }
 };
 

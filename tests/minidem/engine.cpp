@@ -59,6 +59,39 @@ TEST_CASE("removing a particle ends its contacts; adding a smaller one shortens 
   CHECK(eng.added_mass() == doctest::Approx(m0 + eng.store().mass[c]));
 }
 
+TEST_CASE("a contact that begins overlapped starts from its overlap (placement, SPEC §9)") {
+  // Two spheres at rest inserted 1 mm into each other and into a plate: with the baseline no
+  // force acts, so they stay at rest; without it the overlap repels them. An approach from the
+  // baseline loads the contact like a fresh one: a sphere pushed 1 mm deeper into the plate
+  // starting from a baseline of 1 mm feels the Hertz force of 1 mm, (4/3) E* √R δ^(3/2).
+  for (const bool baseline : {true, false}) {
+    auto o = options(0.5, 0.5, 0.05);
+    o.overlap_baseline = baseline;
+    engine eng({test_material()}, o);
+    eng.add_body(plane_body({0, 0, 0}, {0, 0, 1}, 0.5, 0.5));
+    eng.add_particle({.position = {0, 0, radius - 1e-3}, .radius = radius});
+    eng.add_particle({.position = {0, 0, 3 * radius - 2e-3}, .radius = radius});
+    eng.run(5);
+    CHECK(eng.contacts() == 2);
+    if (baseline) {
+      CHECK(eng.kinetic_energy() == 0.0);
+      CHECK(eng.stored_energy() == 0.0);
+    } else {
+      CHECK(eng.kinetic_energy() > 1e-6);
+    }
+  }
+  auto o = options(0.5, 0.0, 0.05);
+  engine eng({test_material()}, o);
+  eng.add_body(plane_body({0, 0, 0}, {0, 0, 1}, 1.0, 0.0));
+  const auto id = eng.add_particle({.position = {0, 0, radius - 1e-3}, .radius = radius});
+  eng.run(1);
+  eng.store().position[id].z() -= 1e-3; // 1 mm deeper, at rest
+  eng.step();
+  const double e_star = 1.0 / (2.0 * (1.0 - poisson_ratio * poisson_ratio) / youngs_modulus);
+  const double hertz = 4.0 / 3.0 * e_star * std::sqrt(radius) * std::pow(1e-3, 1.5);
+  CHECK(eng.store().force[id].z() == doctest::Approx(hertz).epsilon(0.02)); // moved during a step
+}
+
 TEST_CASE("breakage conserves mass exactly and carries the momentum to the fragments") {
   // Each particle receives E_ef/m = (1 − e²)·v²/2 = 1350 J/kg > the largest Ef (4 E50 = 1164 J/kg).
   const auto ore = weak_ore(60.0);
