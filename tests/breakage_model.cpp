@@ -210,6 +210,37 @@ TEST_CASE("compression: breaks when ∫F dδ_i reaches Ef·m_p and not before; n
   CHECK_FALSE(s.particles[id].alive);
 }
 
+TEST_CASE("compression, end_of_loading: breaks after the stroke with all its energy") {
+  model_type model({copper_ore()}, {.seed = 3,
+                                    .family_table = {.families = 10},
+                                    .compression_trigger = compression::trigger::end_of_loading});
+  vector_store s;
+  const auto id = s.add(20e-3, density);
+  model.on_particle_created(s, id, 77);
+  const double capacity = s.particles[id].state.fracture_energy * s.particles[id].mass;
+  event e{.first = contact_body<std::size_t>::particle(id),
+          .second = contact_body<std::size_t>::geometry(k_steel),
+          .normal = {0, 0, 1}};
+  model.on_contact_begin(s, e);
+  model.on_contact_begin(s, e);
+  // Two contacts, each step F = capacity/4 over dδ = 1 (work capacity/2 a step): the threshold is
+  // reached in step 2; the stroke goes on to step 5 (2.5 capacities), then a step without loading.
+  e.normal_force = capacity / 4;
+  e.overlap_change = 1.0;
+  for (int step = 1; step <= 5; ++step) {
+    model.on_contact_step(s, e);
+    model.on_contact_step(s, e);
+    model.settle_loading(s);
+    CHECK(model.pending() == 0); // still loading
+  }
+  model.settle_loading(s); // a step in which E_comp did not grow
+  REQUIRE(model.pending() == 1);
+  model.apply_pending(s);
+  REQUIRE(model.log().breakages.size() == 1);
+  CHECK(model.log().breakages[0].rule == breakage_rule::compression);
+  CHECK(model.log().breakages[0].e_ef == doctest::Approx(2.5 * capacity).epsilon(1e-14));
+}
+
 TEST_CASE("compression energy resets at one contact; damage comes at the contact's end") {
   model_type model({copper_ore()}, {.seed = 3, .family_table = {.families = 10}});
   vector_store s;

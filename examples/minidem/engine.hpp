@@ -611,6 +611,8 @@ private:
   }
 
   void between_steps() {
+    if (model_)
+      model_->settle_loading(particles_);
     if (model_ && model_->pending() > 0) {
       // Ending a parent's contacts may break a partner: repeat until no new parent appears.
       std::unordered_map<std::uint64_t, std::uint64_t> origin; // uid → origin, of the parents

@@ -35,7 +35,9 @@
 //   "breakage": {"enabled": true, "seed": 1, "min_size": 0.0, "min_relative_size": 0.0,
 //                "sibling_coefficient": 0.2, "families_per_t10": 100,
 //                "mass_balance": "fines_bank" | "to_finest" | "discard",
-//                "keep_surplus": false}  true: a family heavier than its parent is kept (SPEC §8)
+//                "keep_surplus": false,  true: a family heavier than its parent is kept (SPEC §8)
+//                "compression_trigger": "threshold" | "end_of_loading"}  (SPEC §10,
+//                compression.hpp)
 // }
 // With "breakage" absent or "enabled": false, minidem is a plain DEM.
 #pragma once
@@ -403,7 +405,7 @@ inline body impactor(const json_object& w, const std::string& fallback_name) {
   if (top.has("breakage")) {
     const auto b = top.object("breakage");
     b.allow_only({"enabled", "seed", "min_size", "min_relative_size", "sibling_coefficient",
-                  "families_per_t10", "mass_balance", "keep_surplus"});
+                  "families_per_t10", "mass_balance", "keep_surplus", "compression_trigger"});
     s.breakage = flag(b, "enabled", true);
     s.model.seed = count(b, "seed", 1e15, 0);
     s.model.min_size = ranged(b, "min_size", 0.0, huge, 0.0);
@@ -419,6 +421,14 @@ inline body impactor(const json_object& w, const std::string& fallback_name) {
       }
     }
     s.mass_balance.keep_surplus = flag(b, "keep_surplus", false);
+    if (b.has("compression_trigger")) {
+      const auto t = b.string("compression_trigger");
+      if (t != "threshold" && t != "end_of_loading")
+        b.fail("compression_trigger", "\"threshold\" or \"end_of_loading\" (got '" + t + "')");
+      s.model.compression_trigger = t == "threshold"
+                                        ? dembreak::compression::trigger::threshold
+                                        : dembreak::compression::trigger::end_of_loading;
+    }
   }
   return s;
 }

@@ -205,7 +205,8 @@ def dwt(runs):
             rel = 2 * float(r["radius"]) / size[int(r["origin"])]
             sim += float(r["mass"]) * (rel < x * (1 - 1e-9))
         summary = json.loads((run / "summary.json").read_text())["mass"]
-        sim = 100 * (sim + summary["fines"]) / total  # banked fines are below the smallest sieve
+        product = summary["particles"] + summary["fines"]  # sieved: what is there at the end
+        sim = 100 * (sim + summary["fines"]) / product  # banked fines are below the smallest sieve
         kwh = energy / 3600
         checks = [check(f"{kwh:g} kWh/t: passing at {xi:.3f} d, minidem {si:.2f} %, theory {ti:.2f} %;"
                         " |difference| (points)", abs(si - ti), PSD_POINTS, abs(si - ti) <= PSD_POINTS)
@@ -221,8 +222,8 @@ def dwt(runs):
         if breaks:
             checks.append(check(f"{kwh:g} kWh/t: mean specific energy used for t10 (J/kg; input "
                                 f"{energy:g})", float(np.mean(used)), None, True))
-        checks.append(check(f"{kwh:g} kWh/t: mass lost (% of initial)", 100 * summary["lost"] / total,
-                            None, True))
+        checks.append(check(f"{kwh:g} kWh/t: mass lost (% of initial; < 0: made by surpluses)",
+                            100 * summary["lost"] / total, None, True))
         if s["breakage"].get("mass_balance", "fines_bank") == "fines_bank" and breaks:
             t10_used = sum(float(r["mass"]) * theory.t10(m, float(r["size"]), e)
                            for r, e in zip(breaks, used)) / sum(float(r["mass"]) for r in breaks)

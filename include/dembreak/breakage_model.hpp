@@ -66,7 +66,8 @@ struct model_options {
   packing::params packing{};             // fragment placement (§9)
   double min_size = 0.0;                 // m, absolute minimum fragment size (§8)
   double sibling_coefficient = 0.2;      // -, sibling repulsion factor (§9, Barrios et al. 2015)
-  bool log_events = true;                // keep the event log
+  compression::trigger compression_trigger = compression::trigger::threshold; // §10
+  bool log_events = true;                                                     // keep the event log
 
   void validate() const {
     energy_split.validate();
@@ -236,9 +237,32 @@ public:
       const double share =
           compression::overlap_share(stiffness(s, b->id), o.stiffness, !o.is_particle);
       st.compression_energy += compression::work(e.normal_force, share * e.overlap_change);
-      if (st.compression_energy >= st.fracture_energy * traits::mass(s, b->id))
+      if (st.compression_energy < st.fracture_energy * traits::mass(s, b->id))
+        continue;
+      if (options_.compression_trigger == compression::trigger::threshold)
         queue(st, b->id, st.compression_energy, e.normal, breakage_rule::compression);
+      else if (std::none_of(loaded_.begin(), loaded_.end(),
+                            [&](const auto& l) { return l.uid == st.uid; }))
+        loaded_.push_back({st.uid, b->id, st.compression_energy, -1.0, e.normal});
     }
+  }
+
+  /// With compression_trigger = end_of_loading: queues the particles past their fracture energy
+  /// whose E_comp did not grow since the last call (SPEC §10, compression.hpp). Call once per
+  /// step, after the step's contact events and before pending() / apply_pending.
+  void settle_loading(Store& s) {
+    std::erase_if(loaded_, [&](auto& l) {
+      auto& st = traits::state(s, l.id);
+      if (st.uid != l.uid || st.pending)
+        return true;                                        // gone, or broken otherwise
+      l.energy = std::max(l.energy, st.compression_energy); // E_comp resets at ≤ 1 contact
+      if (st.compression_energy > l.settled) {
+        l.settled = st.compression_energy; // still loading
+        return false;
+      }
+      queue(st, l.id, l.energy, l.normal, breakage_rule::compression);
+      return true;
+    });
   }
 
   /// The factor for the normal repulsion between particles i and j (SPEC §9).
@@ -465,6 +489,15 @@ private:
   mass_balance::ledger ledger_;
   event_log log_;
   std::vector<pending_break> pending_;
+  // Particles past their fracture energy under a loading stroke (end_of_loading): E_comp so far.
+  struct loading_stroke {
+    std::uint64_t uid;
+    id_type id;
+    double energy;  // J, the largest E_comp seen
+    double settled; // J, E_comp at the last settle_loading (−1: none yet)
+    Eigen::Vector3d normal;
+  };
+  std::vector<loading_stroke> loaded_;
   // Scratch buffers of apply_pending, kept so that steady state allocates nothing.
   std::vector<double> sizes_, radii_;
   std::vector<Eigen::Vector3d> centres_;

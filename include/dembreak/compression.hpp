@@ -9,6 +9,15 @@
 
 namespace dembreak::compression {
 
+/// When a particle that reached E_comp ≥ Ef·m_p breaks, and with which E_ef.
+enum class trigger {
+  threshold,      // SPEC §10: at once, E_ef = E_comp at that step (≈ Ef·m_p)
+  end_of_loading, // at the end of the first step in which E_comp no longer grows (the loading
+                  // stroke is over, or the particle is back to ≤ 1 contact), E_ef = all the E_comp
+                  // of the stroke: the energy absorbed in the stressing event, as a drop-weight
+                  // test measures it (Tavares 1999); needs breakage_model::settle_loading per step
+};
+
 /// Particle i's share of a contact overlap: δ_i = δ·k_j/(k_i + k_j) against a particle j
 /// (the Hertz compliance split, half for equal materials); the whole overlap against geometry.
 [[nodiscard]] inline double overlap_share(double k_i, double k_j, bool against_geometry) {
