@@ -55,15 +55,21 @@ if(DEMBREAK_BUILD_TESTS)
   dembreak_validation_run(fracture_energy fracture_energy)
   dembreak_validation_run(pellet_drops_8m pellet_drops_8m --set "/particles/0/counts=[50,40,1]")
   dembreak_validation_run(pellet_drops_4m2 pellet_drops_4m2 --set "/particles/0/counts=[50,40,1]")
-  set(dwt_600 "/particles/0/counts=[30,20,1]" --set "/bounds/max=[4.5,3.0,0.3]")
+  # The drop-weight test with the dissertation's 60 particles per energy: its deviation from the
+  # theory (below) is far beyond the binomial noise of 60 particles, and 600 would take ~15 min.
   set(kwh_per_t 0.25 0.5 1.0)
   set(joules_per_kg 900 1800 3600) # 1 kWh/t = 3600 J/kg
+  set(dwt_runs "")
   foreach(kwh joules IN ZIP_LISTS kwh_per_t joules_per_kg)
-    dembreak_validation_run(dwt_${kwh} dwt --set ${dwt_600}
-      --set "/particles/0/ball/specific_energy=${joules}")
+    foreach(trigger threshold end_of_loading)
+      dembreak_validation_run(dwt_${kwh}_${trigger} dwt
+        --set "/particles/0/ball/specific_energy=${joules}"
+        --set "/breakage/compression_trigger=\"${trigger}\"")
+      list(APPEND dwt_runs dwt_${kwh}_${trigger})
+    endforeach()
   endforeach()
-  dembreak_validation_run(dwt_1.0_fines_bank dwt --set ${dwt_600}
-    --set "/breakage/mass_balance=\"fines_bank\"")
+  dembreak_validation_run(dwt_1.0_fines_bank dwt --set "/breakage/mass_balance=\"fines_bank\"")
+  list(APPEND dwt_runs dwt_1.0_fines_bank)
 
   add_test(NAME validation.fracture_energy
     COMMAND ${DEMBREAK_PYTHON3} ${validate} fracture_energy "${validation_dir}/fracture_energy")
@@ -74,12 +80,14 @@ if(DEMBREAK_BUILD_TESTS)
     FIXTURES_REQUIRED validation_fracture_energy)
   set_tests_properties(validation.pellet_drops PROPERTIES LABELS validation
     FIXTURES_REQUIRED "validation_pellet_drops_8m;validation_pellet_drops_4m2")
-  # The drop-weight test does not meet its bounds yet (SPEC §9-10; numbers in the README,
-  # "Reproducing the dissertation"): validate.py exits with 3 when checks fail, and this test
-  # expects exactly that, so a crash still fails it and a fix shows up as a failure to update.
+  # The drop-weight test does not meet its bounds (README, "Reproducing the dissertation"):
+  # validate.py exits with 3 when checks fail, and this test expects exactly that, so a crash
+  # still fails it and a fix shows up as a failure to update.
+  list(TRANSFORM dwt_runs PREPEND "${validation_dir}/" OUTPUT_VARIABLE dwt_dirs)
+  list(TRANSFORM dwt_runs PREPEND "validation_" OUTPUT_VARIABLE dwt_fixtures)
   add_test(NAME validation.dwt_known_deviation
-    COMMAND sh -c "\"$0\" \"$1\" dwt \"$2/dwt_0.25\" \"$2/dwt_0.5\" \"$2/dwt_1.0\" \"$2/dwt_1.0_fines_bank\"; test $? -eq 3"
-      ${DEMBREAK_PYTHON3} ${validate} "${validation_dir}")
+    COMMAND sh -c "python=$0 validate=$1; shift; \"$python\" \"$validate\" dwt \"$@\"; test $? -eq 3"
+      ${DEMBREAK_PYTHON3} ${validate} ${dwt_dirs})
   set_tests_properties(validation.dwt_known_deviation PROPERTIES LABELS validation
-    FIXTURES_REQUIRED "validation_dwt_0.25;validation_dwt_0.5;validation_dwt_1.0;validation_dwt_1.0_fines_bank")
+    FIXTURES_REQUIRED "${dwt_fixtures}")
 endif()
