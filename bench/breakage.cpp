@@ -47,9 +47,10 @@ void contact_end_damage(benchmark::State& state) {
 BENCHMARK(contact_end_damage)->Arg(10)->Arg(1000);
 
 // A whole breakage: the contact end that breaks a 20.6 mm copper particle at range(1) J/kg and
-// apply_pending. 3600 J/kg (1 kWh/t): t10 ≈ 20.6 %, about 26 fragments; 2160 J/kg (0.6 kWh/t):
-// t10 ≈ 13.3 %, about 20. The fragments are dropped and the parent restored after each event,
-// so the store and the model are in steady state.
+// apply_pending. 3600 J/kg (1 kWh/t): t10 ≈ 20.6 %, about 24 fragments; 2880 J/kg (0.8 kWh/t):
+// t10 ≈ 17.1 %, about 20 (with the fines bank trimming a family's surplus). The fragments are
+// dropped and the parent restored after each event, so the store and the model are in steady
+// state.
 void breakage_event(benchmark::State& state) {
   breakage_model<store> model({copper_ore()}, {.seed = 1, .log_events = state.range(0) != 0});
   store s;
@@ -74,7 +75,7 @@ void breakage_event(benchmark::State& state) {
   state.counters["fragments_per_event"] = fragments / double(state.iterations());
   state.SetLabel(state.range(0) ? "with event log" : "without event log");
 }
-BENCHMARK(breakage_event)->ArgsProduct({{0, 1}, {3600, 2160}});
+BENCHMARK(breakage_event)->ArgsProduct({{0, 1}, {3600, 2880}});
 
 } // namespace
 
