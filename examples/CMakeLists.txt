@@ -71,6 +71,11 @@ if(DEMBREAK_BUILD_TESTS)
   dembreak_validation_run(dwt_1.0_fines_bank dwt --set "/breakage/mass_balance=\"fines_bank\"")
   list(APPEND dwt_runs dwt_1.0_fines_bank)
 
+  dembreak_validation_run(bed_compression bed_compression)
+  add_test(NAME validation.bed_compression
+    COMMAND ${DEMBREAK_PYTHON3} ${validate} bed_compression "${validation_dir}/bed_compression")
+  set_tests_properties(validation.bed_compression PROPERTIES LABELS validation
+    FIXTURES_REQUIRED validation_bed_compression)
   add_test(NAME validation.fracture_energy
     COMMAND ${DEMBREAK_PYTHON3} ${validate} fracture_energy "${validation_dir}/fracture_energy")
   add_test(NAME validation.pellet_drops

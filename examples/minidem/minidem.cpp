@@ -4,7 +4,8 @@
 //
 // Writes DIR/particles_<step>.csv and .vtk snapshots (the first, every output.every steps, and the
 // last), DIR/summary.json, with breakage DIR/breakages.csv, DIR/damages.csv and DIR/fines.csv
-// (the fines bank), with "cycles" DIR/cycles.csv (originals broken after each impact); optionally
+// (the fines bank), with "cycles" DIR/cycles.csv (originals broken after each impact), with
+// output.history DIR/history.csv (particles, broken, forces on and travel of bodies); optionally
 // DIR/final.data (LAMMPS data, atom_style sphere). A progress line goes to stderr.
 #include "lammps_data.hpp"
 #include "output.hpp"
@@ -64,6 +65,11 @@ int run(const std::string& file, const std::filesystem::path& out, int threads,
     cycles = minidem::output::open((out / "cycles.csv").string());
     cycles << "cycle,time,broken,total\n";
   }
+  std::ofstream history;
+  if (s.output.history > 0) {
+    history = minidem::output::open((out / "history.csv").string());
+    minidem::output::write_history_header(history, eng);
+  }
   std::size_t cycle = 0;
   const auto end_cycle = [&] {
     std::size_t intact = 0;
@@ -92,6 +98,8 @@ int run(const std::string& file, const std::filesystem::path& out, int threads,
       end_cycle();
     if (s.output.every > 0 && eng.steps() % s.output.every == 0)
       snapshot();
+    if (s.output.history > 0 && eng.steps() % s.output.history == 0)
+      minidem::output::write_history_row(history, eng);
     const auto now = clock::now();
     if (now - last > std::chrono::seconds(1)) {
       const double dt = std::chrono::duration<double>(now - last).count();

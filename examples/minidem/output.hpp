@@ -57,6 +57,26 @@ inline void write_fines_csv(const std::string& file, const dembreak::mass_balanc
   }
 }
 
+/// The header of history.csv: time, particles, broken, then per body its force (N; a plane: the
+/// compressive force −F·n, a ball: |F|) and its travel (m; a piston's distance so far, else 0).
+inline void write_history_header(std::ofstream& out, const engine& e) {
+  out << "time,particles,broken";
+  for (const auto& b : e.bodies())
+    out << ',' << b.name << " force," << b.name << " travel";
+  out << '\n';
+}
+
+/// One row of history.csv (see write_history_header).
+inline void write_history_row(std::ofstream& out, const engine& e) {
+  out << e.time() << ',' << e.store().count() << ',' << e.broken();
+  for (const auto& b : e.bodies()) {
+    const double f = b.kind == body::shape::plane ? -b.ball.force.dot(b.wall.normal)
+                                                  : b.ball.force.norm();
+    out << ',' << f << ',' << b.travelled;
+  }
+  out << '\n';
+}
+
 /// Legacy VTK POLYDATA: one vertex per alive particle.
 inline void write_vtk(const std::string& file, const particles& p, double time) {
   auto out = open(file);

@@ -31,7 +31,8 @@
 //   "cycles": {"count": 10, "period": 3e-4},  instead of "run": repeated impacts; at the end of
 //                  each period fragments are removed and the surviving original particles are
 //                  put back where they started, with their initial velocities (SPEC §12 IV.2)
-//   "output": {"every": 100, "csv": true, "vtk": true, "lammps_data": false},
+//   "output": {"every": 100, "csv": true, "vtk": true, "lammps_data": false,
+//              "history": 0},  steps between rows of history.csv (0: none)
 //   "breakage": {"enabled": true, "seed": 1, "min_size": 0.0, "min_relative_size": 0.0,
 //                "sibling_coefficient": 0.2, "families_per_t10": 100,
 //                "mass_balance": "fines_bank" | "to_finest" | "discard",
@@ -59,7 +60,8 @@ namespace minidem::scenario {
 using dembreak::io::json_object;
 
 struct output_options {
-  std::size_t every = 0; // steps between snapshots (0: only the last)
+  std::size_t every = 0;   // steps between snapshots (0: only the last)
+  std::size_t history = 0; // steps between rows of history.csv (0: none)
   bool csv = true, vtk = true, lammps = false;
 };
 
@@ -395,8 +397,9 @@ inline body impactor(const json_object& w, const std::string& fallback_name) {
 
   if (top.has("output")) {
     const auto o = top.object("output");
-    o.allow_only({"every", "csv", "vtk", "lammps_data"});
+    o.allow_only({"every", "csv", "vtk", "lammps_data", "history"});
     s.output.every = count(o, "every", 1e15, 0);
+    s.output.history = count(o, "history", 1e15, 0);
     s.output.csv = flag(o, "csv", true);
     s.output.vtk = flag(o, "vtk", true);
     s.output.lammps = flag(o, "lammps_data", false);

@@ -6,6 +6,7 @@ draws their figures. Each run folder gets validation.json, a list of
   validate.py fracture_energy RUN         IV.1: KS test of the Ef given, per material and size
   validate.py pellet_drops RUN [RUN...]   IV.2: cumulative broken per impact vs II.7-II.8
   validate.py dwt RUN [RUN...]            IV.3.2: product size distribution vs III.6 + appearance
+  validate.py bed_compression RUN         a confined bed under a piston (SPEC §10)
 
 RUN is a folder written by `minidem run` (it holds scenario.json, the scenario as run). The exit
 status is 3 if a checked metric fails (other errors exit with 1 or 2). The theory is
@@ -24,7 +25,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
-from scipy import stats  # noqa: E402
+from scipy import optimize, stats  # noqa: E402
 
 import theory  # noqa: E402
 
@@ -248,13 +249,84 @@ def dwt(runs):
     return ok
 
 
+def bed_compression(run):
+    """SPEC §10 in a bed: no particle breaks before the piston force reaches a lower bound F* of
+    the first-break force; nothing leaves the box; no NaN. F*: a particle's E_comp is at most the
+    Hertz work of its contacts, each at most the piston force F (monotonic loading), at most 12 of
+    them: 12 · max((1/2)(2/5) F δ_pp(F), (2/5) F δ_w(F)) with δ = (3F / (4 E* √R*))^(2/3), the
+    half share against an equal particle, the whole overlap against a wall (steel), R* of the
+    smallest particles; F* makes that the smallest Ef·m_p of the bed."""
+    s = scenario(run)
+    m = s["material_data"][0]
+    first, last = snapshots(run)
+    hist = rows(run / "history.csv")
+    e, nu = m["elastic"]["youngs_modulus"], m["elastic"]["poisson_ratio"]
+    wall = next(w for w in s["walls"] if "velocity" in w)
+    ew, nuw = wall.get("youngs_modulus", 2.1e11), wall.get("poisson_ratio", 0.3)
+    r_min = min(float(r["radius"]) for r in first)
+    e_pp = 1 / (2 * (1 - nu ** 2) / e)
+    e_w = 1 / ((1 - nu ** 2) / e + (1 - nuw ** 2) / ew)
+
+    def bound(f):
+        d_pp = (3 * f / (4 * e_pp * math.sqrt(r_min / 2))) ** (2 / 3)
+        d_w = (3 * f / (4 * e_w * math.sqrt(r_min))) ** (2 / 3)
+        return 12 * max(0.5 * 0.4 * f * d_pp, 0.4 * f * d_w)
+
+    weakest = min(float(r["fracture_energy"]) * float(r["mass"]) for r in first)
+    f_star = optimize.brentq(lambda f: bound(f) - weakest, 1e-9, 1e9)
+    name = wall.get("name", "piston")
+    force = np.array([float(h[f"{name} force"]) for h in hist])
+    travel = np.array([float(h[f"{name} travel"]) for h in hist])
+    broken = np.array([int(h["broken"]) for h in hist])
+    first_break = int(np.argmax(broken > 0)) if broken.any() else len(hist) - 1
+    f_reached = float(force[: first_break + 1].max())
+    summary = json.loads((run / "summary.json").read_text())
+    finite = all(math.isfinite(float(v)) for r in last for k, v in r.items() if k not in ("id",))
+    lo, hi = np.array(s["bounds"]["min"]), np.array(s["bounds"]["max"])
+    inside = all(np.all((p >= lo) & (p <= hi)) for p in
+                 (np.array([float(r["x"]), float(r["y"]), float(r["z"])]) for r in last))
+    checks = [
+        check(f"piston force reached before the first breakage (N; F* = {f_star:.4g} N)",
+              f_reached, f_star, f_reached >= f_star),
+        check("particles broken", float(broken[-1]), None, True),
+        check("particles outside the box at the end", float(not inside), 0.0, inside),
+        check("mass that left the box or was lost (kg)", abs(summary["mass"]["lost"]),
+              LEDGER * summary["mass"]["initial"],
+              abs(summary["mass"]["lost"]) <= LEDGER * summary["mass"]["initial"]),
+        check("non-finite values in the last snapshot", float(not finite), 0.0, finite),
+        ledger_check(run)]
+    ok = finish(run, checks)
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4.2))
+    n0 = len(first)
+    a1.plot(travel * 1e3, 100 * broken / n0, label="broken (% of the initial particles)")
+    a1.set(xlabel="piston displacement (mm)", ylabel="broken (%)")
+    a1.legend(loc="center left", fontsize=8)
+    a1b = a1.twinx()
+    a1b.plot(travel * 1e3, force / 1e3, color="C1", lw=0.8, label="piston force")
+    a1b.axhline(f_star / 1e3, color="C1", ls=":", label="F*, first-break lower bound")
+    a1b.set(ylabel="piston force (kN)")
+    a1b.legend(loc="upper left", fontsize=8)
+    size = {int(r["uid"]): 2 * float(r["radius"]) for r in first}
+    rel = np.array([2 * float(r["radius"]) / size[int(r["origin"])] for r in last])
+    mass = np.array([float(r["mass"]) for r in last])
+    x = np.logspace(-0.7, 0.01, 60)
+    total = mass.sum() + summary["mass"]["fines"]
+    a2.plot(x, [100 * (mass[rel < v].sum() + summary["mass"]["fines"]) / total for v in x])
+    a2.set(xscale="log", xlabel="size / original size", ylabel="cumulative passing (%)",
+           title="product at the end (fines bank included)")
+    fig.tight_layout()
+    fig.savefig(run / "bed_compression.png", dpi=110)
+    return ok
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
-    ap.add_argument("case", choices=["fracture_energy", "pellet_drops", "dwt"])
+    ap.add_argument("case", choices=["fracture_energy", "pellet_drops", "dwt", "bed_compression"])
     ap.add_argument("runs", nargs="+", type=Path)
     a = ap.parse_args()
-    if a.case == "fracture_energy":
-        ok = all([fracture_energy(r) for r in a.runs])
+    if a.case in ("fracture_energy", "bed_compression"):
+        case = {"fracture_energy": fracture_energy, "bed_compression": bed_compression}[a.case]
+        ok = all([case(r) for r in a.runs])
     else:
         ok = {"pellet_drops": pellet_drops, "dwt": dwt}[a.case](a.runs)
     sys.exit(0 if ok else 3)
