@@ -70,8 +70,8 @@ inline void write_history_header(std::ofstream& out, const engine& e) {
 inline void write_history_row(std::ofstream& out, const engine& e) {
   out << e.time() << ',' << e.store().count() << ',' << e.broken();
   for (const auto& b : e.bodies()) {
-    const double f = b.kind == body::shape::plane ? -b.ball.force.dot(b.wall.normal)
-                                                  : b.ball.force.norm();
+    const double f =
+        b.kind == body::shape::plane ? -b.ball.force.dot(b.wall.normal) : b.ball.force.norm();
     out << ',' << f << ',' << b.travelled;
   }
   out << '\n';
