@@ -119,7 +119,7 @@ void FixDembreakWall::post_force(int) {
       continue;
     double* s = &slots_[static_cast<std::size_t>(i) * slot_size];
     const double overlap = radius[i] - gap(i);
-    const bool touching = s[12] != 0.0;
+    const bool touching = s[slot_size - 1] != 0.0;
     if (overlap <= 0.0 && !touching)
       continue;
     law::history h = dembreak_lammps::load_history(s, touching);
@@ -132,7 +132,7 @@ void FixDembreakWall::post_force(int) {
     // state, but δ_t and the energies do not advance (dt = 0, nothing stored).
     law::history before = h;
     const auto res = law::evaluate(constants_[atom->type[i]], radius[i], rmass[i], overlap, n,
-                                   v_rel, setup ? 0.0 : dt, 1.0, h);
+                                   v_rel, setup ? 0.0 : dt, 1.0, h, true);
     if (setup && overlap > 0.0) {
       h = before;
       h.touching = true;
@@ -153,7 +153,7 @@ void FixDembreakWall::post_force(int) {
     if (!touching && fix_ != nullptr)
       fix_->begin({.first = fix_->body(i), .second = wall, .normal = n});
     dembreak_lammps::store_history(h, s);
-    s[12] = 1.0;
+    s[slot_size - 1] = 1.0;
     // SPEC §10: the full overlap against geometry; only loading steps add compression energy.
     if (!setup && fix_ != nullptr && overlap > previous_overlap &&
         fix_->wants_step(i, -1, atom->nlocal)) {

@@ -11,7 +11,7 @@
 
 #include "fix.h"
 
-#include <minidem/contact_law.hpp>
+#include "history_slots.h"
 
 #include <vector>
 
@@ -21,7 +21,8 @@ class FixDembreak;
 
 class FixDembreakWall : public Fix {
 public:
-  static constexpr int slot_size = 13; // δ_t (3), F_nd (3), F_t (3), E_norm, E_tang, δ, touching
+  // δ_t (3), F_nd (3), F_t (3), E_norm, E_tang, δ, δ0 (history_slots.h), touching
+  static constexpr int slot_size = dembreak_lammps::history_doubles + 1;
 
   FixDembreakWall(class LAMMPS*, int, char**);
   ~FixDembreakWall() override;

@@ -1,4 +1,4 @@
-// The contact history of SPEC §13 packed into 12 doubles of a FixNeighHistory slot (pair style)
+// The contact history of SPEC §13 packed into 13 doubles of a FixNeighHistory slot (pair style)
 // or a per-atom wall slot (fix dembreak/wall): shared so that both read and write it alike.
 #pragma once
 
@@ -6,7 +6,7 @@
 
 namespace dembreak_lammps {
 
-inline constexpr int history_doubles = 12;
+inline constexpr int history_doubles = 13;
 
 inline minidem::contact_law::history load_history(const double* h, bool touching) {
   minidem::contact_law::history out;
@@ -16,6 +16,7 @@ inline minidem::contact_law::history load_history(const double* h, bool touching
   out.e_norm = h[9];
   out.e_tang = h[10];
   out.overlap = h[11];
+  out.baseline = h[12];
   out.touching = touching;
   return out;
 }
@@ -29,6 +30,7 @@ inline void store_history(const minidem::contact_law::history& in, double* h) {
   h[9] = in.e_norm;
   h[10] = in.e_tang;
   h[11] = in.overlap;
+  h[12] = in.baseline;
 }
 
 } // namespace dembreak_lammps

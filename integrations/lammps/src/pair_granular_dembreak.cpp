@@ -229,7 +229,7 @@ void PairGranularDembreak::compute(int eflag, int vflag) {
       // state, but δ_t and the energies do not advance (dt = 0).
       const double step_dt = setup ? 0.0 : dt;
       if (overlap <= 0.0) { // the contact ends: its last trapezoid, then report (SPEC §11)
-        law::evaluate(c, r_star, m_star, overlap, n, v_rel, step_dt, 1.0, h);
+        law::evaluate(c, r_star, m_star, overlap, n, v_rel, step_dt, 1.0, h, true);
         if (fix_ != nullptr) {
           event e{.first = fix_->body(i), .second = fix_->body(j)};
           e.e_norm = std::max(h.e_norm, 0.0);
@@ -250,12 +250,14 @@ void PairGranularDembreak::compute(int eflag, int vflag) {
       const double scale = fix_ != nullptr ? fix_->sibling_scale(i, j) : 1.0; // SPEC §9
       if (setup) {
         law::history copy = h;
-        add_force(i, j, n,
-                  law::evaluate(c, r_star, m_star, overlap, n, v_rel, 0.0, scale, copy).force);
+        add_force(
+            i, j, n,
+            law::evaluate(c, r_star, m_star, overlap, n, v_rel, 0.0, scale, copy, true).force);
         touch[jj] = 1;
         continue;
       }
-      const auto res = law::evaluate(c, r_star, m_star, overlap, n, v_rel, dt, scale, h);
+      // Contacts that begin overlapped (fragments) start from that overlap (SPEC §9, minidem).
+      const auto res = law::evaluate(c, r_star, m_star, overlap, n, v_rel, dt, scale, h, true);
       dembreak_lammps::store_history(h, slot);
       touch[jj] = 1;
       // SPEC §10; only loading steps (δ grows) add compression energy, so only they are reported.

@@ -13,7 +13,7 @@
 
 #include "pair.h"
 
-#include <minidem/contact_law.hpp>
+#include "history_slots.h"
 
 #include <vector>
 
@@ -25,7 +25,7 @@ class FixDembreak;
 class PairGranularDembreak : public Pair {
 public:
   // History slots of one contact: δ_t (3), F_nd (3), F_t (3), E_norm, E_tang, δ.
-  static constexpr int history_size = 12;
+  static constexpr int history_size = dembreak_lammps::history_doubles;
 
   explicit PairGranularDembreak(class LAMMPS*);
   ~PairGranularDembreak() override;

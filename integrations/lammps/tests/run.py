@@ -9,7 +9,8 @@
       a bed poured onto a wall in a periodic box: contact begins - ends = open contacts (library
       count) = live contacts (by geometry) at every output, on N ranks.
   run.py cascade   --lmp LMP --plugin SO --np N --root REPO
-      the same pellets with the default sibling coefficient 0.2: fragments break in cascades;
+      the same pellets at 100 m/s under a second plate 5 mm above them, with the default sibling
+      coefficient 0.2: fragments break in cascades between the plates;
       contact begins - ends = open = live contacts every 50 steps.
   run.py pellets   --lmp LMP --plugin SO --np N --root REPO --embed EMBED
       80 pellets dropped 10 times from 8 m (SPEC §12, IV.2): cumulative broken per impact vs the
@@ -214,15 +215,18 @@ print "RESULT broken $(f_B[1]) fragments $(f_B[2]) fines $(f_B[3]:%.17g) lost $(
 
 
 def cascade(args):
-    """Heavy breakage (sibling coefficient 0.2 with the library's overlapping placement): contact
-    begins - ends = open = live at every 50 steps, on N ranks, while particles break in cascades."""
+    """Heavy breakage (100 m/s between two plates: every pellet breaks, and its fragments break
+    again on the plates; sibling coefficient 0.2): contact begins - ends = open = live at every
+    50 steps, on N ranks, while particles break in cascades."""
     material = os.path.join(args.root, "examples", "materials", "iron_ore_pellet.json")
-    text = BREAKAGE.replace("thermo 1000\n", "thermo 1000\nfix P all print 50 \"RESULT step "
+    text = BREAKAGE.replace("fix I all", "fix roof all dembreak/wall zplane hi 0.02 210e9 0.3 0.39 "
+                            "0.5\nfix I all")
+    text = text.replace("thermo 1000\n", "thermo 1000\nfix P all print 50 \"RESULT step "
                             "$(step) broken $(f_B[1]) begins $(f_B[6]) ends $(f_B[7]) open "
                             "$(f_B[8]) live $(f_B[9])\" screen yes\n")
     with tempfile.TemporaryDirectory() as d:
         data = os.path.join(d, "pellets.data")
-        pellets_data(data)
+        pellets_data(data, speed=100.0)
         out = run_lammps(args, args.np, text, d, {
             "plugin": args.plugin, "material": material, "data": data,
             "prefix": os.path.join(d, "out"), "n": args.steps, "sibling": 0.2})
