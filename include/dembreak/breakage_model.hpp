@@ -11,7 +11,8 @@
 // does not move another); on_particle_created for every particle that enters (with a unique
 // non-zero uid); on_contact_begin / on_contact_end for every particle contact and every
 // particle–geometry contact; on_contact_step every step for the contacts of particles with two
-// or more contacts (state.contacts ≥ 2); the host multiplies the normal repulsion between
+// or more contacts (state.contacts ≥ 2), and with compression_trigger = end_of_loading
+// settle_loading once per step after them; the host multiplies the normal repulsion between
 // particles i and j by sibling_force_scale(store, i, j). Contacts of a particle queued for
 // breakage (state.pending) are best ended before apply_pending, with both ids valid (the model
 // skips the pending side; minidem does this); one found only after the removal is reported for

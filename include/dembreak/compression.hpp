@@ -2,7 +2,8 @@
 //
 // While a particle touches two or more bodies, each step of each of its contacts adds
 // dE_comp = F_n·max(0, δ_i(t) − δ_i(t − dt)) to its E_comp, δ_i its share of the overlap; it
-// breaks when E_comp/m_p ≥ Ef, with E_ef = E_comp for t10.
+// breaks when E_comp/m_p ≥ Ef, with E_ef = E_comp for t10 — at once (trigger::threshold, the SPEC)
+// or when the loading stroke is over (trigger::end_of_loading).
 #pragma once
 
 #include <algorithm>
