@@ -70,6 +70,15 @@ if(DEMBREAK_BUILD_TESTS)
   endforeach()
   dembreak_validation_run(dwt_1.0_fines_bank dwt --set "/breakage/mass_balance=\"fines_bank\"")
   list(APPEND dwt_runs dwt_1.0_fines_bank)
+  # The two changes proposed to the SPEC (README): at 0.25 kWh/t, 600 particles, every sieve and
+  # the ledger within their bounds.
+  dembreak_validation_run(dwt_0.25_proposed dwt --set "/particles/0/ball/specific_energy=900"
+    --set "/breakage/compression_trigger=\"end_of_loading\"" --set "/breakage/family_batch_size=1"
+    --set "/particles/0/counts=[30,20,1]" --set "/bounds/max=[4.5,3.0,0.3]")
+  add_test(NAME validation.dwt_0.25_proposed
+    COMMAND ${DEMBREAK_PYTHON3} ${validate} dwt "${validation_dir}/dwt_0.25_proposed")
+  set_tests_properties(validation.dwt_0.25_proposed PROPERTIES LABELS validation
+    FIXTURES_REQUIRED validation_dwt_0.25_proposed)
 
   dembreak_validation_run(bed_compression bed_compression)
   add_test(NAME validation.bed_compression

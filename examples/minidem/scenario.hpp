@@ -35,6 +35,7 @@
 //              "history": 0},  steps between rows of history.csv (0: none)
 //   "breakage": {"enabled": true, "seed": 1, "min_size": 0.0, "min_relative_size": 0.0,
 //                "sibling_coefficient": 0.2, "families_per_t10": 100,
+//                "family_batch_size": 10, "family_batch_tolerance": 0.05,  (SPEC §7)
 //                "mass_balance": "fines_bank" | "to_finest" | "discard",
 //                "keep_surplus": false,  true: a family heavier than its parent is kept (SPEC §8)
 //                "compression_trigger": "threshold" | "end_of_loading"}  (SPEC §10,
@@ -408,7 +409,8 @@ inline body impactor(const json_object& w, const std::string& fallback_name) {
   if (top.has("breakage")) {
     const auto b = top.object("breakage");
     b.allow_only({"enabled", "seed", "min_size", "min_relative_size", "sibling_coefficient",
-                  "families_per_t10", "mass_balance", "keep_surplus", "compression_trigger"});
+                  "families_per_t10", "family_batch_size", "family_batch_tolerance", "mass_balance",
+                  "keep_surplus", "compression_trigger"});
     s.breakage = flag(b, "enabled", true);
     s.model.seed = count(b, "seed", 1e15, 0);
     s.model.min_size = ranged(b, "min_size", 0.0, huge, 0.0);
@@ -416,6 +418,8 @@ inline body impactor(const json_object& w, const std::string& fallback_name) {
     s.model.sibling_coefficient = ranged(b, "sibling_coefficient", 0.0, 1.0, 0.2, true);
     if (b.has("families_per_t10"))
       s.model.family_table.families = count(b, "families_per_t10", 100000);
+    s.model.families.batch_size = int(count(b, "family_batch_size", 1000, 10));
+    s.model.families.batch_tolerance = ranged(b, "family_batch_tolerance", 0.0, 1.0, 0.05, true);
     if (b.has("mass_balance")) {
       try {
         s.mass_balance.choice = dembreak::mass_balance::policy_named(b.string("mass_balance"));
