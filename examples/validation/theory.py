@@ -68,7 +68,12 @@ def passing(m, t10_value, x):
     pts.sort()
     lx = np.log([p[0] for p in pts])
     ly = np.log([p[1] for p in pts])
-    curve = interpolate.PchipInterpolator(lx, ly, extrapolate=False)
+    # PCHIP as the library builds it (Boost.Math pchip): Fritsch-Butland slopes inside, which are
+    # scipy's, and the one-sided secant at both ends, which are not (scipy uses three points).
+    slopes = interpolate.PchipInterpolator(lx, ly).derivative()(lx)
+    slopes[0] = (ly[1] - ly[0]) / (lx[1] - lx[0])
+    slopes[-1] = (ly[-1] - ly[-2]) / (lx[-1] - lx[-2])
+    curve = interpolate.CubicHermiteSpline(lx, ly, slopes, extrapolate=False)
     x = np.asarray(x, dtype=float)
     out = np.empty_like(x)
     inside = x >= pts[0][0]
