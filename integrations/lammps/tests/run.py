@@ -181,19 +181,13 @@ def pellets_data(path, n=5, spacing=0.06, d=0.0106, speed=20.0):
         f.write("pellets\n\n%d atoms\n1 atom types\n\n" % (n * n))
         f.write(f"{-half} {half} xlo xhi\n{-half} {half} ylo yhi\n-0.01 0.2 zlo zhi\n\n")
         f.write("Atoms # sphere\n\n")
-        k = 0
-        for i in range(n):
-            for j in range(n):
-                k += 1
-                x = -half + (i + 0.5) * spacing
-                y = -half + (j + 0.5) * spacing
-                f.write(f"{k} 1 {d} 4000 {x} {y} {0.5 * d + 0.002 + 0.0003 * ((i * n + j) % 7)}\n")
+        for k in range(n * n):
+            i, j = divmod(k, n)
+            x = -half + (i + 0.5) * spacing
+            y = -half + (j + 0.5) * spacing
+            f.write(f"{k + 1} 1 {d} 4000 {x} {y} {0.5 * d + 0.002 + 0.0003 * (k % 7)}\n")
         f.write("\nVelocities\n\n")
-        k = 0
-        for i in range(n):
-            for j in range(n):
-                k += 1
-                f.write(f"{k} 0 0 {-speed} 0 0 0\n")
+        f.writelines(f"{k + 1} 0 0 {-speed} 0 0 0\n" for k in range(n * n))
 
 
 BREAKAGE = HEADER + """boundary m m m
