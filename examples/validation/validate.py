@@ -91,8 +91,9 @@ def fracture_energy(run):
         ax = axes[mat]
         e = np.sort(ef)
         line = ax.plot(e, theory.fracture_energy_cdf(m, d, e) * 100, lw=1.5)[0]
-        ax.plot(e[::max(1, len(e) // 60)], (np.arange(1, len(e) + 1) / len(e) * 100)[::max(1, len(e) // 60)],
-                "o", ms=3, color=line.get_color(), label=f"{d * 1e3:g} mm")
+        every = max(1, len(e) // 60)  # about 60 points of the empirical CDF
+        ecdf = np.arange(1, len(e) + 1) / len(e) * 100
+        ax.plot(e[::every], ecdf[::every], "o", ms=3, color=line.get_color(), label=f"{d * 1e3:g} mm")
         ax.set(xscale="log", xlabel="specific fracture energy (J/kg)", ylabel="cumulative (%)",
                title=m["name"])
         ax.legend(title="points: minidem, lines: II.1")
