@@ -2,6 +2,7 @@
 #include <dembreak/families.hpp>
 #include <dembreak/io/families_json.hpp>
 
+#include <boost/math/distributions/chi_squared.hpp>
 #include <doctest/doctest.h>
 
 #include <algorithm>
@@ -190,4 +191,197 @@ TEST_CASE("a malformed table file names the key") {
   j.erase("ratio");
   CHECK_THROWS_WITH_AS((void)io::family_table_from_json(j, "table.json"),
                        doctest::Contains("'ratio'"), parse_error);
+}
+
+// --- rule::weighted: single families, maximum-entropy weights (families.hpp) -----------------
+
+namespace {
+const families::params weighted{.rule = families::rule::weighted};
+const families::params weighted_dwt{.min_relative_size = 0.25, .rule = families::rule::weighted};
+
+// The window of within_family_window, restated from its documentation.
+bool in_window(const families::family_set& s, std::size_t f, double tolerance) {
+  const auto& c = s.size_classes();
+  const double theory = std::accumulate(c.retained.begin(), c.retained.end(), 0.0);
+  const double finest = std::pow(c.size.back(), 3);
+  const double half = std::max(tolerance * theory, finest);
+  double top = 0.0;
+  for (std::size_t i = 0; i < c.size.size() && top == 0.0; ++i)
+    if (s.counts(f)[i] > 0)
+      top = std::pow(c.size[i], 3);
+  const double m = 1.0 - s.mass_loss(f);
+  const double upper = top > 0.5 * (theory - half) ? std::max(1.0, theory + half) : theory + half;
+  return m >= theory - half - 1e-12 && m <= upper + 1e-12;
+}
+} // namespace
+
+TEST_CASE("weighted: the weighted class means equal mu_i (reference, mpmath) to the solver's "
+          "tolerance; every family in its mass window") {
+  for (const auto& ref : reference::class_mu)
+    for (const auto* p : {&weighted, &weighted_dwt}) {
+      CAPTURE(ref.t10);
+      CAPTURE(p->min_relative_size);
+      const auto s = draw(ref.t10, 100, *p, 11);
+      REQUIRE(s.weighted());
+      CHECK(s.size() >= 100);
+      const std::size_t n = s.size_classes().size.size();
+      REQUIRE(n == (p->min_relative_size > 0 ? 8u : 10u));
+      double total = 0.0;
+      for (std::size_t f = 0; f < s.size(); ++f)
+        total += s.weight(f);
+      CHECK(total == doctest::Approx(1.0).epsilon(1e-14));
+      for (std::size_t i = 0; i < n; ++i) {
+        double mean = 0.0;
+        for (std::size_t f = 0; f < s.size(); ++f)
+          mean += s.weight(f) * s.counts(f)[i];
+        CAPTURE(i);
+        // 1e-10 (weight_tolerance) plus the library's passing curve against mpmath's (~1e-12).
+        CHECK(std::abs(mean - ref.mu[i]) <= 2e-10 * ref.mu[i]);
+      }
+      bool all_in = true;
+      for (std::size_t f = 0; f < s.size(); ++f)
+        all_in = all_in && in_window(s, f, p->batch_tolerance);
+      CHECK(all_in);
+      CHECK(families::effective_count(s.weights()) >= 25.0); // min_effective_fraction · 100
+    }
+}
+
+TEST_CASE("weighted: families drawn by set.draw follow the weights (chi-square, alpha = 0.001)") {
+  const auto s = draw(20.0, 100, weighted_dwt, 5);
+  // Bins: families in order, merged until each expects >= 20 draws; seed fixed.
+  constexpr std::size_t draws = 200000;
+  std::vector<double> expected, observed;
+  std::vector<std::size_t> bin_of(s.size());
+  double e = 0.0;
+  for (std::size_t f = 0; f < s.size(); ++f) {
+    bin_of[f] = expected.size();
+    e += s.weight(f) * draws;
+    if (e >= 20.0 || f + 1 == s.size()) {
+      expected.push_back(e);
+      e = 0.0;
+    }
+  }
+  observed.assign(expected.size(), 0.0);
+  random::stream rng(42, 0, 0);
+  for (std::size_t k = 0; k < draws; ++k)
+    observed[bin_of[s.draw(rng.uniform())]] += 1.0;
+  double chi2 = 0.0;
+  for (std::size_t b = 0; b < expected.size(); ++b)
+    chi2 += (observed[b] - expected[b]) * (observed[b] - expected[b]) / expected[b];
+  REQUIRE(expected.size() >= 10);
+  const boost::math::chi_squared_distribution<double> dist(double(expected.size() - 1));
+  CAPTURE(chi2);
+  CAPTURE(expected.size());
+  CHECK(chi2 <= boost::math::quantile(boost::math::complement(dist, 0.001)));
+  // A family of weight 0 is never drawn; u = 0 and u → 1 stay in range.
+  CHECK(s.draw(0.0) < s.size());
+  CHECK(s.draw(std::nextafter(1.0, 0.0)) < s.size());
+}
+
+TEST_CASE("max_entropy_weights: analytic cases, infeasible means") {
+  // Two families with counts 0 and 2 and mu = 0.5: w = (3/4, 1/4).
+  const std::uint32_t two[] = {0, 2};
+  const double half[] = {0.5};
+  const auto w = families::max_entropy_weights(two, half, 1e-12, 50);
+  REQUIRE(w);
+  CHECK((*w)[0] == doctest::Approx(0.75).epsilon(1e-12));
+  CHECK((*w)[1] == doctest::Approx(0.25).epsilon(1e-12));
+  // Three families 0, 1, 2 and mu = 1: the maximum-entropy answer is uniform.
+  const std::uint32_t three[] = {0, 1, 2};
+  const double one[] = {1.0};
+  const auto u = families::max_entropy_weights(three, one, 1e-12, 50);
+  REQUIRE(u);
+  for (const double x : *u)
+    CHECK(x == doctest::Approx(1.0 / 3.0).epsilon(1e-12));
+  // mu outside the range of the counts, or on its edge: no weights.
+  const double far[] = {3.0};
+  CHECK_FALSE(families::max_entropy_weights(three, far, 1e-12, 50));
+  const double edge[] = {2.0};
+  CHECK_FALSE(families::max_entropy_weights(three, edge, 1e-12, 50));
+  // Two classes whose means cannot both be met: c = (1, 0) and (0, 1), mu = (0.6, 0.6).
+  const std::uint32_t swap[] = {1, 0, 0, 1};
+  const double both[] = {0.6, 0.6};
+  CHECK_FALSE(families::max_entropy_weights(swap, both, 1e-12, 50));
+}
+
+TEST_CASE("weighted: a set that cannot converge is a convergence_error naming max_families") {
+  families::params p = weighted_dwt;
+  p.weight_iterations = 1; // Newton cannot reach 1e-14 in one step
+  p.weight_tolerance = 1e-14;
+  p.max_families = 200;
+  CHECK_THROWS_WITH_AS(draw(20.0, 100, p), doctest::Contains("max_families = 200"),
+                       convergence_error);
+}
+
+TEST_CASE("weighted: bad parameters name the parameter, its value and the range") {
+  CHECK_THROWS_WITH_AS(
+      draw(5.0, 10, {.rule = families::rule::weighted, .weight_tolerance = 0}),
+      doctest::Contains("families.weight_tolerance = 0 is invalid: must be in (0, 1)"),
+      invalid_parameter);
+  CHECK_THROWS_WITH_AS(draw(5.0, 10, {.rule = families::rule::weighted, .weight_iterations = 0}),
+                       doctest::Contains("families.weight_iterations = 0 is invalid: must be >= 1"),
+                       invalid_parameter);
+  CHECK_THROWS_WITH_AS(draw(5.0, 10, {.rule = families::rule::weighted, .max_families = 0}),
+                       doctest::Contains("families.max_families = 0 is invalid"),
+                       invalid_parameter);
+  CHECK_THROWS_WITH_AS(
+      draw(5.0, 10, {.rule = families::rule::weighted, .min_effective_fraction = 1.5}),
+      doctest::Contains("families.min_effective_fraction = 1.5 is invalid: must be in [0, 1]"),
+      invalid_parameter);
+  CHECK_THROWS_WITH_AS(draw(5.0, 10, {.rule = static_cast<families::rule>(7)}),
+                       doctest::Contains("families.rule = 7 is invalid"), invalid_parameter);
+  CHECK_THROWS_WITH_AS((void)families::rule_named("tilted"),
+                       doctest::Contains("families.rule = 'tilted' (valid: batch, weighted)"),
+                       invalid_parameter);
+  CHECK(families::rule_named("weighted") == families::rule::weighted);
+  CHECK(std::string(families::rule_name(families::rule::batch)) == "batch");
+  CHECK_THROWS_WITH_AS(
+      families::family_set(5.0, families::classes({0.8}, {0.5}, 0.5, {1.0}), {1, 2}, {1.0, -1.0}),
+      doctest::Contains("family_set weight = -1 is invalid"), invalid_parameter);
+  CHECK_THROWS_WITH_AS(
+      families::family_set(5.0, families::classes({0.8}, {0.5}, 0.5, {1.0}), {1, 2}, {1.0}),
+      doctest::Contains("family_set weights = 1 is invalid: must be one per family (2)"),
+      invalid_parameter);
+}
+
+TEST_CASE("weighted table: JSON round trip gives the same selections; weights are required") {
+  const families::family_table table(beta_model, 67.7, weighted_dwt, {.families = 50}, 8);
+  REQUIRE(table.sets().size() == 67);
+  const auto j = io::to_json(table);
+  CHECK(j["rule"] == "weighted");
+  CHECK(j["version"] == 2);
+  const auto back = io::family_table_from_json(nlohmann::json::parse(j.dump()), "round-trip");
+  CHECK(back.parameters().rule == families::rule::weighted);
+  random::stream a(3, 4, 5), b(3, 4, 5);
+  for (int k = 0; k < 5000; ++k) {
+    const double t10 = 1.0 + 0.0133 * k;
+    const auto x = table.select(t10, a);
+    const auto y = back.select(t10, b);
+    REQUIRE(x.set->t10() == y.set->t10());
+    REQUIRE(x.family == y.family);
+    REQUIRE(std::ranges::equal(x.set->counts(x.family), y.set->counts(y.family)));
+  }
+  for (std::size_t k = 0; k < table.sets().size(); ++k)
+    REQUIRE(table.sets()[k].weights() == back.sets()[k].weights());
+  auto missing = j;
+  missing["sets"][3].erase("weights");
+  CHECK_THROWS_WITH_AS((void)io::family_table_from_json(missing, "table.json"),
+                       doctest::Contains("table.json: key 'sets[3].weights'"), parse_error);
+  auto unknown = j;
+  unknown["rule"] = "tilted";
+  CHECK_THROWS_WITH_AS((void)io::family_table_from_json(unknown, "table.json"),
+                       doctest::Contains("'rule'"), parse_error);
+  // A version-1 file (no rule, no weights) still reads, as rule batch.
+  auto v1 = io::to_json(families::family_table(beta_model, 5.0, {}, {.families = 2}, 3));
+  v1["version"] = 1;
+  v1.erase("rule");
+  CHECK(io::family_table_from_json(v1, "v1.json").parameters().rule == families::rule::batch);
+}
+
+TEST_CASE("batch rule unchanged: uniform draws, no weights") {
+  const auto s = draw(10.0, 100, {}, 5);
+  CHECK_FALSE(s.weighted());
+  CHECK(s.weight(3) == doctest::Approx(0.01));
+  CHECK(s.draw(0.999) == 99);
+  CHECK(s.draw(0.0) == 0);
 }

@@ -388,6 +388,32 @@ TEST_CASE("families: class sizes, retained mass and fines at t10 = 20 %; counts 
   CHECK(run("8")["families"] != list);
 }
 
+TEST_CASE("families --rule weighted: each family has a weight; weighted means are mu_i") {
+  const auto& ref = dembreak::reference::class_mu[2];
+  REQUIRE(ref.t10 == 20.0);
+  const json j = ok(calc({"families", "--material", copper_file, "--t10", "20", "--count", "100",
+                          "--seed", "7", "--rule", "weighted"}));
+  const json& list = j["families"];
+  REQUIRE(list.size() >= 100); // a weighted set may grow (families.hpp)
+  std::vector<double> mean(10, 0.0);
+  double total = 0.0;
+  for (const json& family : list) {
+    CHECK(keys(family) == std::set<std::string>{"counts", "mass_loss", "weight"});
+    const double w = family["weight"].get<double>();
+    total += w;
+    for (std::size_t i = 0; i < 10; ++i)
+      mean[i] += w * family["counts"][i].get<double>();
+  }
+  CHECK(total == doctest::Approx(1.0).epsilon(1e-14));
+  for (std::size_t i = 0; i < 10; ++i) {
+    CAPTURE(i);
+    CHECK(std::abs(mean[i] - ref.mu[i]) <= 2e-10 * ref.mu[i]);
+  }
+  rejected(calc({"families", "--material", copper_file, "--t10", "20", "--count", "10", "--seed",
+                 "7", "--rule", "tilted"}),
+           {"--rule", "tilted"});
+}
+
 TEST_CASE("family-table: build, then draws from the file are reproducible and on the grid") {
   const std::string table = (scratch() / "table.json").string();
   const json built =

@@ -51,6 +51,18 @@ void add_family_options(CLI::App* sub, families::params& p) {
   sub->add_option("--min-relative-size", p.min_relative_size,
                   "classes below this fraction of the parent size are fines")
       ->capture_default_str();
+  sub->add_option("--batch-size", p.batch_size, "families per accepted batch (rule batch)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000));
+  sub->add_option("--tolerance", p.batch_tolerance,
+                  "a batch (rule weighted: a family) is kept within +-this of its mass")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0).description("in (0, 1]"));
+  sub->add_option_function<std::string>(
+         "--rule", [&p](const std::string& r) { p.rule = families::rule_named(r); },
+         "batch (SPEC §7) or weighted (single families drawn with weights that keep the class "
+         "means; the families then carry a \"weight\"; default batch)")
+      ->check(CLI::IsMember({"batch", "weighted"}));
 }
 
 void positive_size(CLI::App* sub, double& d) {
@@ -74,8 +86,11 @@ struct options {
 };
 
 json family_json(const families::family_set& s, std::size_t f) {
-  return {{"counts", std::vector<std::uint32_t>(s.counts(f).begin(), s.counts(f).end())},
-          {"mass_loss", s.mass_loss(f)}};
+  json j{{"counts", std::vector<std::uint32_t>(s.counts(f).begin(), s.counts(f).end())},
+         {"mass_loss", s.mass_loss(f)}};
+  if (s.weighted())
+    j["weight"] = s.weight(f);
+  return j;
 }
 
 subcommand fracture_energy_command(CLI::App& app, options& o) {

@@ -36,6 +36,8 @@
 //   "breakage": {"enabled": true, "seed": 1, "min_size": 0.0, "min_relative_size": 0.0,
 //                "sibling_coefficient": 0.2, "families_per_t10": 100,
 //                "family_batch_size": 10, "family_batch_tolerance": 0.05,  (SPEC §7)
+//                "family_rule": "batch" | "weighted",  weighted: single families, weights that
+//                keep the class means (families.hpp; family_batch_size not allowed)
 //                "mass_balance": "fines_bank" | "to_finest" | "discard",
 //                "keep_surplus": false,  true: a family heavier than its parent is kept (SPEC §8)
 //                "compression_trigger": "threshold" | "end_of_loading"}  (SPEC §10,
@@ -409,8 +411,8 @@ inline body impactor(const json_object& w, const std::string& fallback_name) {
   if (top.has("breakage")) {
     const auto b = top.object("breakage");
     b.allow_only({"enabled", "seed", "min_size", "min_relative_size", "sibling_coefficient",
-                  "families_per_t10", "family_batch_size", "family_batch_tolerance", "mass_balance",
-                  "keep_surplus", "compression_trigger"});
+                  "families_per_t10", "family_batch_size", "family_batch_tolerance", "family_rule",
+                  "mass_balance", "keep_surplus", "compression_trigger"});
     s.breakage = flag(b, "enabled", true);
     s.model.seed = count(b, "seed", 1e15, 0);
     s.model.min_size = ranged(b, "min_size", 0.0, huge, 0.0);
@@ -420,6 +422,14 @@ inline body impactor(const json_object& w, const std::string& fallback_name) {
       s.model.family_table.families = count(b, "families_per_t10", 100000);
     s.model.families.batch_size = int(count(b, "family_batch_size", 1000, 10));
     s.model.families.batch_tolerance = ranged(b, "family_batch_tolerance", 0.0, 1.0, 0.05, true);
+    if (b.has("family_rule")) {
+      const auto r = b.string("family_rule");
+      if (r != "batch" && r != "weighted")
+        b.fail("family_rule", "\"batch\" or \"weighted\" (got '" + r + "')");
+      s.model.families.rule = dembreak::families::rule_named(r);
+      if (r == "weighted" && b.has("family_batch_size"))
+        b.fail("family_batch_size", "absent with \"family_rule\": \"weighted\" (single families)");
+    }
     if (b.has("mass_balance")) {
       try {
         s.mass_balance.choice = dembreak::mass_balance::policy_named(b.string("mass_balance"));

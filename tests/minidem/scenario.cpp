@@ -139,3 +139,22 @@ TEST_CASE("--set values and the mass balance are checked, naming the pointer or 
   CHECK(message("/particles/0/ball/gap=10").find("ball") != std::string::npos); // gap > drop
   CHECK(message("/cycles={\"count\": 2, \"period\": 1e-4}").find("run") != std::string::npos);
 }
+
+TEST_CASE("family_rule: batch or weighted; family_batch_size is not allowed with weighted") {
+  const std::filesystem::path file = MINIDEM_SOURCE_DIR "/examples/scenarios/dwt.json";
+  CHECK(scenario::read(file).model.families.rule == dembreak::families::rule::batch);
+  CHECK(scenario::read(file, {"/breakage/family_rule=\"weighted\""}).model.families.rule ==
+        dembreak::families::rule::weighted);
+  const auto message = [&](std::vector<std::string> set) {
+    try {
+      (void)scenario::read(file, set);
+    } catch (const std::exception& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  CHECK(message({"/breakage/family_rule=\"tilted\""}).find("breakage.family_rule") !=
+        std::string::npos);
+  CHECK(message({"/breakage/family_rule=\"weighted\"", "/breakage/family_batch_size=1"})
+            .find("breakage.family_batch_size") != std::string::npos);
+}

@@ -52,5 +52,25 @@ for i in range(1, CLASSES + 1):
     mu = (above - below) / size ** 3
     above = below
     lines.append(f"    {{{fmt(mu)}, {max(10, math.ceil(2 * mu))}}},")
+lines.append("};")
+
+# Expected counts mu_i = w_i / D_i^3 (SPEC §7), w_i = (P(D_{i-1}) - P(D_i)) / 100, D_0 = 1,
+# r = 2^(-1/4), 10 classes (the first 8 are those kept with a 25 % minimum size), for the
+# weighted family rule's class means.
+lines += [
+    "// mu_i = w_i / D_i^3, i = 1..10, r = 2^(-1/4) (SPEC §7).",
+    "struct class_mu_ref { double t10; double mu[10]; };",
+    "inline constexpr class_mu_ref class_mu[] = {",
+]
+for t10 in [1.0, 6.0, 20.0, 40.0, 60.0]:
+    P, _, _ = core_reference.passing_curve(t10)
+    above = mp.mpf(1)
+    mus = []
+    for i in range(1, CLASSES + 1):
+        size = mp.mpf(R_DEFAULT) ** i
+        below = P(size) / 100
+        mus.append((above - below) / size ** 3)
+        above = below
+    lines.append(f"    {{{fmt(t10)}, {{{', '.join(fmt(v) for v in mus)}}}}},")
 lines += ["};", "}  // namespace dembreak::reference", ""]
 Path(__file__).with_name("families_values.hpp").write_text("\n".join(lines))

@@ -18,7 +18,7 @@
 namespace dembreak::io {
 
 inline constexpr const char* family_table_format = "dembreak.family_table";
-inline constexpr int family_table_version = 1;
+inline constexpr int family_table_version = 2; // 2: "rule" and per-set "weights"; 1 is read too
 
 [[nodiscard]] inline nlohmann::json to_json(const families::family_table& table) {
   const auto& p = table.parameters();
@@ -29,15 +29,15 @@ inline constexpr int family_table_version = 1;
     nlohmann::json counts = nlohmann::json::array();
     for (std::size_t f = 0; f < s.size(); ++f)
       counts.push_back(std::vector<std::uint32_t>(s.counts(f).begin(), s.counts(f).end()));
-    sets.push_back({{"t10", s.t10()},
-                    {"relative_sizes", c.size},
-                    {"retained", c.retained},
-                    {"fines", c.fines},
-                    {"fine_tail", c.fine_tail},
-                    {"counts", counts}});
+    nlohmann::json set{{"t10", s.t10()},   {"relative_sizes", c.size}, {"retained", c.retained},
+                       {"fines", c.fines}, {"fine_tail", c.fine_tail}, {"counts", counts}};
+    if (s.weighted())
+      set["weights"] = s.weights(); // shortest round-trip decimals: read back bit for bit
+    sets.push_back(std::move(set));
   }
   return {{"format", family_table_format},
           {"version", family_table_version},
+          {"rule", families::rule_name(p.rule)},
           {"ratio", p.ratio},
           {"classes", p.classes},
           {"min_relative_size", p.min_relative_size},
@@ -50,15 +50,25 @@ inline constexpr int family_table_version = 1;
 [[nodiscard]] inline families::family_table family_table_from_json(const nlohmann::json& j,
                                                                    const std::string& source) {
   const json_object top(j, source, "");
-  top.allow_only({"format", "version", "ratio", "classes", "min_relative_size", "t10_step",
+  top.allow_only({"format", "version", "rule", "ratio", "classes", "min_relative_size", "t10_step",
                   "selection", "sets"});
   if (top.string("format") != family_table_format)
     top.fail("format", std::string("\"") + family_table_format + "\"");
-  if (top.number("version") != family_table_version)
-    top.fail("version", "1");
+  const double version = top.number("version");
+  if (version != 1 && version != family_table_version)
+    top.fail("version", "1 or 2");
   families::params p{.ratio = top.number("ratio"),
                      .classes = static_cast<int>(top.number("classes")),
                      .min_relative_size = top.number("min_relative_size")};
+  if (top.has("rule")) {
+    if (version == 1)
+      top.fail("rule", "absent in version 1");
+    try {
+      p.rule = families::rule_named(top.string("rule"));
+    } catch (const invalid_parameter&) {
+      top.fail("rule", "\"batch\" or \"weighted\"");
+    }
+  }
   const std::string select = top.string("selection");
   if (select != "nearest" && select != "stochastic")
     top.fail("selection", "nearest or stochastic");
@@ -70,7 +80,10 @@ inline constexpr int family_table_version = 1;
   std::vector<families::family_set> sets;
   for (std::size_t k = 0; k < set_list.size(); ++k) {
     const json_object s(set_list[k], source, "sets[" + std::to_string(k) + "]");
-    s.allow_only({"t10", "relative_sizes", "retained", "fines", "fine_tail", "counts"});
+    s.allow_only({"t10", "relative_sizes", "retained", "fines", "fine_tail", "counts", "weights"});
+    const bool weighted = p.rule == families::rule::weighted;
+    if (s.has("weights") != weighted)
+      s.fail("weights", weighted ? "present (rule weighted)" : "absent (rule batch)");
     std::vector<std::uint32_t> counts;
     if (!s.member("counts").is_array())
       s.fail("counts", "an array");
@@ -82,7 +95,10 @@ inline constexpr int family_table_version = 1;
       }
     families::classes c(s.array<double>("relative_sizes"), s.array<double>("retained"),
                         s.number("fines"), s.array<double>("fine_tail"));
-    sets.emplace_back(s.number("t10"), std::move(c), std::move(counts));
+    std::vector<double> weights = weighted ? s.array<double>("weights") : std::vector<double>{};
+    if (weighted && weights.size() * c.size.size() != counts.size())
+      s.fail("weights", "one weight per family");
+    sets.emplace_back(s.number("t10"), std::move(c), std::move(counts), std::move(weights));
   }
   return families::family_table(p, g, std::move(sets));
 }
