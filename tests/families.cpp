@@ -36,6 +36,20 @@ std::vector<double> combined_passing(const families::family_set& s, std::size_t 
     passing[i] = 100.0 * (1.0 - (above += retained[i]));
   return passing;
 }
+
+// `draws` selections at t10 = 1, 1 + step, ... from two tables and equal streams are the same.
+void same_selections(const families::family_table& table, const families::family_table& back,
+                     int draws, double step) {
+  random::stream a(9, 9, 9), b(9, 9, 9);
+  for (int k = 0; k < draws; ++k) {
+    const double t10 = 1.0 + step * k;
+    const auto x = table.select(t10, a);
+    const auto y = back.select(t10, b);
+    REQUIRE(x.set->t10() == y.set->t10());
+    REQUIRE(x.family == y.family);
+    REQUIRE(std::ranges::equal(x.set->counts(x.family), y.set->counts(y.family)));
+  }
+}
 } // namespace
 
 TEST_CASE("class sizes D_i = r^i and retained w_i from the passing curve") {
@@ -172,15 +186,7 @@ TEST_CASE("family table: grid 1..⌊A⌋ %, nearest and stochastic selection, JS
 
   const auto back = io::family_table_from_json(io::to_json(table), "round-trip");
   REQUIRE(back.sets().size() == table.sets().size());
-  random::stream a(9, 9, 9), b(9, 9, 9);
-  for (int k = 0; k < 1000; ++k) {
-    const double t10 = 1.0 + 0.066 * k;
-    const auto x = table.select(t10, a);
-    const auto y = back.select(t10, b);
-    REQUIRE(x.set->t10() == y.set->t10());
-    REQUIRE(x.family == y.family);
-    REQUIRE(std::ranges::equal(x.set->counts(x.family), y.set->counts(y.family)));
-  }
+  same_selections(table, back, 1000, 0.066);
 }
 
 TEST_CASE("a malformed table file names the key") {
@@ -352,15 +358,7 @@ TEST_CASE("weighted table: JSON round trip gives the same selections; weights ar
   CHECK(j["version"] == 2);
   const auto back = io::family_table_from_json(nlohmann::json::parse(j.dump()), "round-trip");
   CHECK(back.parameters().rule == families::rule::weighted);
-  random::stream a(3, 4, 5), b(3, 4, 5);
-  for (int k = 0; k < 5000; ++k) {
-    const double t10 = 1.0 + 0.0133 * k;
-    const auto x = table.select(t10, a);
-    const auto y = back.select(t10, b);
-    REQUIRE(x.set->t10() == y.set->t10());
-    REQUIRE(x.family == y.family);
-    REQUIRE(std::ranges::equal(x.set->counts(x.family), y.set->counts(y.family)));
-  }
+  same_selections(table, back, 5000, 0.0133);
   for (std::size_t k = 0; k < table.sets().size(); ++k)
     REQUIRE(table.sets()[k].weights() == back.sets()[k].weights());
   auto missing = j;
