@@ -279,6 +279,27 @@ TEST_CASE("weighted: families drawn by set.draw follow the weights (chi-square, 
   CAPTURE(chi2);
   CAPTURE(expected.size());
   CHECK(chi2 <= boost::math::quantile(boost::math::complement(dist, 0.001)));
+  // The guide table gives what a binary search of the cumulative weights gives, for every u.
+  std::vector<double> cumulative;
+  double sum = 0.0;
+  for (const double w : s.weights())
+    cumulative.push_back(sum += w);
+  const auto inverse = [&](double u) {
+    const auto it = std::upper_bound(cumulative.begin(), cumulative.end(), u * cumulative.back());
+    return std::min(std::size_t(it - cumulative.begin()), s.size() - 1);
+  };
+  bool same = true;
+  for (std::size_t k = 0; k < 100000; ++k) {
+    const double u = rng.uniform();
+    same = same && s.draw(u) == inverse(u);
+  }
+  for (std::size_t f = 0; f < s.size(); ++f) // u exactly on, just below and just above each edge
+    for (const double u :
+         {cumulative[f] / cumulative.back(), std::nextafter(cumulative[f] / cumulative.back(), 0.0),
+          std::nextafter(cumulative[f] / cumulative.back(), 1.0)})
+      if (u < 1.0)
+        same = same && s.draw(u) == inverse(u);
+  CHECK(same);
   // A family of weight 0 is never drawn; u = 0 and u → 1 stay in range.
   CHECK(s.draw(0.0) < s.size());
   CHECK(s.draw(std::nextafter(1.0, 0.0)) < s.size());

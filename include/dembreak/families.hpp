@@ -195,6 +195,8 @@ public:
       return;
     require(weights_.size() == mass_loss_.size(), "family_set weights", double(weights_.size()),
             "one per family (" + std::to_string(mass_loss_.size()) + ")");
+    require(weights_.size() <= UINT32_MAX, "family_set weights", double(weights_.size()),
+            "at most 2^32 − 1 weighted families");
     cumulative_.resize(weights_.size());
     double total = 0.0;
     for (std::size_t f = 0; f < weights_.size(); ++f) {
@@ -204,6 +206,16 @@ public:
     }
     require(std::isfinite(total) && total > 0.0, "family_set weights' sum", total,
             "finite and > 0");
+    // guide_[k]: the first f with cumulative_[f] > (k/size)·total, the bound lowered by 1e-12
+    // relative so that it never exceeds u·total for any u with ⌊u·n⌋ = k, whatever the rounding.
+    const std::size_t families = weights_.size();
+    guide_.resize(families);
+    for (std::size_t k = 0, f = 0; k < families; ++k) {
+      const double bound = double(k) / double(families) * total * (1.0 - 1e-12);
+      while (f + 1 < families && cumulative_[f] <= bound)
+        ++f;
+      guide_[k] = static_cast<std::uint32_t>(f);
+    }
   }
 
   [[nodiscard]] double t10() const noexcept { return t10_; }
@@ -227,13 +239,19 @@ public:
   [[nodiscard]] const std::vector<double>& weights() const noexcept { return weights_; }
 
   /// The family for a uniform number u in [0, 1): ⌊u·size⌋, or by inversion of the cumulative
-  /// weights (binary search).
+  /// weights, the first f with Σ_{g ≤ f} w_g > u·Σw (what a binary search would give), found from
+  /// a guide table (Chen & Asau's cutpoints: start at the first f past (k/size)·Σw, k = ⌊u·size⌋,
+  /// and step on; about two comparisons on average, so a draw costs two loads, not log₂ size).
   [[nodiscard]] std::size_t draw(double u) const noexcept {
+    const std::size_t n = size();
+    const auto k = std::min(static_cast<std::size_t>(u * double(n)), n - 1);
     if (cumulative_.empty())
-      return std::min(static_cast<std::size_t>(u * double(size())), size() - 1);
-    const auto it =
-        std::upper_bound(cumulative_.begin(), cumulative_.end(), u * cumulative_.back());
-    return std::min(static_cast<std::size_t>(it - cumulative_.begin()), size() - 1);
+      return k;
+    const double x = u * cumulative_.back();
+    std::size_t f = guide_[k];
+    while (f + 1 < n && cumulative_[f] <= x)
+      ++f;
+    return f;
   }
 
 private:
@@ -243,8 +261,9 @@ private:
   families::classes classes_;
   std::vector<std::uint32_t> counts_;
   std::vector<double> mass_loss_;
-  std::vector<double> weights_;    // as given, empty for uniform draws
-  std::vector<double> cumulative_; // Σ_{g ≤ f} w_g
+  std::vector<double> weights_;      // as given, empty for uniform draws
+  std::vector<double> cumulative_;   // Σ_{g ≤ f} w_g
+  std::vector<std::uint32_t> guide_; // see draw()
 };
 
 /// Maximum-entropy weights of a sample of families (exponential tilting): the w_f closest to
