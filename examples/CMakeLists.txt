@@ -70,15 +70,28 @@ if(DEMBREAK_BUILD_TESTS)
   endforeach()
   dembreak_validation_run(dwt_1.0_fines_bank dwt --set "/breakage/mass_balance=\"fines_bank\"")
   list(APPEND dwt_runs dwt_1.0_fines_bank)
-  # The two changes proposed to the SPEC (README): at 0.25 kWh/t, 600 particles, every sieve and
-  # the ledger within their bounds.
-  dembreak_validation_run(dwt_0.25_proposed dwt --set "/particles/0/ball/specific_energy=900"
-    --set "/breakage/compression_trigger=\"end_of_loading\"" --set "/breakage/family_batch_size=1"
-    --set "/particles/0/counts=[30,20,1]" --set "/bounds/max=[4.5,3.0,0.3]")
-  add_test(NAME validation.dwt_0.25_proposed
-    COMMAND ${DEMBREAK_PYTHON3} ${validate} dwt "${validation_dir}/dwt_0.25_proposed")
-  set_tests_properties(validation.dwt_0.25_proposed PROPERTIES LABELS validation
-    FIXTURES_REQUIRED validation_dwt_0.25_proposed)
+  # The two changes proposed to the SPEC (README): compression_trigger end_of_loading and
+  # family_rule weighted (families.hpp), 600 particles per energy: every sieve, the ledger and,
+  # with the fines bank at 1 kWh/t, the t10 within their bounds. run.time 1 ms instead of 2: every
+  # particle has broken by 0.62 ms at 0.25 kWh/t (0.36 ms at 1 kWh/t), and the second
+  # millisecond only moves fragments.
+  set(dwt_proposed --set "/particles/0/counts=[30,20,1]" --set "/bounds/max=[4.5,3.0,0.3]"
+    --set "/run/time=0.001" --set "/breakage/compression_trigger=\"end_of_loading\""
+    --set "/breakage/family_rule=\"weighted\"")
+  foreach(kwh joules IN ZIP_LISTS kwh_per_t joules_per_kg)
+    dembreak_validation_run(dwt_${kwh}_proposed dwt
+      --set "/particles/0/ball/specific_energy=${joules}" ${dwt_proposed})
+    add_test(NAME validation.dwt_${kwh}_proposed
+      COMMAND ${DEMBREAK_PYTHON3} ${validate} dwt "${validation_dir}/dwt_${kwh}_proposed")
+    set_tests_properties(validation.dwt_${kwh}_proposed PROPERTIES LABELS validation
+      FIXTURES_REQUIRED validation_dwt_${kwh}_proposed)
+  endforeach()
+  dembreak_validation_run(dwt_1.0_fines_bank_proposed dwt ${dwt_proposed}
+    --set "/breakage/mass_balance=\"fines_bank\"")
+  add_test(NAME validation.dwt_1.0_fines_bank_proposed
+    COMMAND ${DEMBREAK_PYTHON3} ${validate} dwt "${validation_dir}/dwt_1.0_fines_bank_proposed")
+  set_tests_properties(validation.dwt_1.0_fines_bank_proposed PROPERTIES LABELS validation
+    FIXTURES_REQUIRED validation_dwt_1.0_fines_bank_proposed)
 
   dembreak_validation_run(bed_compression bed_compression)
   add_test(NAME validation.bed_compression
