@@ -482,3 +482,27 @@ TEST_CASE("bad input from a host is rejected with a clear error and changes noth
   CHECK_THROWS_WITH_AS(model_type({copper_ore()}, {.sibling_coefficient = 0.0}),
                        doctest::Contains("sibling_coefficient"), invalid_parameter);
 }
+
+TEST_CASE("families rule weighted: the model's tables are weighted, breakages balance") {
+  model_type model({copper_ore()},
+                   {.seed = 3,
+                    .families = {.min_relative_size = 0.25, .rule = families::rule::weighted},
+                    .family_table = {.families = 30}});
+  for (const auto& set : model.table(0).sets())
+    REQUIRE(set.weighted());
+  vector_store s;
+  for (std::size_t i = 0; i < 200; ++i) {
+    const auto id = s.add(20e-3, density, 0);
+    s.particles[id].position = Eigen::Vector3d(0.1 * double(i), 0, 0);
+    model.on_particle_created(s, id, 1 + i);
+  }
+  for (std::size_t id = 0; id < 200; ++id)
+    hit(model, s, id, 3.0);
+  CHECK(model.apply_pending(s) == 200);
+  for (const auto& b : model.log().breakages) {
+    CHECK(b.mass_error <= 1e-12);
+    CHECK(b.family < model.table(0).sets()[std::size_t(b.table_t10) - 1].size());
+  }
+  const auto t = model.ledger().totals();
+  CHECK(std::abs(t.parent - t.fragments - t.banked - t.lost) <= 1e-12 * t.parent);
+}
