@@ -25,6 +25,11 @@ target_link_libraries(minidem_engine INTERFACE
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
   target_compile_options(minidem_engine INTERFACE -Wno-restrict)
 endif()
+# The contact loop takes four square roots per contact; without errno (never read) each is one
+# instruction instead of a test and a possible library call.
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_options(minidem_engine INTERFACE -fno-math-errno)
+endif()
 
 add_executable(minidem minidem/minidem.cpp)
 target_link_libraries(minidem PRIVATE minidem_engine dembreak_warnings CLI11::CLI11)

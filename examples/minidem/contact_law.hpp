@@ -106,7 +106,7 @@ struct result {
 /// `baseline` a contact that begins overlapped starts from that overlap (see above). Updates the
 /// history (and its energies); when `overlap` ≤ 0 the contact is open and the history is reset
 /// except for the energies, which take their last trapezoid.
-inline result evaluate(const pair_constants& c, double r_star, double m_star, double overlap,
+[[gnu::always_inline]] inline result evaluate(const pair_constants& c, double r_star, double m_star, double overlap,
                        const vec3& n, const vec3& v_rel, double dt, double scale, history& h,
                        bool baseline = false) {
   const vec3 dx = v_rel * dt;
@@ -151,11 +151,14 @@ inline result evaluate(const pair_constants& c, double r_star, double m_star, do
       c.damping * c.root_stiffness_ratio * root_n; // √(S_t m*) = √(S_t/S_n)·√(S_n m*)
   vec3 f_t = -s_t * d_t - c_t * v_t;
   const double limit = c.friction * std::max(f_n, 0.0);
+  // Sliding: F_t at the Coulomb limit, δ_t rescaled to match. Computed without branches: in a
+  // dense bed sliding and sticking contacts follow each other in no predictable order.
   const double f_t_norm2 = f_t.squaredNorm();
-  if (f_t_norm2 > limit * limit) { // sliding: F_t at the Coulomb limit, δ_t rescaled to match
-    f_t *= limit / std::sqrt(f_t_norm2);
-    d_t = s_t > 0.0 ? vec3(-(f_t + c_t * v_t) / s_t) : vec3::Zero();
-  }
+  const bool sliding = f_t_norm2 > limit * limit;
+  f_t *= sliding ? limit / std::sqrt(f_t_norm2) : 1.0;
+  const vec3 d_slide = (f_t + c_t * v_t) * (s_t > 0.0 ? -1.0 / s_t : 0.0);
+  for (int a = 0; a < 3; ++a)
+    d_t[a] = sliding ? d_slide[a] : d_t[a];
 
   const vec3 f_nd = f_damping * n;
   h.e_norm -= 0.5 * (h.normal_damping_force + f_nd).dot(dx);

@@ -4,13 +4,16 @@
 // One step (velocity Verlet, integrator.hpp):
 //   1. kick + drift of particles and free bodies; a piston moves by its prescribed velocity;
 //   2. the neighbour list is rebuilt if stale (or after insertion / deletion);
-//   3. contact forces, in parallel, one result per pair (contact_law.hpp); then, in parallel per
-//      particle, the sum of its pairs' results in the fixed order of its incidence list — so the
-//      result is bit-identical for any thread count;
+//   3. contact forces, in parallel over fixed blocks of block_size particle ids: phase 1 takes
+//      the pairs (i, j) of a block's particles i in pair order and adds each force to i, and to
+//      j when j is in the same block; phase 2 adds, per particle, the pairs from earlier blocks
+//      in pair order. The blocks, not the threads, fix every sum, so results are bit-identical
+//      for any thread count. With breakage, the loading contacts of particles with ≥ 2 contacts
+//      (counted at the start of the step) give their work to E_comp (SPEC §10) in the same loops,
+//      summed per particle and handed to the model once per particle (add_compression);
 //   4. second kick;
-//   5. contact events in pair order, on one thread: contact begin / end (with the contact's
-//      dissipated energies), and, for particles with ≥ 2 contacts, the per-step compression
-//      report (SPEC §10) for each loading contact;
+//   5. on one thread: contact begins and ends in pair order (ends with the contact's dissipated
+//      energies), then the particles whose E_comp reached Ef·m_p (compression_reached);
 //   6. between steps: broken particles are replaced by fragments (apply_pending, after their
 //      remaining contacts are ended), particles that left the bounds are removed (lost), and the
 //      time step follows the smallest particle (a fraction of its Rayleigh time, SPEC §9, §13).
@@ -23,6 +26,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <limits>
 #include <memory>
 #include <optional>
@@ -102,7 +106,6 @@ public:
       for (std::size_t b = 0; b < nm; ++b)
         pair_constants_[a * nm + b] = contact_law::pair_constants::make(
             materials_[a].elastic, materials_[b].elastic, options_.restitution, options_.friction);
-    events_.resize(std::size_t(options_.threads));
   }
 
   /// Switches breakage on: one dembreak material per engine material, in the same order.
@@ -213,7 +216,8 @@ public:
   // --- state -----------------------------------------------------------------------------------
   [[nodiscard]] const particles& store() const noexcept { return particles_; }
   /// Mutable particles, for set-up between steps (positions, velocities); do not insert or
-  /// remove through it (use add_particle / remove_particle).
+  /// remove through it (use add_particle / remove_particle), nor change radius, mass or material
+  /// (the neighbour list keeps per-pair constants of them).
   [[nodiscard]] particles& store() noexcept { return particles_; }
   [[nodiscard]] const std::vector<body>& bodies() const noexcept { return bodies_; }
   [[nodiscard]] std::vector<body>& bodies() noexcept { return bodies_; }
@@ -326,7 +330,35 @@ private:
             harmonic(p.radius[e.i], p.radius[e.j]), harmonic(p.mass[e.i], p.mass[e.j])};
   }
 
-  enum status : std::uint8_t { none = 0, began = 1, ended = 2, loading = 4 };
+  enum status : std::uint8_t { none = 0, began = 1, ended = 2 };
+
+  /// Particles per block of the force loop. The blocks, not the threads, fix the order in which
+  /// each particle's forces are summed, so results are bit-identical for any thread count.
+  static constexpr std::size_t block_size = 512;
+
+  /// What one thread's share of the force loop leaves for the serial part of the step.
+  struct thread_scratch {
+    struct change {
+      std::uint32_t pair;
+      std::uint8_t status;
+      vec3 normal;
+    };
+    std::vector<change> changes;                       // contact begins and ends, in pair order
+    std::vector<std::pair<std::size_t, vec3>> reached; // particles at E_comp ≥ Ef·m_p (SPEC §10)
+    std::vector<std::uint32_t> active;                 // force_block's pairs to evaluate
+    std::exception_ptr error;
+    void clear() {
+      changes.clear();
+      reached.clear();
+    }
+    template <class F> void guard(F&& f) { // no exception may leave an OpenMP region
+      try {
+        f();
+      } catch (...) {
+        error = std::current_exception();
+      }
+    }
+  };
 
   /// Runs f(begin, end) on the engine's threads, one contiguous block per thread in thread
   /// order (what schedule(static) does).
@@ -385,147 +417,272 @@ private:
     }
   }
 
-  void rebuild() {
-    for (auto& [pair, h] : list_.rebuild(particles_, bodies_)) {
-      // A touching pair left the list (skin exceeded): end it with its normal now.
-      vec3 n = pair.with_body
-                   ? bodies_[pair.j].contact_with(particles_.position[pair.i], 0.0).normal
-                   : vec3(particles_.position[pair.i] - particles_.position[pair.j]);
-      report_end(pair, h, n.normalized());
-    }
-    body_pairs_.clear();
-    for (std::size_t c = 0; c < list_.pairs.size(); ++c)
-      if (list_.pairs[c].with_body)
-        body_pairs_.push_back(std::uint32_t(c));
-    structure_changed_ = false;
+  /// The unit normal of a listed pair from the positions now (from j, or the body, to i).
+  vec3 contact_normal(const pair_entry& e) const {
+    const vec3& x = particles_.position[e.i];
+    const vec3 n =
+        e.with_body ? bodies_[e.j].contact_with(x, 0.0).normal : vec3(x - particles_.position[e.j]);
+    return n.squaredNorm() > 0.0 ? vec3(n.normalized()) : vec3(0.0, 0.0, 1.0);
   }
 
-  void compute_forces() {
-    const std::size_t np = list_.pairs.size();
+  void rebuild() {
+    for (auto& [pair, h] : list_.rebuild(particles_, bodies_))
+      report_end(pair, h, contact_normal(pair)); // a touching pair left the list (skin exceeded)
+    body_pairs_.clear();
+    const auto& p = particles_;
+    const std::size_t np = list_.pairs.size(), n = p.slots(), nm = materials_.size();
+    coefficients_.resize(np);
+    block_pairs_.assign((n + block_size - 1) / block_size + 1, std::uint32_t(np));
+    cross_start_.assign(n + 1, 0);
+    for (std::size_t c = np; c-- > 0;) {
+      const auto& e = list_.pairs[c];
+      block_pairs_[e.i / block_size] = std::uint32_t(c); // pairs are sorted by i
+      auto& q = coefficients_[c];
+      q = {};
+      if (e.with_body) {
+        body_pairs_.push_back(std::uint32_t(c));
+        if (model_)
+          q.share_i = model_->overlap_share(p, e.i, body_of::geometry(body_stiffness_[e.j]));
+        continue;
+      }
+      const std::size_t i = e.i, j = e.j;
+      q.r_j = p.radius[j];
+      q.r_star = p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]);
+      q.m_star = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
+      q.constants = &pair_constants_[p.material[i] * nm + p.material[j]];
+      if (model_) {
+        q.share_i = model_->overlap_share(p, i, body_of::particle(j));
+        q.share_j = model_->overlap_share(p, j, body_of::particle(i));
+        // Groups are set when fragments are made (a rebuild follows) and cleared later, never
+        // joined: a pair apart at the rebuild stays apart until the next.
+        q.siblings = model_->sibling_force_scale(particles_, i, j) != 1.0;
+      }
+      if (i / block_size != j / block_size)
+        ++cross_start_[j + 1];
+    }
+    std::reverse(body_pairs_.begin(), body_pairs_.end());
+    for (std::size_t b = block_pairs_.size() - 1; b-- > 0;) // blocks without pairs
+      block_pairs_[b] = std::min(block_pairs_[b], block_pairs_[b + 1]);
+    for (std::size_t k = 0; k < n; ++k)
+      cross_start_[k + 1] += cross_start_[k];
+    cross_pairs_.resize(cross_start_[n]);
+    std::vector<std::uint32_t> fill(cross_start_.begin(), cross_start_.end() - 1);
+    for (std::size_t c = 0; c < np; ++c) {
+      const auto& e = list_.pairs[c];
+      if (!e.with_body && e.i / block_size != e.j / block_size)
+        cross_pairs_[fill[e.j]++] = std::uint32_t(c);
+    }
     force_.resize(np);
+    torque_.resize(np);
     normal_.resize(np);
     normal_force_.resize(np);
     overlap_change_.resize(np);
-    status_.resize(np);
-    const bool track_loading = model_ != nullptr;
-    for (auto& e : events_)
-      e.clear();
-    const std::size_t n = particles_.slots();
+    cross_loading_.resize(np);
+    compression_.resize(model_ ? n : 0);
+    structure_changed_ = false;
+  }
+
+  /// Contact forces, torques and events of all pairs (see the header comment): phase 1 per block
+  /// of particles, phase 2 per particle for the pairs that cross blocks.
+  void compute_forces() {
+    const std::size_t blocks = block_pairs_.size() - 1;
     const int threads = options_.threads;
-    const auto pairs_block = [&](std::size_t b, std::size_t e, std::vector<std::uint32_t>& ev) {
-      for (std::size_t c = b; c < e; ++c) {
-        evaluate(c, track_loading);
-        if (status_[c] != none)
-          ev.push_back(std::uint32_t(c));
-      }
-    };
+    scratch_.resize(std::size_t(threads));
+    for (auto& s : scratch_)
+      s.clear();
     if (threads == 1) {
-      pairs_block(0, np, events_[0]);
-      gather(0, n);
+      for (std::size_t b = 0; b < blocks; ++b)
+        force_block(b, scratch_[0]);
+      for (std::size_t b = 0; b < blocks; ++b)
+        finish_block(b, scratch_[0]);
     } else {
 #pragma omp parallel num_threads(threads)
       {
         const auto t = std::size_t(omp_get_thread_num()), nt = std::size_t(omp_get_num_threads());
-        pairs_block(np * t / nt, np * (t + 1) / nt, events_[t]);
+        auto& s = scratch_[t];
+        s.guard([&] {
+          for (std::size_t b = blocks * t / nt; b < blocks * (t + 1) / nt; ++b)
+            force_block(b, s);
+        });
 #pragma omp barrier
-        gather(n * t / nt, n * (t + 1) / nt);
+        s.guard([&] {
+          for (std::size_t b = blocks * t / nt; b < blocks * (t + 1) / nt; ++b)
+            finish_block(b, s);
+        });
       }
+      for (auto& s : scratch_)
+        if (s.error)
+          std::rethrow_exception(s.error);
     }
     for (auto& b : bodies_)
       b.ball.force.setZero();
     for (const auto c : body_pairs_)
-      bodies_[list_.pairs[c].j].ball.force -= force_[c];
+      if (list_.open[c])
+        bodies_[list_.pairs[c].j].ball.force -= force_[c];
   }
 
-  /// Force of pair c (contact_law::evaluate) into force_[c], normal_[c], status_[c].
-  void evaluate(std::size_t c, bool track_loading) {
+  /// One pair's contact this step.
+  struct contact_step {
+    vec3 force = vec3::Zero(); // N, on i
+    vec3 normal = vec3::Zero();
+    double normal_force = 0.0, overlap_change = 0.0;
+    std::uint8_t status = none;
+    bool touching = false;
+    bool compresses = false; // a loading step that counts towards E_comp (SPEC §10)
+  };
+
+  /// Phase 1 for the particles of block b: gravity, then the pairs of its particles in pair
+  /// order, added to both particles when j is in the block too (else kept for phase 2).
+  void force_block(std::size_t b, thread_scratch& out) {
+    auto& p = particles_;
+    const std::size_t lo = b * block_size, hi = std::min(lo + block_size, p.slots());
+    for (std::size_t k = lo; k < hi; ++k) {
+      p.force[k] = p.alive[k] ? vec3(p.mass[k] * options_.gravity) : vec3::Zero();
+      p.torque[k].setZero();
+    }
+    if (model_)
+      std::fill(compression_.begin() + lo, compression_.begin() + hi, compression_step{});
+    // The pairs in contact range or open, found without branches (most pairs of a dense bed are
+    // within the skin but apart, in no predictable order), then evaluated.
+    auto& active = out.active;
+    active.resize(block_pairs_[b + 1] - block_pairs_[b]);
+    std::size_t count = 0;
+    for (std::uint32_t c = block_pairs_[b]; c < block_pairs_[b + 1]; ++c) {
+      const auto& e = list_.pairs[c];
+      const std::uint32_t j = e.with_body ? e.i : e.j; // a body pair is always evaluated
+      const double reach = p.radius[e.i] + coefficients_[c].r_j;
+      active[count] = c;
+      count += e.with_body | list_.open[c] |
+               ((p.position[e.i] - p.position[j]).squaredNorm() < reach * reach);
+    }
+    for (std::size_t a = 0; a < count; ++a) {
+      const std::uint32_t c = active[a];
+      const auto r = evaluate(c);
+      if (r.status != none)
+        out.changes.push_back({std::uint32_t(c), r.status, r.normal});
+      if (!r.touching)
+        continue;
+      const auto& e = list_.pairs[c];
+      const vec3 lever = r.normal.cross(r.force); // torque on either side: −r·n×F (finish_block)
+      p.force[e.i] += r.force;
+      p.torque[e.i] += lever;
+      const auto& q = coefficients_[c];
+      if (r.compresses)
+        compress(e.i, r.normal_force, q.share_i * r.overlap_change, r.normal);
+      if (e.with_body) {
+        force_[c] = r.force;
+      } else if (e.j < hi) {
+        p.force[e.j] -= r.force;
+        p.torque[e.j] += lever;
+        if (r.compresses)
+          compress(e.j, r.normal_force, q.share_j * r.overlap_change, r.normal);
+      } else {
+        force_[c] = r.force;
+        torque_[c] = lever;
+        cross_loading_[c] = r.compresses;
+        if (r.compresses) {
+          normal_[c] = r.normal;
+          normal_force_[c] = r.normal_force;
+          overlap_change_[c] = q.share_j * r.overlap_change;
+        }
+      }
+    }
+  }
+
+  /// Phase 2 for the particles of block b: the pairs from earlier blocks, in pair order.
+  void finish_block(std::size_t b, thread_scratch& out) {
+    auto& p = particles_;
+    const std::size_t lo = b * block_size, hi = std::min(lo + block_size, p.slots());
+    for (std::size_t k = lo; k < hi; ++k) {
+      for (std::uint32_t q = cross_start_[k]; q < cross_start_[k + 1]; ++q) {
+        const std::uint32_t c = cross_pairs_[q];
+        if (!list_.open[c])
+          continue;
+        p.force[k] -= force_[c];
+        p.torque[k] += torque_[c];
+        if (cross_loading_[c])
+          compress(k, normal_force_[c], overlap_change_[c], normal_[c]);
+      }
+      p.torque[k] *= -p.radius[k];
+      if (model_ && compression_[k].work > 0.0 &&
+          model_->add_compression(p, k, compression_[k].work))
+        out.reached.push_back({k, compression_[k].normal}); // acted on after the loop
+    }
+  }
+
+  /// Particle k's side of a loading step: its work towards E_comp (SPEC §10), given to the model
+  /// once per step for all its contacts; the normal is that of the contact that did the most.
+  void compress(std::size_t k, double normal_force, double share_change, const vec3& normal) {
+    const double w = dembreak::compression::work(normal_force, share_change);
+    auto& c = compression_[k];
+    c.work += w;
+    if (w > c.peak) {
+      c.peak = w;
+      c.normal = normal;
+    }
+  }
+
+  /// The contact of pair c this step (contact_law::evaluate), with its events.
+  [[gnu::always_inline]] contact_step evaluate(std::size_t c) {
     const auto& e = list_.pairs[c];
     auto& h = list_.history[c];
     const auto& p = particles_;
     const std::size_t i = e.i, nm = materials_.size();
-    vec3 n, v_rel;
+    contact_step out;
+    vec3 v_rel;
     double overlap, r_star, m_star, scale = 1.0;
     const contact_law::pair_constants* k;
     if (!e.with_body) {
       const std::size_t j = e.j;
+      const auto& q = coefficients_[c];
       const vec3 d = p.position[i] - p.position[j];
-      const double dist2 = d.squaredNorm(), reach = p.radius[i] + p.radius[j];
-      if (dist2 >= reach * reach && !list_.open[c]) {
-        force_[c].setZero();
-        normal_[c].setZero();
-        status_[c] = none;
-        return;
-      }
+      const double dist2 = d.squaredNorm(), reach = p.radius[i] + q.r_j;
+      if (dist2 >= reach * reach && !list_.open[c])
+        return out;
       const double dist = std::sqrt(dist2);
-      n = dist > 0.0 ? vec3(d / dist) : vec3(0.0, 0.0, 1.0); // coincident fragments: any normal
+      out.normal = dist > 0.0 ? vec3(d * (1.0 / dist)) : vec3(0.0, 0.0, 1.0); // coincident: any
       overlap = reach - dist;
-      v_rel = p.velocity[i] - p.velocity[j] -
-              (p.radius[i] * p.angular_velocity[i] + p.radius[j] * p.angular_velocity[j]).cross(n);
-      r_star = p.radius[i] * p.radius[j] / reach;
-      m_star = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
-      k = &pair_constants_[p.material[i] * nm + p.material[j]];
-      if (model_ && p.state[i].sibling_group != 0) // SPEC §9: sibling repulsion scaled
+      v_rel =
+          p.velocity[i] - p.velocity[j] -
+          (p.radius[i] * p.angular_velocity[i] + q.r_j * p.angular_velocity[j]).cross(out.normal);
+      r_star = q.r_star;
+      m_star = q.m_star;
+      k = q.constants;
+      if (q.siblings) // SPEC §9: sibling repulsion scaled
         scale = model_->sibling_force_scale(particles_, i, j);
     } else {
       const auto& b = bodies_[e.j];
       const auto t = b.contact_with(p.position[i], p.radius[i]);
-      if (t.overlap <= 0.0 && !list_.open[c]) {
-        force_[c].setZero();
-        normal_[c].setZero();
-        status_[c] = none;
-        return;
-      }
-      n = t.normal;
+      if (t.overlap <= 0.0 && !list_.open[c])
+        return out;
+      out.normal = t.normal;
       overlap = t.overlap;
-      v_rel = p.velocity[i] - p.radius[i] * p.angular_velocity[i].cross(n) - b.velocity();
+      v_rel = p.velocity[i] - p.radius[i] * p.angular_velocity[i].cross(t.normal) - b.velocity();
       r_star = harmonic(p.radius[i], t.radius);
       m_star = harmonic(p.mass[i], t.mass);
       k = &body_constants_[e.j * nm + p.material[i]];
     }
     const bool was = list_.open[c] != 0;
     const double before = h.overlap;
-    const auto r = contact_law::evaluate(*k, r_star, m_star, overlap, n, v_rel, dt_, scale, h,
-                                         options_.overlap_baseline);
-    force_[c] = r.force;
-    normal_[c] = n;
-    normal_force_[c] = r.normal_force;
-    // δ(t) − δ(t − dt); a contact that begins already overlapping (fragments placed inside their
-    // parent, SPEC §9) did not load by its whole overlap in one step: count the approach only.
-    overlap_change_[c] = was ? h.overlap - before : std::min(h.overlap, -v_rel.dot(n) * dt_);
-    std::uint8_t s = none;
+    const auto r = contact_law::evaluate(*k, r_star, m_star, overlap, out.normal, v_rel, dt_, scale,
+                                         h, options_.overlap_baseline);
+    out.force = r.force;
+    out.normal_force = r.normal_force;
+    out.touching = h.touching;
     list_.open[c] = h.touching ? 1 : 0;
     if (was && !h.touching)
-      s = ended;
-    else if (!was && h.touching)
-      s = began;
-    if (track_loading && h.touching && overlap_change_[c] > 0.0)
-      s |= loading;
-    if (!track_loading)
-      s &= ended; // a plain DEM only needs the energies of ended contacts
-    status_[c] = s;
-  }
-
-  /// Total force and torque of particles [b, e), summed in incidence order.
-  void gather(std::size_t b, std::size_t e) {
-    auto& p = particles_;
-    for (std::size_t k = b; k < e; ++k) {
-      if (!p.alive[k]) {
-        p.force[k].setZero();
-        p.torque[k].setZero();
-        continue;
-      }
-      vec3 f = p.mass[k] * options_.gravity, t = vec3::Zero();
-      for (std::uint32_t q = list_.start[k]; q < list_.start[k + 1]; ++q) {
-        const std::uint32_t c = list_.incidence[q] >> 1;
-        if (list_.incidence[q] & 1u)
-          f -= force_[c];
-        else
-          f += force_[c];
-        t += normal_[c].cross(force_[c]);
-      }
-      p.force[k] = f;
-      p.torque[k] = -p.radius[k] * t; // lever −r n for i and +r n for j (with −F): both −r n×F
+      out.status = ended;
+    else if (!was && h.touching && model_) // a plain DEM only needs the ends
+      out.status = began;
+    if (model_ && h.touching) {
+      // δ(t) − δ(t − dt); a contact that begins already overlapping (fragments placed inside
+      // their parent, SPEC §9) did not load by its whole overlap in one step: the approach only.
+      out.overlap_change =
+          was ? h.overlap - before : std::min(h.overlap, -v_rel.dot(out.normal) * dt_);
+      // Sibling repulsion (SPEC §9) is the release of the placement overlap, not compression.
+      out.compresses = out.overlap_change > 0.0 && (scale == 1.0 || options_.sibling_energy_breaks);
     }
+    return out;
   }
 
   event make_event(const pair_entry& e, const vec3& n) const {
@@ -554,33 +711,19 @@ private:
     h.e_norm = h.e_tang = 0.0;
   }
 
+  /// Contact begins and ends in pair order, then the particles whose E_comp reached Ef·m_p.
   void process_events() {
-    for (const auto& list : events_)
-      for (const auto c : list) {
-        const auto& e = list_.pairs[c];
-        auto& h = list_.history[c];
-        const std::uint8_t s = status_[c];
-        if (s & ended)
-          report_end(e, h, normal_[c]);
-        if (!model_)
-          continue;
-        if (s & began)
-          model_->on_contact_begin(particles_, make_event(e, normal_[c]));
-        // SPEC §10: per-step report for particles with ≥ 2 contacts. Only loading steps
-        // (Δδ > 0) add compression energy, so the others are not reported.
-        // Sibling repulsion (SPEC §9) is the release of the placement overlap, not compression.
-        if ((s & loading) &&
-            (particles_.state[e.i].contacts >= 2 ||
-             (!e.with_body && particles_.state[e.j].contacts >= 2)) &&
-            (options_.sibling_energy_breaks || e.with_body ||
-             particles_.state[e.i].sibling_group == 0 ||
-             model_->sibling_force_scale(particles_, e.i, e.j) == 1.0)) {
-          auto ev = make_event(e, normal_[c]);
-          ev.normal_force = normal_force_[c];
-          ev.overlap_change = overlap_change_[c];
-          model_->on_contact_step(particles_, ev);
-        }
+    for (const auto& s : scratch_)
+      for (const auto& ch : s.changes) {
+        const auto& e = list_.pairs[ch.pair];
+        if (ch.status == ended)
+          report_end(e, list_.history[ch.pair], ch.normal);
+        else
+          model_->on_contact_begin(particles_, make_event(e, ch.normal));
       }
+    for (const auto& s : scratch_)
+      for (const auto& [k, normal] : s.reached)
+        model_->compression_reached(particles_, k, normal);
   }
 
   /// Fragments inherit their parent's origin; their uids are derive_uid(parent, j) (SPEC §11),
@@ -605,7 +748,7 @@ private:
       const std::uint32_t c = list_.incidence[q] >> 1;
       auto& h = list_.history[c];
       if (h.touching)
-        report_end(list_.pairs[c], h, normal_.size() > c ? normal_[c] : vec3(0.0, 0.0, 1.0));
+        report_end(list_.pairs[c], h, contact_normal(list_.pairs[c]));
     }
     list_.forget(id);
   }
@@ -646,11 +789,26 @@ private:
   std::unique_ptr<model_type> model_;
   std::vector<contact_law::pair_constants> pair_constants_; // [material_i · nm + material_j]
   std::vector<contact_law::pair_constants> body_constants_; // [body · nm + material]
-  // Per-pair results of the force loop.
-  std::vector<vec3> force_, normal_;
-  std::vector<double> normal_force_, overlap_change_;
-  std::vector<std::uint8_t> status_;
-  std::vector<std::vector<std::uint32_t>> events_; // per thread, in pair order
+  // Per pair, from the last rebuild: R*, m*, constants and j's radius (particle pairs).
+  struct pair_coefficients {
+    double r_j = 0.0, r_star = 0.0, m_star = 0.0;
+    const contact_law::pair_constants* constants = nullptr;
+    double share_i = 0.0, share_j = 0.0; // δ_i/δ, δ_j/δ (SPEC §10), with breakage
+    bool siblings = false;               // in one sibling group at the rebuild (SPEC §9)
+  };
+  std::vector<pair_coefficients> coefficients_;
+  std::vector<std::uint32_t> block_pairs_; // pairs of block b: [block_pairs_[b], block_pairs_[b+1])
+  std::vector<std::uint32_t> cross_start_, cross_pairs_; // CSR: pairs (i in an earlier block, j)
+  // Per-pair results kept for phase 2 (pairs across blocks) and for the bodies.
+  std::vector<vec3> force_, torque_, normal_;
+  std::vector<double> normal_force_, overlap_change_; // overlap_change_: j's share (SPEC §10)
+  std::vector<std::uint8_t> cross_loading_;
+  std::vector<thread_scratch> scratch_; // per thread
+  struct compression_step {
+    double work = 0.0, peak = 0.0; // J, this step: sum and largest over the loading contacts
+    vec3 normal = vec3::Zero();    // of the largest
+  };
+  std::vector<compression_step> compression_; // per particle, with breakage
   std::vector<std::uint32_t> body_pairs_;
   std::vector<double> body_stiffness_; // Pa, per body
   energy_split dissipated_;

@@ -4,8 +4,8 @@
 // plus the skin, sorted by (i, kind, j). It stays valid while no particle has moved more than
 // skin/2 since it was built and no body more than skin minus the largest particle displacement;
 // rebuild() is also forced after insertion or deletion. Contact histories follow their pair from
-// one list to the next (a merge of two sorted lists), and the per-particle incidence lists fix
-// the order in which contact forces are summed, so results do not depend on the thread count.
+// one list to the next (a merge of two sorted lists); per-particle incidence lists give each
+// particle's pairs (to end its contacts when it is removed).
 #pragma once
 
 #include <algorithm>

@@ -11,9 +11,10 @@
 // does not move another); on_particle_created for every particle that enters (with a unique
 // non-zero uid); on_contact_begin / on_contact_end for every particle contact and every
 // particle–geometry contact; on_contact_step every step for the contacts of particles with two
-// or more contacts (state.contacts ≥ 2), and with compression_trigger = end_of_loading
-// settle_loading once per step after them; the host multiplies the normal repulsion between
-// particles i and j by sibling_force_scale(store, i, j). Contacts of a particle queued for
+// or more contacts (state.contacts ≥ 2) — or, one side at a time and possibly in parallel,
+// add_compression and then serially compression_reached — and with compression_trigger =
+// end_of_loading settle_loading once per step after them; the host multiplies the normal repulsion
+// between particles i and j by sibling_force_scale(store, i, j). Contacts of a particle queued for
 // breakage (state.pending) are best ended before apply_pending, with both ids valid (the model
 // skips the pending side; minidem does this); one found only after the removal is reported for
 // the survivor, the removed side given as contact_body::geometry(its stiffness).
@@ -231,21 +232,50 @@ public:
     for (const auto* b : {&e.first, &e.second}) {
       if (!b->is_particle)
         continue;
-      auto& st = traits::state(s, b->id);
-      if (st.pending || st.contacts < 2)
-        continue;
-      const auto o = other(s, e, *b);
-      const double share =
-          compression::overlap_share(stiffness(s, b->id), o.stiffness, !o.is_particle);
-      st.compression_energy += compression::work(e.normal_force, share * e.overlap_change);
-      if (st.compression_energy < st.fracture_energy * traits::mass(s, b->id))
-        continue;
-      if (options_.compression_trigger == compression::trigger::threshold)
-        queue(st, b->id, st.compression_energy, e.normal, breakage_rule::compression);
-      else if (std::none_of(loaded_.begin(), loaded_.end(),
-                            [&](const auto& l) { return l.uid == st.uid; }))
-        loaded_.push_back({st.uid, b->id, st.compression_energy, -1.0, e.normal});
+      const double share = overlap_share(s, b->id, b == &e.first ? e.second : e.first);
+      if (add_compression(s, b->id, compression::work(e.normal_force, share * e.overlap_change)))
+        compression_reached(s, b->id, e.normal);
     }
+  }
+
+  /// Particle `id`'s share δ_i/δ of the overlap of a contact with `other` (SPEC §10): fixed
+  /// while both exist, so a host may compute it once per contact.
+  [[nodiscard]] double overlap_share(const Store& s, id_type id,
+                                     const contact_body<id_type>& other) const {
+    const double k_other = other.is_particle ? stiffness(s, other.id) : other.stiffness;
+    return compression::overlap_share(stiffness(s, id), k_other, !other.is_particle);
+  }
+
+  /// The part of on_contact_step for particle `id` alone: adds `work` ≥ 0 (J, finite, unchecked),
+  /// compression::work of one or more of its contacts this step, to its E_comp (SPEC §10) and
+  /// returns true when E_comp has reached Ef·m_p; the host then calls compression_reached. It
+  /// writes only `id`'s state, so a host may call it concurrently for distinct particles
+  /// (minidem does, once per particle and step with the sum over its loading contacts). With
+  /// trigger::threshold nothing is added once Ef·m_p is reached.
+  bool add_compression(Store& s, id_type id, double work) {
+    auto& st = traits::state(s, id);
+    if (st.pending || st.contacts < 2)
+      return false;
+    const double limit = st.fracture_energy * traits::mass(s, id);
+    if (options_.compression_trigger == compression::trigger::threshold &&
+        st.compression_energy >= limit)
+      return false; // reached earlier in this step: breaks with that E_comp
+    st.compression_energy += work;
+    return st.compression_energy >= limit;
+  }
+
+  /// Particle `id`'s E_comp has reached Ef·m_p (add_compression returned true) in a contact of
+  /// unit normal `normal`: it is queued for breakage, at once or at the end of its loading stroke
+  /// (model_options::compression_trigger). Call serially; repeated calls are harmless.
+  void compression_reached(Store& s, id_type id, const Eigen::Vector3d& normal) {
+    auto& st = traits::state(s, id);
+    if (st.pending)
+      return;
+    if (options_.compression_trigger == compression::trigger::threshold)
+      queue(st, id, st.compression_energy, normal, breakage_rule::compression);
+    else if (std::none_of(loaded_.begin(), loaded_.end(),
+                          [&](const auto& l) { return l.uid == st.uid; }))
+      loaded_.push_back({st.uid, id, st.compression_energy, -1.0, normal});
   }
 
   /// With compression_trigger = end_of_loading: queues the particles past their fracture energy

@@ -1,6 +1,6 @@
 // The minidem engine as a whole: insertion and deletion between steps, mass and momentum
-// bookkeeping through breakage, the time step following the smallest particle, and results
-// bit-identical for 1 and 2 threads.
+// bookkeeping through breakage, the time step following the smallest particle, compression
+// energy through the force loop, and results bit-identical for any thread count.
 #include "common.hpp"
 
 #include <dembreak/io/json.hpp>
@@ -90,6 +90,42 @@ TEST_CASE("a contact that begins overlapped starts from its overlap (placement, 
   const double e_star = 1.0 / (2.0 * (1.0 - poisson_ratio * poisson_ratio) / youngs_modulus);
   const double hertz = 4.0 / 3.0 * e_star * std::sqrt(radius) * std::pow(1e-3, 1.5);
   CHECK(eng.store().force[id].z() == doctest::Approx(hertz).epsilon(0.02)); // moved during a step
+}
+
+TEST_CASE("two spheres squeezed by a piston gather E_comp = ∫F dδ_i (SPEC §10)") {
+  // A column floor – A – B – piston, loaded slowly: every contact carries the same force F and,
+  // Hertz, δ = a F^(2/3) with a = (3/(4 E* √R*))^(2/3); a travel T = 2 δ_wall + δ_pair gives
+  // F = (T/(2 a_wall + a_pair))^(3/2). Each sphere takes the whole overlap of its wall contact
+  // and half of the pair's (equal materials), so E_comp = ∫F dδ_i = (2/5) F (δ_wall + δ_pair/2).
+  // A and B are 600 ids apart, so the pair crosses the force loop's blocks.
+  const auto ore = weak_ore(1e12); // never breaks
+  engine eng({test_material()}, options(0.5, 0.5, 0.05));
+  eng.enable_breakage({ore}, {.seed = 1});
+  const double travel = 2.6e-4, speed = 0.01; // m, m/s
+  eng.add_body(plane_body({0, 0, 0}, {0, 0, 1}, 0.5, 0.5));
+  auto piston = plane_body({0, 0, 4 * radius}, {0, 0, -1}, 0.5, 0.5);
+  piston.wall.velocity = {0, 0, -speed};
+  piston.wall.travel = travel;
+  eng.add_body(piston);
+  const auto a = eng.add_particle({.position = {0, 0, radius}, .radius = radius});
+  for (int k = 0; k < 599; ++k) // at rest, far apart
+    eng.add_particle({.position = {1.0 + 0.02 * k, 0, 0}, .radius = radius});
+  const auto b = eng.add_particle({.position = {0, 0, 3 * radius}, .radius = radius});
+  REQUIRE(b == 600);
+  while (eng.time() < travel / speed)
+    eng.step();
+  const double e_star = 1.0 / (2.0 * (1.0 - poisson_ratio * poisson_ratio) / youngs_modulus);
+  const auto compliance = [&](double r_star) {
+    return std::pow(3.0 / (4.0 * e_star * std::sqrt(r_star)), 2.0 / 3.0);
+  };
+  const double a_wall = compliance(radius), a_pair = compliance(radius / 2);
+  const double force = std::pow(travel / (2 * a_wall + a_pair), 1.5);
+  const double expected = 0.4 * std::pow(force, 5.0 / 3.0) * (a_wall + a_pair / 2);
+  for (const auto id : {a, b}) {
+    CAPTURE(id);
+    CHECK(eng.store().state[id].contacts == 2);
+    CHECK(eng.store().state[id].compression_energy == doctest::Approx(expected).epsilon(0.02));
+  }
 }
 
 TEST_CASE("breakage conserves mass exactly and carries the momentum to the fragments") {
@@ -188,8 +224,12 @@ std::vector<vec3> falling_bed(int threads) {
 
 } // namespace
 
-TEST_CASE("1 and 2 threads give bit-identical results (with breakage)") {
-  const auto one = falling_bed(1), two = falling_bed(2);
-  REQUIRE(one.size() == two.size());
-  CHECK(std::memcmp(one.data(), two.data(), one.size() * sizeof(vec3)) == 0);
+TEST_CASE("1, 2 and 3 threads give bit-identical results (with breakage)") {
+  const auto one = falling_bed(1);
+  for (const int threads : {2, 3}) {
+    CAPTURE(threads);
+    const auto other = falling_bed(threads);
+    REQUIRE(one.size() == other.size());
+    CHECK(std::memcmp(one.data(), other.data(), one.size() * sizeof(vec3)) == 0);
+  }
 }
