@@ -521,6 +521,36 @@ private:
         bodies_[list_.pairs[c].j].ball.force -= force_[c];
   }
 
+  /// Per pair, from the last rebuild: R*, m*, constants and j's radius (particle pairs).
+  struct pair_coefficients {
+    double r_j = 0.0, r_star = 0.0, m_star = 0.0;
+    const contact_law::pair_constants* constants = nullptr;
+    double share_i = 0.0, share_j = 0.0; // δ_i/δ, δ_j/δ (SPEC §10), with breakage
+    bool siblings = false;               // in one sibling group at the rebuild (SPEC §9)
+  };
+
+  /// The arrays of the force loop as raw pointers: Eigen's stores may alias anything, so through
+  /// the vectors every store would make the compiler reload their data pointers.
+  struct arrays {
+    const vec3 *position, *velocity, *angular_velocity;
+    const double *radius, *mass;
+    const std::uint32_t* material;
+    const std::uint8_t* alive;
+    vec3 *force, *torque;
+    const pair_entry* pairs;
+    contact_law::history* history;
+    std::uint8_t* open;
+    const pair_coefficients* coefficients;
+  };
+  arrays arrays_now() {
+    auto& p = particles_;
+    return {p.position.data(),   p.velocity.data(),    p.angular_velocity.data(),
+            p.radius.data(),     p.mass.data(),        p.material.data(),
+            p.alive.data(),      p.force.data(),       p.torque.data(),
+            list_.pairs.data(),  list_.history.data(), list_.open.data(),
+            coefficients_.data()};
+  }
+
   /// One pair's contact this step.
   struct contact_step {
     vec3 force = vec3::Zero(); // N, on i
@@ -534,8 +564,8 @@ private:
   /// Phase 1 for the particles of block b: gravity, then the pairs of its particles in pair
   /// order, added to both particles when j is in the block too (else kept for phase 2).
   void force_block(std::size_t b, thread_scratch& out) {
-    auto& p = particles_;
-    const std::size_t lo = b * block_size, hi = std::min(lo + block_size, p.slots());
+    const auto p = arrays_now();
+    const std::size_t lo = b * block_size, hi = std::min(lo + block_size, particles_.slots());
     for (std::size_t k = lo; k < hi; ++k) {
       p.force[k] = p.alive[k] ? vec3(p.mass[k] * options_.gravity) : vec3::Zero();
       p.torque[k].setZero();
@@ -545,28 +575,29 @@ private:
     // The pairs in contact range or open, found without branches (most pairs of a dense bed are
     // within the skin but apart, in no predictable order), then evaluated.
     auto& active = out.active;
-    active.resize(block_pairs_[b + 1] - block_pairs_[b]);
+    if (active.size() < block_pairs_[b + 1] - block_pairs_[b])
+      active.resize(block_pairs_[b + 1] - block_pairs_[b]);
     std::size_t count = 0;
     for (std::uint32_t c = block_pairs_[b]; c < block_pairs_[b + 1]; ++c) {
-      const auto& e = list_.pairs[c];
+      const auto& e = p.pairs[c];
       const std::uint32_t j = e.with_body ? e.i : e.j; // a body pair is always evaluated
-      const double reach = p.radius[e.i] + coefficients_[c].r_j;
+      const double reach = p.radius[e.i] + p.coefficients[c].r_j;
       active[count] = c;
-      count += e.with_body | list_.open[c] |
+      count += e.with_body | p.open[c] |
                ((p.position[e.i] - p.position[j]).squaredNorm() < reach * reach);
     }
     for (std::size_t a = 0; a < count; ++a) {
       const std::uint32_t c = active[a];
-      const auto r = evaluate(c);
+      const auto r = evaluate(c, p);
       if (r.status != none)
         out.changes.push_back({std::uint32_t(c), r.status, r.normal});
       if (!r.touching)
         continue;
-      const auto& e = list_.pairs[c];
+      const auto& e = p.pairs[c];
       const vec3 lever = r.normal.cross(r.force); // torque on either side: −r·n×F (finish_block)
       p.force[e.i] += r.force;
       p.torque[e.i] += lever;
-      const auto& q = coefficients_[c];
+      const auto& q = p.coefficients[c];
       if (r.compresses)
         compress(e.i, r.normal_force, q.share_i * r.overlap_change, r.normal);
       if (e.with_body) {
@@ -623,10 +654,9 @@ private:
   }
 
   /// The contact of pair c this step (contact_law::evaluate), with its events.
-  [[gnu::always_inline]] contact_step evaluate(std::size_t c) {
-    const auto& e = list_.pairs[c];
-    auto& h = list_.history[c];
-    const auto& p = particles_;
+  [[gnu::always_inline]] contact_step evaluate(std::size_t c, const arrays& p) {
+    const auto& e = p.pairs[c];
+    auto& h = p.history[c];
     const std::size_t i = e.i, nm = materials_.size();
     contact_step out;
     vec3 v_rel;
@@ -634,10 +664,10 @@ private:
     const contact_law::pair_constants* k;
     if (!e.with_body) {
       const std::size_t j = e.j;
-      const auto& q = coefficients_[c];
+      const auto& q = p.coefficients[c];
       const vec3 d = p.position[i] - p.position[j];
       const double dist2 = d.squaredNorm(), reach = p.radius[i] + q.r_j;
-      if (dist2 >= reach * reach && !list_.open[c])
+      if (dist2 >= reach * reach && !p.open[c])
         return out;
       const double dist = std::sqrt(dist2);
       out.normal = dist > 0.0 ? vec3(d * (1.0 / dist)) : vec3(0.0, 0.0, 1.0); // coincident: any
@@ -653,7 +683,7 @@ private:
     } else {
       const auto& b = bodies_[e.j];
       const auto t = b.contact_with(p.position[i], p.radius[i]);
-      if (t.overlap <= 0.0 && !list_.open[c])
+      if (t.overlap <= 0.0 && !p.open[c])
         return out;
       out.normal = t.normal;
       overlap = t.overlap;
@@ -662,14 +692,14 @@ private:
       m_star = harmonic(p.mass[i], t.mass);
       k = &body_constants_[e.j * nm + p.material[i]];
     }
-    const bool was = list_.open[c] != 0;
+    const bool was = p.open[c] != 0;
     const double before = h.overlap;
     const auto r = contact_law::evaluate(*k, r_star, m_star, overlap, out.normal, v_rel, dt_, scale,
                                          h, options_.overlap_baseline);
     out.force = r.force;
     out.normal_force = r.normal_force;
     out.touching = h.touching;
-    list_.open[c] = h.touching ? 1 : 0;
+    p.open[c] = h.touching ? 1 : 0;
     if (was && !h.touching)
       out.status = ended;
     else if (!was && h.touching && model_) // a plain DEM only needs the ends
@@ -789,13 +819,6 @@ private:
   std::unique_ptr<model_type> model_;
   std::vector<contact_law::pair_constants> pair_constants_; // [material_i · nm + material_j]
   std::vector<contact_law::pair_constants> body_constants_; // [body · nm + material]
-  // Per pair, from the last rebuild: R*, m*, constants and j's radius (particle pairs).
-  struct pair_coefficients {
-    double r_j = 0.0, r_star = 0.0, m_star = 0.0;
-    const contact_law::pair_constants* constants = nullptr;
-    double share_i = 0.0, share_j = 0.0; // δ_i/δ, δ_j/δ (SPEC §10), with breakage
-    bool siblings = false;               // in one sibling group at the rebuild (SPEC §9)
-  };
   std::vector<pair_coefficients> coefficients_;
   std::vector<std::uint32_t> block_pairs_; // pairs of block b: [block_pairs_[b], block_pairs_[b+1])
   std::vector<std::uint32_t> cross_start_, cross_pairs_; // CSR: pairs (i in an earlier block, j)
