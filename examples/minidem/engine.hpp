@@ -343,9 +343,9 @@ private:
       std::uint8_t status;
       vec3 normal;
     };
-    std::vector<change> changes;                       // contact begins and ends, in pair order
-    std::vector<std::pair<std::size_t, vec3>> reached; // particles at E_comp ≥ Ef·m_p (SPEC §10)
-    std::vector<std::uint32_t> active;                 // force_block's pairs to evaluate
+    std::vector<change> changes;       // contact begins and ends, in pair order
+    std::vector<std::size_t> reached;  // particles at E_comp ≥ Ef·m_p (SPEC §10)
+    std::vector<std::uint32_t> active; // force_block's pairs to evaluate
     std::exception_ptr error;
     void clear() {
       changes.clear();
@@ -474,11 +474,8 @@ private:
     }
     force_.resize(np);
     torque_.resize(np);
-    normal_.resize(np);
-    normal_force_.resize(np);
-    overlap_change_.resize(np);
-    cross_loading_.resize(np);
-    compression_.resize(model_ ? n : 0);
+    work_.resize(np);
+    compression_work_.resize(model_ ? n : 0);
     structure_changed_ = false;
   }
 
@@ -555,10 +552,9 @@ private:
   struct contact_step {
     vec3 force = vec3::Zero(); // N, on i
     vec3 normal = vec3::Zero();
-    double normal_force = 0.0, overlap_change = 0.0;
+    double work_i = 0.0, work_j = 0.0; // J, towards E_comp of i and j (SPEC §10), with breakage
     std::uint8_t status = none;
     bool touching = false;
-    bool compresses = false; // a loading step that counts towards E_comp (SPEC §10)
   };
 
   /// Phase 1 for the particles of block b: gravity, then the pairs of its particles in pair
@@ -571,7 +567,7 @@ private:
       p.torque[k].setZero();
     }
     if (model_)
-      std::fill(compression_.begin() + lo, compression_.begin() + hi, compression_step{});
+      std::fill(compression_work_.begin() + lo, compression_work_.begin() + hi, 0.0);
     // The pairs in contact range or open, found without branches (most pairs of a dense bed are
     // within the skin but apart, in no predictable order), then evaluated.
     auto& active = out.active;
@@ -597,25 +593,19 @@ private:
       const vec3 lever = r.normal.cross(r.force); // torque on either side: −r·n×F (finish_block)
       p.force[e.i] += r.force;
       p.torque[e.i] += lever;
-      const auto& q = p.coefficients[c];
-      if (r.compresses)
-        compress(e.i, r.normal_force, q.share_i * r.overlap_change, r.normal);
+      if (model_) // 0 unless loading: no branch on it, it is unpredictable
+        compression_work_[e.i] += r.work_i;
       if (e.with_body) {
         force_[c] = r.force;
       } else if (e.j < hi) {
         p.force[e.j] -= r.force;
         p.torque[e.j] += lever;
-        if (r.compresses)
-          compress(e.j, r.normal_force, q.share_j * r.overlap_change, r.normal);
+        if (model_)
+          compression_work_[e.j] += r.work_j;
       } else {
         force_[c] = r.force;
         torque_[c] = lever;
-        cross_loading_[c] = r.compresses;
-        if (r.compresses) {
-          normal_[c] = r.normal;
-          normal_force_[c] = r.normal_force;
-          overlap_change_[c] = q.share_j * r.overlap_change;
-        }
+        work_[c] = r.work_j;
       }
     }
   }
@@ -631,25 +621,13 @@ private:
           continue;
         p.force[k] -= force_[c];
         p.torque[k] += torque_[c];
-        if (cross_loading_[c])
-          compress(k, normal_force_[c], overlap_change_[c], normal_[c]);
+        if (model_)
+          compression_work_[k] += work_[c];
       }
       p.torque[k] *= -p.radius[k];
-      if (model_ && compression_[k].work > 0.0 &&
-          model_->add_compression(p, k, compression_[k].work))
-        out.reached.push_back({k, compression_[k].normal}); // acted on after the loop
-    }
-  }
-
-  /// Particle k's side of a loading step: its work towards E_comp (SPEC §10), given to the model
-  /// once per step for all its contacts; the normal is that of the contact that did the most.
-  void compress(std::size_t k, double normal_force, double share_change, const vec3& normal) {
-    const double w = dembreak::compression::work(normal_force, share_change);
-    auto& c = compression_[k];
-    c.work += w;
-    if (w > c.peak) {
-      c.peak = w;
-      c.normal = normal;
+      if (model_ && compression_work_[k] > 0.0 &&
+          model_->add_compression(p, k, compression_work_[k]))
+        out.reached.push_back(k); // acted on after the loop
     }
   }
 
@@ -697,7 +675,6 @@ private:
     const auto r = contact_law::evaluate(*k, r_star, m_star, overlap, out.normal, v_rel, dt_, scale,
                                          h, options_.overlap_baseline);
     out.force = r.force;
-    out.normal_force = r.normal_force;
     out.touching = h.touching;
     p.open[c] = h.touching ? 1 : 0;
     if (was && !h.touching)
@@ -707,10 +684,13 @@ private:
     if (model_ && h.touching) {
       // δ(t) − δ(t − dt); a contact that begins already overlapping (fragments placed inside
       // their parent, SPEC §9) did not load by its whole overlap in one step: the approach only.
-      out.overlap_change =
-          was ? h.overlap - before : std::min(h.overlap, -v_rel.dot(out.normal) * dt_);
+      const double fresh = std::min(h.overlap, -v_rel.dot(out.normal) * dt_);
+      const double change = was ? h.overlap - before : fresh;
       // Sibling repulsion (SPEC §9) is the release of the placement overlap, not compression.
-      out.compresses = out.overlap_change > 0.0 && (scale == 1.0 || options_.sibling_energy_breaks);
+      const double force = scale == 1.0 || options_.sibling_energy_breaks ? r.normal_force : 0.0;
+      const auto& q = p.coefficients[c];
+      out.work_i = dembreak::compression::work(force, q.share_i * change); // 0 unless loading
+      out.work_j = dembreak::compression::work(force, q.share_j * change);
     }
     return out;
   }
@@ -741,6 +721,21 @@ private:
     h.e_norm = h.e_tang = 0.0;
   }
 
+  /// The unit normal of particle k's contact with the largest overlap.
+  vec3 most_compressed_normal(std::size_t k) const {
+    vec3 normal(0.0, 0.0, 1.0);
+    double deepest = -1.0;
+    for (std::uint32_t q = list_.start[k]; q < list_.start[k + 1]; ++q) {
+      const std::uint32_t c = list_.incidence[q] >> 1;
+      const auto& h = list_.history[c];
+      if (h.touching && h.overlap - h.baseline > deepest) {
+        deepest = h.overlap - h.baseline;
+        normal = contact_normal(list_.pairs[c]);
+      }
+    }
+    return normal;
+  }
+
   /// Contact begins and ends in pair order, then the particles whose E_comp reached Ef·m_p.
   void process_events() {
     for (const auto& s : scratch_)
@@ -752,8 +747,8 @@ private:
           model_->on_contact_begin(particles_, make_event(e, ch.normal));
       }
     for (const auto& s : scratch_)
-      for (const auto& [k, normal] : s.reached)
-        model_->compression_reached(particles_, k, normal);
+      for (const auto k : s.reached)
+        model_->compression_reached(particles_, k, most_compressed_normal(k));
   }
 
   /// Fragments inherit their parent's origin; their uids are derive_uid(parent, j) (SPEC §11),
@@ -823,15 +818,10 @@ private:
   std::vector<std::uint32_t> block_pairs_; // pairs of block b: [block_pairs_[b], block_pairs_[b+1])
   std::vector<std::uint32_t> cross_start_, cross_pairs_; // CSR: pairs (i in an earlier block, j)
   // Per-pair results kept for phase 2 (pairs across blocks) and for the bodies.
-  std::vector<vec3> force_, torque_, normal_;
-  std::vector<double> normal_force_, overlap_change_; // overlap_change_: j's share (SPEC §10)
-  std::vector<std::uint8_t> cross_loading_;
-  std::vector<thread_scratch> scratch_; // per thread
-  struct compression_step {
-    double work = 0.0, peak = 0.0; // J, this step: sum and largest over the loading contacts
-    vec3 normal = vec3::Zero();    // of the largest
-  };
-  std::vector<compression_step> compression_; // per particle, with breakage
+  std::vector<vec3> force_, torque_;
+  std::vector<double> work_;             // J, towards j's E_comp (SPEC §10)
+  std::vector<thread_scratch> scratch_;  // per thread
+  std::vector<double> compression_work_; // J, per particle this step (SPEC §10), with breakage
   std::vector<std::uint32_t> body_pairs_;
   std::vector<double> body_stiffness_; // Pa, per body
   energy_split dissipated_;
