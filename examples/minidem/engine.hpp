@@ -432,6 +432,7 @@ private:
     const auto& p = particles_;
     const std::size_t np = list_.pairs.size(), n = p.slots(), nm = materials_.size();
     coefficients_.resize(np);
+    breakage_.resize(model_ ? np : 0);
     block_pairs_.assign((n + block_size - 1) / block_size + 1, std::uint32_t(np));
     cross_start_.assign(n + 1, 0);
     for (std::size_t c = np; c-- > 0;) {
@@ -439,10 +440,13 @@ private:
       block_pairs_[e.i / block_size] = std::uint32_t(c); // pairs are sorted by i
       auto& q = coefficients_[c];
       q = {};
+      if (model_)
+        breakage_[c] = {};
       if (e.with_body) {
         body_pairs_.push_back(std::uint32_t(c));
         if (model_)
-          q.share_i = model_->overlap_share(p, e.i, body_of::geometry(body_stiffness_[e.j]));
+          breakage_[c].share_i =
+              model_->overlap_share(p, e.i, body_of::geometry(body_stiffness_[e.j]));
         continue;
       }
       const std::size_t i = e.i, j = e.j;
@@ -451,11 +455,12 @@ private:
       q.m_star = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
       q.constants = &pair_constants_[p.material[i] * nm + p.material[j]];
       if (model_) {
-        q.share_i = model_->overlap_share(p, i, body_of::particle(j));
-        q.share_j = model_->overlap_share(p, j, body_of::particle(i));
+        auto& k = breakage_[c];
+        k.share_i = model_->overlap_share(p, i, body_of::particle(j));
+        k.share_j = model_->overlap_share(p, j, body_of::particle(i));
         // Groups are set when fragments are made (a rebuild follows) and cleared later, never
         // joined: a pair apart at the rebuild stays apart until the next.
-        q.siblings = model_->sibling_force_scale(particles_, i, j) != 1.0;
+        k.siblings = model_->sibling_force_scale(particles_, i, j) != 1.0;
       }
       if (i / block_size != j / block_size)
         ++cross_start_[j + 1];
@@ -522,7 +527,10 @@ private:
   struct pair_coefficients {
     double r_j = 0.0, r_star = 0.0, m_star = 0.0;
     const contact_law::pair_constants* constants = nullptr;
-    double share_i = 0.0, share_j = 0.0; // δ_i/δ, δ_j/δ (SPEC §10), with breakage
+  };
+  /// Per pair, with breakage.
+  struct pair_breakage {
+    double share_i = 0.0, share_j = 0.0; // δ_i/δ, δ_j/δ (SPEC §10)
     bool siblings = false;               // in one sibling group at the rebuild (SPEC §9)
   };
 
@@ -656,7 +664,7 @@ private:
       r_star = q.r_star;
       m_star = q.m_star;
       k = q.constants;
-      if (q.siblings) // SPEC §9: sibling repulsion scaled
+      if (model_ && breakage_[c].siblings) // SPEC §9: sibling repulsion scaled
         scale = model_->sibling_force_scale(particles_, i, j);
     } else {
       const auto& b = bodies_[e.j];
@@ -688,9 +696,9 @@ private:
       const double change = was ? h.overlap - before : fresh;
       // Sibling repulsion (SPEC §9) is the release of the placement overlap, not compression.
       const double force = scale == 1.0 || options_.sibling_energy_breaks ? r.normal_force : 0.0;
-      const auto& q = p.coefficients[c];
-      out.work_i = dembreak::compression::work(force, q.share_i * change); // 0 unless loading
-      out.work_j = dembreak::compression::work(force, q.share_j * change);
+      const auto& k = breakage_[c];
+      out.work_i = dembreak::compression::work(force, k.share_i * change); // 0 unless loading
+      out.work_j = dembreak::compression::work(force, k.share_j * change);
     }
     return out;
   }
@@ -815,6 +823,7 @@ private:
   std::vector<contact_law::pair_constants> pair_constants_; // [material_i · nm + material_j]
   std::vector<contact_law::pair_constants> body_constants_; // [body · nm + material]
   std::vector<pair_coefficients> coefficients_;
+  std::vector<pair_breakage> breakage_;
   std::vector<std::uint32_t> block_pairs_; // pairs of block b: [block_pairs_[b], block_pairs_[b+1])
   std::vector<std::uint32_t> cross_start_, cross_pairs_; // CSR: pairs (i in an earlier block, j)
   // Per-pair results kept for phase 2 (pairs across blocks) and for the bodies.
