@@ -4,13 +4,14 @@
 // One step (velocity Verlet, integrator.hpp):
 //   1. kick + drift of particles and free bodies; a piston moves by its prescribed velocity;
 //   2. the neighbour list is rebuilt if stale (or after insertion / deletion);
-//   3. contact forces, in parallel over fixed blocks of block_size particle ids: phase 1 takes
-//      the pairs (i, j) of a block's particles i in pair order and adds each force to i, and to
-//      j when j is in the same block; phase 2 adds, per particle, the pairs from earlier blocks
-//      in pair order. The blocks, not the threads, fix every sum, so results are bit-identical
-//      for any thread count. With breakage, the loading contacts of particles with ≥ 2 contacts
-//      (counted at the start of the step) give their work to E_comp (SPEC §10) in the same loops,
-//      summed per particle and handed to the model once per particle (add_compression);
+//   3. contact forces, in parallel over fixed blocks of particle ids (engine_options::block_size):
+//      phase 1 takes the pairs (i, j) of a block's particles i in pair order and adds each force
+//      to i, and to j when j is in the same block; phase 2 adds, per particle, the pairs from
+//      earlier blocks in pair order. The blocks, not the threads, fix every sum, so results are
+//      bit-identical for any thread count. With breakage, the loading contacts of particles with
+//      ≥ 2 contacts (counted at the start of the step) give their work to E_comp (SPEC §10) in
+//      the same loops, summed per particle and handed to the model once per particle
+//      (add_compression);
 //   4. second kick;
 //   5. on one thread: contact begins and ends in pair order (ends with the contact's dissipated
 //      energies), then the particles whose E_comp reached Ef·m_p (compression_reached);
@@ -66,6 +67,10 @@ struct engine_options {
   // (contact_law.hpp), so that placement creates no energy; false: the full overlap repels.
   bool overlap_baseline = true;
   std::optional<std::pair<vec3, vec3>> bounds; // m, particles leaving this box are lost
+  // Particle ids per block of the force loop. The blocks, not the threads, fix the order of
+  // every force sum, so results are bit-identical for any thread count (at one block size);
+  // larger blocks have fewer pairs across blocks, smaller ones balance threads better.
+  std::size_t block_size = 2048;
 };
 
 /// Dissipated energy (J), normal and tangential parts (SPEC §13).
@@ -100,6 +105,8 @@ public:
       throw std::invalid_argument("minidem: time_step >= 0 and rayleigh_fraction in (0, 1]");
     if (options_.threads < 1)
       throw std::invalid_argument("minidem: threads must be >= 1");
+    if (options_.block_size < 1)
+      throw std::invalid_argument("minidem: block_size must be >= 1");
     const std::size_t nm = materials_.size();
     pair_constants_.resize(nm * nm);
     for (std::size_t a = 0; a < nm; ++a)
@@ -332,10 +339,6 @@ private:
 
   enum status : std::uint8_t { none = 0, began = 1, ended = 2 };
 
-  /// Particles per block of the force loop. The blocks, not the threads, fix the order in which
-  /// each particle's forces are summed, so results are bit-identical for any thread count.
-  static constexpr std::size_t block_size = 512;
-
   /// What one thread's share of the force loop leaves for the serial part of the step.
   struct thread_scratch {
     struct change {
@@ -433,11 +436,11 @@ private:
     const std::size_t np = list_.pairs.size(), n = p.slots(), nm = materials_.size();
     coefficients_.resize(np);
     breakage_.resize(model_ ? np : 0);
-    block_pairs_.assign((n + block_size - 1) / block_size + 1, std::uint32_t(np));
+    block_pairs_.assign((n + options_.block_size - 1) / options_.block_size + 1, std::uint32_t(np));
     cross_start_.assign(n + 1, 0);
     for (std::size_t c = np; c-- > 0;) {
       const auto& e = list_.pairs[c];
-      block_pairs_[e.i / block_size] = std::uint32_t(c); // pairs are sorted by i
+      block_pairs_[e.i / options_.block_size] = std::uint32_t(c); // pairs are sorted by i
       auto& q = coefficients_[c];
       q = {};
       if (model_)
@@ -462,7 +465,7 @@ private:
         // joined: a pair apart at the rebuild stays apart until the next.
         k.siblings = model_->sibling_force_scale(particles_, i, j) != 1.0;
       }
-      if (i / block_size != j / block_size)
+      if (i / options_.block_size != j / options_.block_size)
         ++cross_start_[j + 1];
     }
     std::reverse(body_pairs_.begin(), body_pairs_.end());
@@ -474,7 +477,7 @@ private:
     std::vector<std::uint32_t> fill(cross_start_.begin(), cross_start_.end() - 1);
     for (std::size_t c = 0; c < np; ++c) {
       const auto& e = list_.pairs[c];
-      if (!e.with_body && e.i / block_size != e.j / block_size)
+      if (!e.with_body && e.i / options_.block_size != e.j / options_.block_size)
         cross_pairs_[fill[e.j]++] = std::uint32_t(c);
     }
     force_.resize(np);
@@ -569,7 +572,8 @@ private:
   /// order, added to both particles when j is in the block too (else kept for phase 2).
   void force_block(std::size_t b, thread_scratch& out) {
     const auto p = arrays_now();
-    const std::size_t lo = b * block_size, hi = std::min(lo + block_size, particles_.slots());
+    const std::size_t lo = b * options_.block_size,
+                      hi = std::min(lo + options_.block_size, particles_.slots());
     for (std::size_t k = lo; k < hi; ++k) {
       p.force[k] = p.alive[k] ? vec3(p.mass[k] * options_.gravity) : vec3::Zero();
       p.torque[k].setZero();
@@ -621,7 +625,8 @@ private:
   /// Phase 2 for the particles of block b: the pairs from earlier blocks, in pair order.
   void finish_block(std::size_t b, thread_scratch& out) {
     auto& p = particles_;
-    const std::size_t lo = b * block_size, hi = std::min(lo + block_size, p.slots());
+    const std::size_t lo = b * options_.block_size,
+                      hi = std::min(lo + options_.block_size, p.slots());
     for (std::size_t k = lo; k < hi; ++k) {
       for (std::uint32_t q = cross_start_[k]; q < cross_start_[k + 1]; ++q) {
         const std::uint32_t c = cross_pairs_[q];

@@ -97,9 +97,11 @@ TEST_CASE("two spheres squeezed by a piston gather E_comp = ∫F dδ_i (SPEC §1
   // Hertz, δ = a F^(2/3) with a = (3/(4 E* √R*))^(2/3); a travel T = 2 δ_wall + δ_pair gives
   // F = (T/(2 a_wall + a_pair))^(3/2). Each sphere takes the whole overlap of its wall contact
   // and half of the pair's (equal materials), so E_comp = ∫F dδ_i = (2/5) F (δ_wall + δ_pair/2).
-  // A and B are 600 ids apart, so the pair crosses the force loop's blocks.
+  // A and B are 600 ids apart, so the pair crosses the force loop's blocks of 512.
   const auto ore = weak_ore(1e12); // never breaks
-  engine eng({test_material()}, options(0.5, 0.5, 0.05));
+  auto o = options(0.5, 0.5, 0.05);
+  o.block_size = 512;
+  engine eng({test_material()}, o);
   eng.enable_breakage({ore}, {.seed = 1});
   const double travel = 2.6e-4, speed = 0.01; // m, m/s
   eng.add_body(plane_body({0, 0, 0}, {0, 0, 1}, 0.5, 0.5));
@@ -188,6 +190,7 @@ std::vector<vec3> falling_bed(int threads) {
   o.friction = 0.5;
   o.rayleigh_fraction = 0.1;
   o.threads = threads;
+  o.block_size = 256; // four blocks: pairs within and across blocks
   engine eng({engine_material(ore)}, o);
   eng.enable_breakage({ore}, {.seed = 3, .min_size = 0.004});
   const double r = 0.005, side = 0.12;
