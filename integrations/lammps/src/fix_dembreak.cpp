@@ -21,9 +21,11 @@
 
 #include <algorithm>
 #include <bit>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <numeric>
 
@@ -254,6 +256,25 @@ void FixDembreak::init() {
                             " differ from its material file's elastic constants");
   }
   walls_.clear(); // the walls register again in their init(), which follows
+
+  // δ_i/δ by type pair (SPEC §10): the stiffness of a body is its material's (a NULL type: its
+  // pair stiffness, as geometry), the same k that breakage_model::overlap_share uses.
+  const int nt = atom->ntypes;
+  shares_.assign(static_cast<std::size_t>((nt + 1) * (nt + 1)), 0.0);
+  for (int ti = 1; ti <= nt; ti++) {
+    const int mi = type_material[static_cast<std::size_t>(ti)];
+    if (mi < 0)
+      continue; // geometry never breaks: no share
+    const double ki = model_->material_of(static_cast<std::size_t>(mi)).elastic->stiffness();
+    for (int tj = 1; tj <= nt; tj++) {
+      const int mj = type_material[static_cast<std::size_t>(tj)];
+      const double kj = mj >= 0
+                            ? model_->material_of(static_cast<std::size_t>(mj)).elastic->stiffness()
+                            : pair_->type_stiffness(tj);
+      shares_[static_cast<std::size_t>(ti * (nt + 1) + tj)] =
+          dembreak::compression::overlap_share(ki, kj, mj < 0);
+    }
+  }
 }
 
 void FixDembreak::add_wall(FixDembreakWall* wall) {
@@ -287,14 +308,6 @@ void FixDembreak::end(const event& e, bool count_energy) {
     ends_ += b->is_particle && b->id < nlocal ? 1 : 0;
   try {
     model_->on_contact_end(store_, e); // SPEC §3–4
-  } catch (const std::exception& ex) {
-    error->one(FLERR, std::string("fix dembreak: ") + ex.what());
-  }
-}
-
-void FixDembreak::step(const event& e) {
-  try {
-    model_->on_contact_step(store_, e); // SPEC §10
   } catch (const std::exception& ex) {
     error->one(FLERR, std::string("fix dembreak: ") + ex.what());
   }
@@ -336,15 +349,95 @@ void FixDembreak::setup_pre_force(int) {
 void FixDembreak::pre_force(int) {
   if (neighbor->ago == 0)
     initialise_new_atoms(); // atoms other fixes inserted at this reneighbouring
+  // SPEC §10 for this step: no work yet, and the particles with ≥ 2 contacts at its start (as
+  // minidem counts them; begins and ends within the step count from the next one).
+  const int nlocal = atom->nlocal;
+  std::fill(work_.begin(), work_.begin() + nlocal, 0.0);
+  for (int i = 0; i < nlocal; i++)
+    compressible_[static_cast<std::size_t>(i)] =
+        states[static_cast<std::size_t>(i)].contacts >= 2 ? 1 : 0;
   if (siblings_exist_)
     comm->forward_comm_fix(this); // ghosts' sibling groups for the force scale (SPEC §9)
 }
 
 void FixDembreak::end_of_step() {
+  add_compression();
   int mine = model_->pending() > 0 ? 1 : 0, any = 0;
   MPI_Allreduce(&mine, &any, 1, MPI_INT, MPI_MAX, world);
   if (any != 0)
     next_reneighbor = update->ntimestep + 1; // break them in the next pre_exchange
+}
+
+void FixDembreak::add_compression() {
+  // SPEC §10: once per owned atom with ≥ 2 contacts at the start of the step, its contacts'
+  // summed work of this step (the model checks the contact count again and whether the atom is
+  // queued); then, serially, those that reached Ef·m_p.
+  std::vector<int> reached;
+  try {
+    for (int i = 0; i < atom->nlocal; i++) {
+      const double w = work_[static_cast<std::size_t>(i)];
+      if (!std::isfinite(w))
+        error->one(FLERR, "fix dembreak: non-finite compression work of atom " +
+                              std::to_string(atom->tag[i]));
+      if (compressible_[static_cast<std::size_t>(i)] != 0 && w > 0.0 &&
+          model_->add_compression(store_, i, w))
+        reached.push_back(i);
+    }
+    if (reached.empty())
+      return;
+    std::vector<Eigen::Vector3d> normals;
+    normals_of_deepest_contacts(reached, normals);
+    for (std::size_t k = 0; k < reached.size(); k++)
+      model_->compression_reached(store_, reached[k], normals[k]);
+  } catch (const std::exception& e) {
+    error->one(FLERR, std::string("fix dembreak: ") + e.what());
+  }
+}
+
+void FixDembreak::normals_of_deepest_contacts(const std::vector<int>& atoms,
+                                              std::vector<Eigen::Vector3d>& normals) const {
+  // The normal (into the atom) of each atom's deepest open contact, δ − δ0 as in minidem; found
+  // only for the few atoms that reached Ef·m_p, by one pass over the pairs and the walls.
+  const int nlocal = atom->nlocal;
+  std::vector<int> index(static_cast<std::size_t>(nlocal), -1);
+  for (std::size_t k = 0; k < atoms.size(); k++)
+    index[static_cast<std::size_t>(atoms[k])] = static_cast<int>(k);
+  std::vector<double> deepest(atoms.size(), -std::numeric_limits<double>::infinity());
+  normals.assign(atoms.size(), Eigen::Vector3d(0.0, 0.0, 1.0));
+  const auto offer = [&](int a, double depth, const Eigen::Vector3d& n) {
+    const int k = a < nlocal ? index[static_cast<std::size_t>(a)] : -1;
+    if (k >= 0 && depth > deepest[static_cast<std::size_t>(k)]) {
+      deepest[static_cast<std::size_t>(k)] = depth;
+      normals[static_cast<std::size_t>(k)] = n;
+    }
+  };
+  NeighList* list = pair_->list;
+  FixNeighHistory* history = pair_->neigh_history();
+  double** x = atom->x;
+  if (list != nullptr && history != nullptr && history->firstflag != nullptr)
+    for (int ii = 0; ii < list->inum; ii++) {
+      const int i = list->ilist[ii];
+      const int* touch = history->firstflag[i];
+      const double* values = history->firstvalue[i];
+      for (int jj = 0; jj < list->numneigh[i]; jj++) {
+        const int j = list->firstneigh[i][jj] & NEIGHMASK;
+        if (touch[jj] == 0 || (index[static_cast<std::size_t>(i)] < 0 &&
+                               (j >= nlocal || index[static_cast<std::size_t>(j)] < 0)))
+          continue;
+        const double* slot = &values[PairGranularDembreak::history_size * jj];
+        const Eigen::Vector3d d(x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]);
+        const Eigen::Vector3d n = d.norm() > 0.0 ? Eigen::Vector3d(d.normalized())
+                                                 : Eigen::Vector3d(0.0, 0.0, 1.0); // j → i
+        offer(i, slot[11] - slot[12], n);
+        offer(j, slot[11] - slot[12], -n);
+      }
+    }
+  for (const auto* w : walls_)
+    for (std::size_t k = 0; k < atoms.size(); k++)
+      if (const double depth = w->contact_depth(atoms[k]); depth > deepest[k]) {
+        deepest[k] = depth;
+        normals[k] = w->normal();
+      }
 }
 
 void FixDembreak::setup_pre_exchange() {
@@ -553,6 +646,8 @@ void FixDembreak::write_files() {
 void FixDembreak::grow_arrays(int nmax) {
   states.resize(static_cast<std::size_t>(nmax));
   birth.resize(static_cast<std::size_t>(nmax), -1.0);
+  work_.resize(static_cast<std::size_t>(nmax), 0.0);
+  compressible_.resize(static_cast<std::size_t>(nmax), 0);
 }
 
 void FixDembreak::copy_arrays(int i, int j, int) {

@@ -95,13 +95,19 @@ public:
   [[nodiscard]] body_type body(int i) const;
   void begin(const event& e);
   void end(const event& e, bool count_energy);
-  /// Whether a contact of i and j (−1: a wall) needs on_contact_step (SPEC §10): a particle of
-  /// it has ≥ 2 contacts (the library counts contacts of breakable particles only).
-  [[nodiscard]] bool wants_step(int i, int j, int nlocal) const {
-    return states[static_cast<std::size_t>(i)].contacts >= 2 ||
-           (j >= 0 && j < nlocal && states[static_cast<std::size_t>(j)].contacts >= 2);
+  /// SPEC §10, the per-contact part: each owned atom's compression work of this step,
+  /// compression::work(F_n, δ_i share · Δδ) summed over its contacts by pair granular/dembreak
+  /// and fix dembreak/wall (zeroed in pre_force); end_of_step hands each sum to the model once
+  /// (add_compression). Indices < nlocal only: a ghost's side is counted by its owner.
+  [[nodiscard]] double* compression_work() { return work_.data(); }
+  /// δ_i/δ of an atom of type ti against one of type tj (SPEC §10, the library's compliance
+  /// split; 1 against a NULL type, which is geometry; 0 for a NULL type ti, which never breaks).
+  /// Fixed per pair of types, since the stiffness is the material's.
+  [[nodiscard]] const double* overlap_shares() const { return shares_.data(); }
+  /// δ_i/δ of an atom of type t against a wall (geometry: 1; 0 for a NULL type).
+  [[nodiscard]] double wall_share(int t) const {
+    return type_material[static_cast<std::size_t>(t)] >= 0 ? 1.0 : 0.0;
   }
-  void step(const event& e);
   [[nodiscard]] double sibling_scale(int i, int j) {
     return siblings_exist_ ? sibling_scale_slow(i, j) : 1.0;
   }
@@ -126,6 +132,9 @@ private:
   void break_pending();
   void close_contacts_of_pending();
   void write_files();
+  void add_compression();
+  void normals_of_deepest_contacts(const std::vector<int>& atoms,
+                                   std::vector<Eigen::Vector3d>& normals) const;
 
   std::unique_ptr<model_type> model_;
   dembreak_lammps::store store_{this};
@@ -133,6 +142,9 @@ private:
   std::vector<FixDembreakWall*> walls_;
   std::string prefix_;
   bool siblings_exist_ = false;
+  std::vector<double> work_;       // per atom: this step's compression work (J), SPEC §10
+  std::vector<char> compressible_; // per atom: ≥ 2 contacts at the start of this step
+  std::vector<double> shares_;     // (ntypes + 1)²: δ_i/δ by type pair, row ti
 
   // Per-rank counters, summed over ranks for output.
   double begins_ = 0, ends_ = 0, energy_ = 0, broken_ = 0, fragments_ = 0;

@@ -17,6 +17,7 @@
 #include "history_slots.h"
 
 #include <cstring>
+#include <limits>
 
 using namespace LAMMPS_NS;
 using namespace FixConst;
@@ -113,6 +114,8 @@ void FixDembreakWall::post_force(int) {
   const double k_wall = youngs_ / (1.0 - poisson_ * poisson_);
   using event = FixDembreak::event;
   const bool setup = update->setupflag != 0;
+  // This step's compression work per atom (SPEC §10), summed with the pair style's; none in setup.
+  double* work = fix_ != nullptr && !setup ? fix_->compression_work() : nullptr;
 
   for (int i = 0; i < atom->nlocal; i++) {
     if (!(mask[i] & groupbit))
@@ -154,14 +157,10 @@ void FixDembreakWall::post_force(int) {
       fix_->begin({.first = fix_->body(i), .second = wall, .normal = n});
     dembreak_lammps::store_history(h, s);
     s[slot_size - 1] = 1.0;
-    // SPEC §10: the full overlap against geometry; only loading steps add compression energy.
-    if (!setup && fix_ != nullptr && overlap > previous_overlap &&
-        fix_->wants_step(i, -1, atom->nlocal)) {
-      event e{.first = fix_->body(i), .second = wall, .normal = n};
-      e.normal_force = res.normal_force;
-      e.overlap_change = overlap - previous_overlap;
-      fix_->step(e);
-    }
+    // SPEC §10: the full overlap against geometry; compression::work is 0 unless loading.
+    if (work != nullptr)
+      work[i] += dembreak::compression::work(res.normal_force, fix_->wall_share(atom->type[i]) *
+                                                                   (overlap - previous_overlap));
     const vec3 tq = n.cross(res.force);
     for (int k = 0; k < 3; ++k) {
       f[i][k] += res.force[k];
@@ -183,6 +182,17 @@ long FixDembreakWall::count_overlaps() const {
         (fix_ == nullptr || fix_->body(i).is_particle))
       count++;
   return count;
+}
+
+double FixDembreakWall::contact_depth(int i) const {
+  const double* s = &slots_[static_cast<std::size_t>(i) * slot_size];
+  return s[slot_size - 1] != 0.0 ? s[11] - s[12] : -std::numeric_limits<double>::infinity();
+}
+
+minidem::vec3 FixDembreakWall::normal() const {
+  vec3 n = vec3::Zero();
+  n[axis_] = side_;
+  return n;
 }
 
 void FixDembreakWall::grow_arrays(int nmax) {

@@ -1,6 +1,6 @@
 // fix dembreak/wall: a fixed plane with the contact law of pair granular/dembreak (SPEC §13) and
-// the same energy accounting; contact begins, ends and steps go to fix dembreak (SPEC §11) with
-// the wall as geometry of stiffness Y/(1 − ν²).
+// the same energy accounting; contact begins and ends go to fix dembreak (SPEC §11) with the wall
+// as geometry of stiffness Y/(1 − ν²), the compression work into its per-atom sums (SPEC §10).
 //
 //   fix ID group dembreak/wall xplane|yplane|zplane lo|hi POS Y nu e mu
 //
@@ -48,6 +48,10 @@ public:
 
   /// Owned particles of breakable types now overlapping the plane.
   [[nodiscard]] long count_overlaps() const;
+  /// δ − δ0 of owned atom i's open contact with the plane, −∞ when there is none.
+  [[nodiscard]] double contact_depth(int i) const;
+  /// The plane's normal, from the wall into the particles.
+  [[nodiscard]] minidem::vec3 normal() const;
 
 private:
   [[nodiscard]] double gap(int i) const; // signed distance of atom i's centre from the plane

@@ -186,6 +186,11 @@ void PairGranularDembreak::compute(int eflag, int vflag) {
   double** firsthistory = fix_history_->firstvalue;
   using event = dembreak::contact_event<int>;
   const bool setup = update->setupflag != 0;
+  // This step's compression work per owned atom (SPEC §10), zeroed in fix dembreak's pre_force,
+  // added to by this loop and fix dembreak/wall, handed to the model at the end of the step.
+  double* work = fix_ != nullptr && !setup ? fix_->compression_work() : nullptr;
+  const double* shares = fix_ != nullptr ? fix_->overlap_shares() : nullptr;
+  const int nshares = atom->ntypes + 1;
   // Force and torque of a contact on i (and, newton off, on j only when j is owned).
   const auto add_force = [&](int i, int j, const vec3& n, const vec3& fc) {
     const vec3 tq = n.cross(fc);
@@ -260,12 +265,17 @@ void PairGranularDembreak::compute(int eflag, int vflag) {
       const auto res = law::evaluate(c, r_star, m_star, overlap, n, v_rel, dt, scale, h, true);
       dembreak_lammps::store_history(h, slot);
       touch[jj] = 1;
-      // SPEC §10; only loading steps (δ grows) add compression energy, so only they are reported.
-      if (fix_ != nullptr && overlap > previous_overlap && fix_->wants_step(i, j, nlocal)) {
-        event e{.first = fix_->body(i), .second = fix_->body(j), .normal = n};
-        e.normal_force = res.normal_force;
-        e.overlap_change = overlap - previous_overlap;
-        fix_->step(e);
+      // SPEC §10: each owned side's work, summed per atom (compression::work is 0 unless δ grows;
+      // fix dembreak hands the sums to the model at the end of the step). A ghost's side is
+      // counted by its owner, where the pair is computed too (newton off).
+      if (work != nullptr) {
+        const double change = overlap - previous_overlap;
+        const int ti = type[i], tj = type[j];
+        work[i] +=
+            dembreak::compression::work(res.normal_force, shares[ti * nshares + tj] * change);
+        if (j < nlocal)
+          work[j] +=
+              dembreak::compression::work(res.normal_force, shares[tj * nshares + ti] * change);
       }
 
       add_force(i, j, n, res.force);

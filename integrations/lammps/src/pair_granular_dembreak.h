@@ -1,7 +1,7 @@
 // pair_style granular/dembreak: Hertz–Mindlin no-slip (SPEC §13, the reference engine's law) with
 // per-contact normal and tangential dissipated energies kept in FixNeighHistory slots, contact
-// begins and ends reported to fix dembreak (SPEC §11), the sibling force scale (SPEC §9) and the
-// per-step normal force and overlap change for particles with ≥ 2 contacts (SPEC §10).
+// begins and ends reported to fix dembreak (SPEC §11), the sibling force scale (SPEC §9) and each
+// owned atom's compression work of the step, summed over its contacts (SPEC §10).
 //
 //   pair_style granular/dembreak
 //   pair_coeff I J Y nu e mu                # both types: Young's modulus, Poisson ratio
