@@ -22,11 +22,14 @@ namespace {
 const appearance::incomplete_beta beta_model;
 constexpr double copper_A = 67.7; // %, Table IV.5
 
-const families::family_table& copper_table(families::selection select) {
+// Arg 0: nearest grid value, 1: stochastic rounding (rule::batch, the SPEC); 2: rule::weighted.
+const families::family_table& copper_table(std::int64_t kind) {
   static const families::family_table nearest(beta_model, copper_A, {}, {}, 1);
   static const families::family_table stochastic(
       beta_model, copper_A, {}, {.select = families::selection::stochastic_rounding}, 1);
-  return select == families::selection::nearest ? nearest : stochastic;
+  static const families::family_table weighted(beta_model, copper_A,
+                                               {.rule = families::rule::weighted}, {}, 1);
+  return kind == 0 ? nearest : kind == 1 ? stochastic : weighted;
 }
 
 // (a) The default table of the copper ore: 67 family sets of 100 families, from a fresh seed.
@@ -57,9 +60,7 @@ BENCHMARK(family_set_generate)->Unit(benchmark::kMicrosecond);
 // (b) One draw from the table for a breakage of intensity t10, with a fresh stream per breakage
 // (keyed by particle uid and event counter, as the model does).
 void family_select(benchmark::State& state) {
-  const auto select =
-      state.range(0) == 0 ? families::selection::nearest : families::selection::stochastic_rounding;
-  const auto& table = copper_table(select);
+  const auto& table = copper_table(state.range(0));
   double t10 = 20.3;
   std::uint64_t uid = 0;
   for (auto _ : state) {
@@ -69,9 +70,10 @@ void family_select(benchmark::State& state) {
     benchmark::DoNotOptimize(choice.family);
     t10 = t10 > 60.0 ? 1.7 : t10 + 3.1;
   }
-  state.SetLabel(select == families::selection::nearest ? "nearest" : "stochastic rounding");
+  const char* labels[] = {"nearest", "stochastic rounding", "weighted, nearest"};
+  state.SetLabel(labels[state.range(0)]);
 }
-BENCHMARK(family_select)->Arg(0)->Arg(1);
+BENCHMARK(family_select)->Arg(0)->Arg(1)->Arg(2);
 
 // (c) One ledger update (four compensated sums and a counter).
 void ledger_record(benchmark::State& state) {
@@ -92,7 +94,7 @@ BENCHMARK(ledger_record);
 template <class Policy> void settle(benchmark::State& state) {
   const double d = 20.6e-3;
   const double mass = 2700.0 * std::numbers::pi / 6.0 * d * d * d;
-  const auto& set = copper_table(families::selection::nearest).sets()[19];
+  const auto& set = copper_table(0).sets()[19];
   mass_balance::bank bank(1, families::params{}.ratio, {});
   std::vector<double> fragments;
   fragments.reserve(1024);
