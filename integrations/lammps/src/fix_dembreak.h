@@ -108,6 +108,8 @@ public:
   [[nodiscard]] double wall_share(int t) const {
     return type_material[static_cast<std::size_t>(t)] >= 0 ? 1.0 : 0.0;
   }
+  /// Whether any sibling group exists (then sibling_scale needs a look-up); fixed within a step.
+  [[nodiscard]] bool siblings_exist() const { return siblings_exist_; }
   [[nodiscard]] double sibling_scale(int i, int j) {
     return siblings_exist_ ? sibling_scale_slow(i, j) : 1.0;
   }

@@ -191,6 +191,7 @@ void PairGranularDembreak::compute(int eflag, int vflag) {
   double* work = fix_ != nullptr && !setup ? fix_->compression_work() : nullptr;
   const double* shares = fix_ != nullptr ? fix_->overlap_shares() : nullptr;
   const int nshares = atom->ntypes + 1;
+  const bool siblings = fix_ != nullptr && fix_->siblings_exist(); // SPEC §9, fixed in a step
   // Force and torque of a contact on i (and, newton off, on j only when j is owned).
   const auto add_force = [&](int i, int j, const vec3& n, const vec3& fc) {
     const vec3 tq = n.cross(fc);
@@ -209,24 +210,32 @@ void PairGranularDembreak::compute(int eflag, int vflag) {
     const int* jlist = firstneigh[i];
     int* touch = firsttouch[i];
     double* allhistory = firsthistory[i];
+    // i's values, read once (the stores to f, torque and the history could alias them).
     const vec3 xi(x[i][0], x[i][1], x[i][2]);
-    for (int jj = 0; jj < numneigh[i]; jj++) {
+    const vec3 vi(v[i][0], v[i][1], v[i][2]);
+    const vec3 wi(omega[i][0], omega[i][1], omega[i][2]);
+    const double ri = radius[i], mi = rmass[i];
+    const int ti = type[i];
+    double work_i = 0.0; // i's compression work over its pairs here (SPEC §10)
+    const int jnum = numneigh[i];
+    for (int jj = 0; jj < jnum; jj++) {
       const int j = jlist[jj] & NEIGHMASK;
       const vec3 d = xi - vec3(x[j][0], x[j][1], x[j][2]);
       const double rsq = d.squaredNorm();
-      const double radsum = radius[i] + radius[j];
+      const double rj = radius[j];
+      const double radsum = ri + rj;
       if (rsq >= radsum * radsum && touch[jj] == 0)
         continue; // apart and never touched: nothing to do
       double* slot = &allhistory[history_size * jj];
       const double r = std::sqrt(rsq);
       const vec3 n = r > 0.0 ? vec3(d / r) : vec3(0.0, 0.0, 1.0); // from j to i
-      const vec3 wi(omega[i][0], omega[i][1], omega[i][2]);
       const vec3 wj(omega[j][0], omega[j][1], omega[j][2]);
-      const vec3 v_rel = vec3(v[i][0] - v[j][0], v[i][1] - v[j][1], v[i][2] - v[j][2]) -
-                         (radius[i] * wi + radius[j] * wj).cross(n);
-      const double r_star = radius[i] * radius[j] / radsum;
-      const double m_star = rmass[i] * rmass[j] / (rmass[i] + rmass[j]);
-      const law::pair_constants& c = at(type[i], type[j]);
+      const vec3 v_rel = vi - vec3(v[j][0], v[j][1], v[j][2]) - (ri * wi + rj * wj).cross(n);
+      const double r_star = ri * rj / radsum;
+      const double mj = rmass[j];
+      const double m_star = mi * mj / (mi + mj);
+      const int tj = type[j];
+      const law::pair_constants& c = at(ti, tj);
       const double overlap = radsum - r;
       law::history h = dembreak_lammps::load_history(slot, touch[jj] != 0);
 
@@ -252,7 +261,7 @@ void PairGranularDembreak::compute(int eflag, int vflag) {
       // A fragment's first step: the overlaps of placement are no loading (SPEC §10).
       const bool placed = touch[jj] == 0 && fix_ != nullptr && (fix_->fresh(i) || fix_->fresh(j));
       const double previous_overlap = placed ? overlap : h.overlap;
-      const double scale = fix_ != nullptr ? fix_->sibling_scale(i, j) : 1.0; // SPEC §9
+      const double scale = siblings ? fix_->sibling_scale(i, j) : 1.0; // SPEC §9
       if (setup) {
         law::history copy = h;
         add_force(
@@ -270,9 +279,7 @@ void PairGranularDembreak::compute(int eflag, int vflag) {
       // counted by its owner, where the pair is computed too (newton off).
       if (work != nullptr) {
         const double change = overlap - previous_overlap;
-        const int ti = type[i], tj = type[j];
-        work[i] +=
-            dembreak::compression::work(res.normal_force, shares[ti * nshares + tj] * change);
+        work_i += dembreak::compression::work(res.normal_force, shares[ti * nshares + tj] * change);
         if (j < nlocal)
           work[j] +=
               dembreak::compression::work(res.normal_force, shares[tj * nshares + ti] * change);
@@ -283,6 +290,8 @@ void PairGranularDembreak::compute(int eflag, int vflag) {
         ev_tally_xyz(i, j, nlocal, 0, 0.0, 0.0, res.force[0], res.force[1], res.force[2], d[0],
                      d[1], d[2]);
     }
+    if (work != nullptr)
+      work[i] += work_i;
   }
 }
 
