@@ -26,6 +26,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <exception>
 #include <limits>
@@ -435,7 +436,9 @@ private:
     const auto& p = particles_;
     const std::size_t np = list_.pairs.size(), n = p.slots(), nm = materials_.size();
     coefficients_.resize(np);
-    breakage_.resize(model_ ? np : 0);
+    siblings_.assign(model_ ? np : 0, 0);
+    pair_shares_.resize(nm * nm);
+    body_shares_.resize(bodies_.size() * nm);
     block_pairs_.assign((n + options_.block_size - 1) / options_.block_size + 1, std::uint32_t(np));
     cross_start_.assign(n + 1, 0);
     for (std::size_t c = np; c-- > 0;) {
@@ -443,12 +446,10 @@ private:
       block_pairs_[e.i / options_.block_size] = std::uint32_t(c); // pairs are sorted by i
       auto& q = coefficients_[c];
       q = {};
-      if (model_)
-        breakage_[c] = {};
       if (e.with_body) {
         body_pairs_.push_back(std::uint32_t(c));
         if (model_)
-          breakage_[c].share_i =
+          body_shares_[e.j * nm + p.material[e.i]] =
               model_->overlap_share(p, e.i, body_of::geometry(body_stiffness_[e.j]));
         continue;
       }
@@ -458,12 +459,12 @@ private:
       q.m_star = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
       q.constants = &pair_constants_[p.material[i] * nm + p.material[j]];
       if (model_) {
-        auto& k = breakage_[c];
-        k.share_i = model_->overlap_share(p, i, body_of::particle(j));
-        k.share_j = model_->overlap_share(p, j, body_of::particle(i));
+        pair_shares_[p.material[i] * nm + p.material[j]] = {
+            model_->overlap_share(p, i, body_of::particle(j)),
+            model_->overlap_share(p, j, body_of::particle(i))};
         // Groups are set when fragments are made (a rebuild follows) and cleared later, never
         // joined: a pair apart at the rebuild stays apart until the next.
-        k.siblings = model_->sibling_force_scale(particles_, i, j) != 1.0;
+        siblings_[c] = model_->sibling_force_scale(particles_, i, j) != 1.0;
       }
       if (i / options_.block_size != j / options_.block_size)
         ++cross_start_[j + 1];
@@ -530,11 +531,6 @@ private:
   struct pair_coefficients {
     double r_j = 0.0, r_star = 0.0, m_star = 0.0;
     const contact_law::pair_constants* constants = nullptr;
-  };
-  /// Per pair, with breakage.
-  struct pair_breakage {
-    double share_i = 0.0, share_j = 0.0; // δ_i/δ, δ_j/δ (SPEC §10)
-    bool siblings = false;               // in one sibling group at the rebuild (SPEC §9)
   };
 
   /// The arrays of the force loop as raw pointers: Eigen's stores may alias anything, so through
@@ -669,7 +665,7 @@ private:
       r_star = q.r_star;
       m_star = q.m_star;
       k = q.constants;
-      if (model_ && breakage_[c].siblings) // SPEC §9: sibling repulsion scaled
+      if (model_ && siblings_[c]) // SPEC §9: sibling repulsion scaled
         scale = model_->sibling_force_scale(particles_, i, j);
     } else {
       const auto& b = bodies_[e.j];
@@ -701,9 +697,11 @@ private:
       const double change = was ? h.overlap - before : fresh;
       // Sibling repulsion (SPEC §9) is the release of the placement overlap, not compression.
       const double force = scale == 1.0 || options_.sibling_energy_breaks ? r.normal_force : 0.0;
-      const auto& k = breakage_[c];
-      out.work_i = dembreak::compression::work(force, k.share_i * change); // 0 unless loading
-      out.work_j = dembreak::compression::work(force, k.share_j * change);
+      const auto [share_i, share_j] =
+          e.with_body ? std::array{body_shares_[k - body_constants_.data()], 0.0}
+                      : pair_shares_[k - pair_constants_.data()];
+      out.work_i = dembreak::compression::work(force, share_i * change); // 0 unless loading
+      out.work_j = dembreak::compression::work(force, share_j * change);
     }
     return out;
   }
@@ -828,7 +826,12 @@ private:
   std::vector<contact_law::pair_constants> pair_constants_; // [material_i · nm + material_j]
   std::vector<contact_law::pair_constants> body_constants_; // [body · nm + material]
   std::vector<pair_coefficients> coefficients_;
-  std::vector<pair_breakage> breakage_;
+  // With breakage: per pair, in one sibling group at the rebuild (SPEC §9); the overlap shares
+  // δ_i/δ, δ_j/δ of SPEC §10 per pair of materials (as pair_constants_) and δ_i/δ per body and
+  // material (as body_constants_).
+  std::vector<std::uint8_t> siblings_;
+  std::vector<std::array<double, 2>> pair_shares_;
+  std::vector<double> body_shares_;
   std::vector<std::uint32_t> block_pairs_; // pairs of block b: [block_pairs_[b], block_pairs_[b+1])
   std::vector<std::uint32_t> cross_start_, cross_pairs_; // CSR: pairs (i in an earlier block, j)
   // Per-pair results kept for phase 2 (pairs across blocks) and for the bodies.
