@@ -71,7 +71,7 @@ struct engine_options {
   // Particle ids per block of the force loop. The blocks, not the threads, fix the order of
   // every force sum, so results are bit-identical for any thread count (at one block size);
   // larger blocks have fewer pairs across blocks, smaller ones balance threads better.
-  std::size_t block_size = 2048;
+  std::size_t block_size = 1024;
 };
 
 /// Dissipated energy (J), normal and tangential parts (SPEC §13).
