@@ -210,6 +210,40 @@ TEST_CASE("compression: breaks when ∫F dδ_i reaches Ef·m_p and not before; n
   CHECK_FALSE(s.particles[id].alive);
 }
 
+TEST_CASE("compression one side at a time: add_compression, then compression_reached") {
+  // Two particles in contact, each also on a plate: the work given to one changes only its E_comp;
+  // it reports reaching Ef·m_p exactly when the sum does, adds nothing after (threshold), and
+  // compression_reached queues it once, with E_ef the E_comp at that step.
+  model_type model({copper_ore()}, {.seed = 3, .family_table = {.families = 10}});
+  vector_store s;
+  const auto a = s.add(20e-3, density), b = s.add(20e-3, density);
+  model.on_particle_created(s, a, 11);
+  model.on_particle_created(s, b, 12);
+  const auto particle = contact_body<std::size_t>::particle;
+  const auto plate = contact_body<std::size_t>::geometry(k_steel);
+  CHECK(model.overlap_share(s, a, particle(b)) == 0.5); // equal materials (SPEC §10)
+  CHECK(model.overlap_share(s, a, plate) == 1.0);       // against geometry: the whole overlap
+  CHECK_FALSE(model.add_compression(s, a, 1.0));        // no contact yet: nothing is added
+  CHECK(s.particles[a].state.compression_energy == 0.0);
+  model.on_contact_begin(s, {.first = particle(a), .second = particle(b)});
+  model.on_contact_begin(s, {.first = particle(a), .second = plate});
+  model.on_contact_begin(s, {.first = particle(b), .second = plate});
+  const double capacity = s.particles[a].state.fracture_energy * s.particles[a].mass;
+  CHECK_FALSE(model.add_compression(s, a, 0.75 * capacity));
+  CHECK(s.particles[a].state.compression_energy == 0.75 * capacity);
+  CHECK(s.particles[b].state.compression_energy == 0.0);
+  CHECK(model.add_compression(s, a, 0.5 * capacity));
+  CHECK_FALSE(model.add_compression(s, a, 0.5 * capacity)); // reached: nothing more is added
+  CHECK(s.particles[a].state.compression_energy == doctest::Approx(1.25 * capacity));
+  model.compression_reached(s, a, {0, 0, 1});
+  model.compression_reached(s, a, {0, 0, 1});
+  CHECK(model.pending() == 1u);
+  model.apply_pending(s);
+  REQUIRE(model.log().breakages.size() == 1);
+  CHECK(model.log().breakages[0].rule == breakage_rule::compression);
+  CHECK(model.log().breakages[0].e_ef == doctest::Approx(1.25 * capacity));
+}
+
 TEST_CASE("compression, end_of_loading: breaks after the stroke with all its energy") {
   model_type model({copper_ore()}, {.seed = 3,
                                     .family_table = {.families = 10},
