@@ -354,6 +354,7 @@ private:
     void clear() {
       changes.clear();
       reached.clear();
+      error = nullptr;
     }
     template <class F> void guard(F&& f) { // no exception may leave an OpenMP region
       try {
