@@ -106,9 +106,10 @@ struct result {
 /// `baseline` a contact that begins overlapped starts from that overlap (see above). Updates the
 /// history (and its energies); when `overlap` ≤ 0 the contact is open and the history is reset
 /// except for the energies, which take their last trapezoid.
-[[gnu::always_inline]] inline result evaluate(const pair_constants& c, double r_star, double m_star, double overlap,
-                       const vec3& n, const vec3& v_rel, double dt, double scale, history& h,
-                       bool baseline = false) {
+[[gnu::always_inline]] inline result evaluate(const pair_constants& c, double r_star, double m_star,
+                                              double overlap, const vec3& n, const vec3& v_rel,
+                                              double dt, double scale, history& h,
+                                              bool baseline = false) {
   const vec3 dx = v_rel * dt;
   if (overlap <= 0.0) {
     if (h.touching) {
