@@ -424,12 +424,13 @@ void FixDembreak::normals_of_deepest_contacts(const std::vector<int>& atoms,
         if (touch[jj] == 0 || (index[static_cast<std::size_t>(i)] < 0 &&
                                (j >= nlocal || index[static_cast<std::size_t>(j)] < 0)))
           continue;
-        const double* slot = &values[PairGranularDembreak::history_size * jj];
+        const auto h =
+            dembreak_lammps::load_history(&values[PairGranularDembreak::history_size * jj], true);
         const Eigen::Vector3d d(x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]);
         const Eigen::Vector3d n = d.norm() > 0.0 ? Eigen::Vector3d(d.normalized())
                                                  : Eigen::Vector3d(0.0, 0.0, 1.0); // j → i
-        offer(i, slot[11] - slot[12], n);
-        offer(j, slot[11] - slot[12], -n);
+        offer(i, h.overlap - h.baseline, n);
+        offer(j, h.overlap - h.baseline, -n);
       }
     }
   for (const auto* w : walls_)
