@@ -25,10 +25,11 @@ target_link_libraries(minidem_engine INTERFACE
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
   target_compile_options(minidem_engine INTERFACE -Wno-restrict)
 endif()
-# The contact loop takes four square roots per contact; without errno (never read) each is one
-# instruction instead of a test and a possible library call.
+# The contact law (contact_law::evaluate) runs on a batch of contacts in one loop that must
+# vectorize: without errno (never read) a square root is one instruction, and without trapping
+# math (no FP exception is ever unmasked) its selects become blends. Neither changes a result.
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-  target_compile_options(minidem_engine INTERFACE -fno-math-errno)
+  target_compile_options(minidem_engine INTERFACE -fno-math-errno -fno-trapping-math -ffp-contract=off)
 endif()
 
 add_executable(minidem minidem/minidem.cpp)

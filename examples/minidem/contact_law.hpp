@@ -95,81 +95,149 @@ struct history {
   bool touching = false;
 };
 
-/// The result of one evaluation: the force on body i (−force on j) and the normal force.
-struct result {
-  vec3 force;          // N, on i
-  double normal_force; // N, (F_n + F_nd)·scale, along n
+/// Up to `lanes` contacts of one step side by side, as structure of arrays: the host gathers
+/// them (load_*), evaluate() computes all lanes in one loop that the compiler vectorizes, the
+/// host reads the results and stores the histories back (store_history). Lanes past the ones
+/// loaded are computed too, on whatever they hold, and ignored.
+struct batch {
+  static constexpr int lanes = 8;
+  // Geometry. A particle pair (is_pair = 1): d = x_i − x_j and reach = R_i + R_j; a body
+  // (is_pair = 0): d = the unit normal from the body to i and reach = the overlap.
+  alignas(64) double dx[lanes], dy[lanes], dz[lanes], reach[lanes], is_pair[lanes];
+  double vx[lanes], vy[lanes], vz[lanes]; // m/s, v_i − v_j (or − the body's) at t + dt/2
+  double wx[lanes], wy[lanes], wz[lanes]; // m/s, R_i ω_i + R_j ω_j (or R_i ω_i)
+  double r_star[lanes], m_star[lanes], scale[lanes];
+  double e_star[lanes], g_star[lanes], damping[lanes], friction[lanes], root_ratio[lanes];
+  // The history (in and out).
+  double tx[lanes], ty[lanes], tz[lanes];    // δ_t
+  double ndx[lanes], ndy[lanes], ndz[lanes]; // F_nd·n of the last step
+  double ftx[lanes], fty[lanes], ftz[lanes]; // F_t of the last step
+  double e_norm[lanes], e_tang[lanes], overlap[lanes], baseline[lanes], touching[lanes];
+  // Out, by component: the force on i (−force on j), the lever n × F (the torque on either
+  // body is −R n × F), and the unit normal from j to i; the normal force (F_n + F_nd)·scale along
+  // n, and v_rel·n.
+  double force[3][lanes], lever[3][lanes], normal[3][lanes], fn[lanes], vn[lanes];
+
+  void load_constants(int l, const pair_constants& c, double r_star_, double m_star_,
+                      double scale_) {
+    r_star[l] = r_star_, m_star[l] = m_star_, scale[l] = scale_;
+    e_star[l] = c.e_star, g_star[l] = c.g_star, damping[l] = c.damping, friction[l] = c.friction;
+    root_ratio[l] = c.root_stiffness_ratio;
+  }
+  void load_motion(int l, const vec3& v, const vec3& w) {
+    vx[l] = v.x(), vy[l] = v.y(), vz[l] = v.z(), wx[l] = w.x(), wy[l] = w.y(), wz[l] = w.z();
+  }
+  void load_history(int l, const history& h) {
+    tx[l] = h.tangential_displacement.x(), ty[l] = h.tangential_displacement.y();
+    tz[l] = h.tangential_displacement.z();
+    ndx[l] = h.normal_damping_force.x(), ndy[l] = h.normal_damping_force.y();
+    ndz[l] = h.normal_damping_force.z();
+    ftx[l] = h.tangential_force.x(), fty[l] = h.tangential_force.y();
+    ftz[l] = h.tangential_force.z();
+    e_norm[l] = h.e_norm, e_tang[l] = h.e_tang, overlap[l] = h.overlap, baseline[l] = h.baseline;
+    touching[l] = h.touching ? 1.0 : 0.0;
+  }
+  void store_history(int l, history& h) const {
+    h.tangential_displacement = {tx[l], ty[l], tz[l]};
+    h.normal_damping_force = {ndx[l], ndy[l], ndz[l]};
+    h.tangential_force = {ftx[l], fty[l], ftz[l]};
+    h.e_norm = e_norm[l], h.e_tang = e_tang[l], h.overlap = overlap[l], h.baseline = baseline[l];
+    h.touching = touching[l] != 0.0;
+  }
+  [[nodiscard]] static vec3 at(const double (&v)[3][lanes], int l) {
+    return {v[0][l], v[1][l], v[2][l]};
+  }
 };
 
-/// One step of a contact: `n` points from j to i, `v_rel` is the velocity of i's contact point
-/// relative to j's at t + dt/2, `scale` multiplies the normal force (SPEC §9 siblings), with
-/// `baseline` a contact that begins overlapped starts from that overlap (see above). Updates the
-/// history (and its energies); when `overlap` ≤ 0 the contact is open and the history is reset
-/// except for the energies, which take their last trapezoid.
-[[gnu::always_inline]] inline result evaluate(const pair_constants& c, double r_star, double m_star,
-                                              double overlap, const vec3& n, const vec3& v_rel,
-                                              double dt, double scale, history& h,
-                                              bool baseline = false) {
-  const vec3 dx = v_rel * dt;
-  if (overlap <= 0.0) {
-    if (h.touching) {
-      h.e_norm -= 0.5 * h.normal_damping_force.dot(dx);
-      h.e_tang -= 0.5 * h.tangential_force.dot(dx);
-    }
-    h.tangential_displacement.setZero();
-    h.normal_damping_force.setZero();
-    h.tangential_force.setZero();
-    h.overlap = h.baseline = 0.0;
-    h.touching = false;
-    return {vec3::Zero(), 0.0};
+/// One step of every lane's contact. `dt` is the step; with `baseline` a contact that begins
+/// overlapped starts from that overlap (see above). The histories advance (and their energies);
+/// a lane whose overlap is ≤ 0 is open: force zero, history reset except for the energies,
+/// which take their last trapezoid. Written without branches so that the loop vectorizes: in a
+/// dense bed touching, parting, sliding and sticking contacts follow each other in no order.
+/// GCC builds it for AVX-512, AVX2 and plain x86-64 and picks one at load time: 8, 4 or 2
+/// lanes at once. The lanes are independent IEEE operations (+ − × ÷ √, no FMA: minidem is built
+/// with -ffp-contract=off), so every version gives the same bits as a scalar loop would.
+#if defined(__GNUC__) && defined(__x86_64__) && !defined(__clang__)
+[[gnu::target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")]]
+#endif
+inline void
+evaluate(batch& b, double dt, bool baseline) {
+#pragma omp simd
+  for (int l = 0; l < batch::lanes; ++l) {
+    // Normal and overlap; coincident particle centres get any normal.
+    const bool pair = b.is_pair[l] != 0.0;
+    const double dist2 = b.dx[l] * b.dx[l] + b.dy[l] * b.dy[l] + b.dz[l] * b.dz[l];
+    const double dist = std::sqrt(dist2), inv = 1.0 / dist;
+    const bool apart = dist > 0.0;
+    const double nx = pair ? (apart ? b.dx[l] * inv : 0.0) : b.dx[l];
+    const double ny = pair ? (apart ? b.dy[l] * inv : 0.0) : b.dy[l];
+    const double nz = pair ? (apart ? b.dz[l] * inv : 1.0) : b.dz[l];
+    const double overlap = pair ? b.reach[l] - dist : b.reach[l];
+    // v_rel = v − w × n, the contact point's relative velocity; Δx = v_rel dt.
+    const double vx = b.vx[l] - (b.wy[l] * nz - b.wz[l] * ny);
+    const double vy = b.vy[l] - (b.wz[l] * nx - b.wx[l] * nz);
+    const double vz = b.vz[l] - (b.wx[l] * ny - b.wy[l] * nx);
+    const double sx = vx * dt, sy = vy * dt, sz = vz * dt;
+    const bool closed = !(overlap > 0.0);
+    const double v_n = vx * nx + vy * ny + vz * nz;
+
+    const double start = std::max(0.0, overlap + std::min(0.0, v_n) * dt); // beyond one approach
+    const double base =
+        std::min(baseline & (b.touching[l] == 0.0) ? start : b.baseline[l], overlap);
+    const double delta = overlap - base; // δ − δ0, what the force acts on
+    const double root = std::sqrt(b.r_star[l] * delta);
+    const double s_n = 2.0 * b.e_star[l] * root; // N/m
+    const double s_t = 8.0 * b.g_star[l] * root; // N/m
+    const double vtx = vx - v_n * nx, vty = vy - v_n * ny, vtz = vz - v_n * nz;
+
+    const double f_elastic = (2.0 / 3.0) * s_n * delta * b.scale[l]; // (4/3) E* √R* δ^(3/2)
+    const double root_n = std::sqrt(s_n * b.m_star[l]);
+    const double f_damping = -b.damping[l] * root_n * v_n * b.scale[l];
+    const double f_n = f_elastic + f_damping;
+
+    // δ_t: rotated into the current tangent plane (magnitude kept), then advanced by v_t dt.
+    const double old2 = b.tx[l] * b.tx[l] + b.ty[l] * b.ty[l] + b.tz[l] * b.tz[l];
+    const double along = nx * b.tx[l] + ny * b.ty[l] + nz * b.tz[l];
+    double tx = b.tx[l] - along * nx, ty = b.ty[l] - along * ny, tz = b.tz[l] - along * nz;
+    const double new2 = tx * tx + ty * ty + tz * tz;
+    const double ratio = std::sqrt(old2 / new2);
+    const double keep = (old2 > 0.0) & (new2 > 0.0) ? ratio : 1.0;
+    tx = tx * keep + vtx * dt, ty = ty * keep + vty * dt, tz = tz * keep + vtz * dt;
+    const double c_t = b.damping[l] * b.root_ratio[l] * root_n; // √(S_t m*) = √(S_t/S_n)·√(S_n m*)
+    double ftx = -s_t * tx - c_t * vtx, fty = -s_t * ty - c_t * vty, ftz = -s_t * tz - c_t * vtz;
+    // Sliding: F_t at the Coulomb limit, δ_t rescaled to match.
+    const double limit = b.friction[l] * std::max(f_n, 0.0);
+    const double ft2 = ftx * ftx + fty * fty + ftz * ftz;
+    const bool sliding = ft2 > limit * limit;
+    const double at_limit = limit / std::sqrt(ft2);
+    const double cut = sliding ? at_limit : 1.0;
+    ftx *= cut, fty *= cut, ftz *= cut;
+    const double inverse = -1.0 / s_t;
+    const double back = s_t > 0.0 ? inverse : 0.0;
+    tx = sliding ? (ftx + c_t * vtx) * back : tx;
+    ty = sliding ? (fty + c_t * vty) * back : ty;
+    tz = sliding ? (ftz + c_t * vtz) * back : tz;
+
+    // An open lane has no force; its energies take the last trapezoid all the same (F = 0 at the
+    // end), and a lane that was not touching adds nothing (its history is zero).
+    const double fd = closed ? 0.0 : f_damping;
+    ftx = closed ? 0.0 : ftx, fty = closed ? 0.0 : fty, ftz = closed ? 0.0 : ftz;
+    const double fndx = fd * nx, fndy = fd * ny, fndz = fd * nz;
+    b.e_norm[l] -= 0.5 * ((b.ndx[l] + fndx) * sx + (b.ndy[l] + fndy) * sy + (b.ndz[l] + fndz) * sz);
+    b.e_tang[l] -= 0.5 * ((b.ftx[l] + ftx) * sx + (b.fty[l] + fty) * sy + (b.ftz[l] + ftz) * sz);
+    b.tx[l] = closed ? 0.0 : tx, b.ty[l] = closed ? 0.0 : ty, b.tz[l] = closed ? 0.0 : tz;
+    b.ndx[l] = fndx, b.ndy[l] = fndy, b.ndz[l] = fndz;
+    b.ftx[l] = ftx, b.fty[l] = fty, b.ftz[l] = ftz;
+    b.overlap[l] = closed ? 0.0 : overlap;
+    b.baseline[l] = closed ? 0.0 : base;
+    b.touching[l] = closed ? 0.0 : 1.0;
+    const double fnc = closed ? 0.0 : f_n;
+    const double fx = fnc * nx + ftx, fy = fnc * ny + fty, fz = fnc * nz + ftz;
+    b.force[0][l] = fx, b.force[1][l] = fy, b.force[2][l] = fz;
+    b.lever[0][l] = ny * fz - nz * fy, b.lever[1][l] = nz * fx - nx * fz;
+    b.lever[2][l] = nx * fy - ny * fx;
+    b.normal[0][l] = nx, b.normal[1][l] = ny, b.normal[2][l] = nz, b.fn[l] = fnc, b.vn[l] = v_n;
   }
-  const double v_n = v_rel.dot(n);
-  if (!h.touching && baseline)
-    h.baseline = std::max(0.0, overlap + std::min(0.0, v_n) * dt); // beyond one step's approach
-  h.baseline = std::min(h.baseline, overlap);
-  const double delta = overlap - h.baseline; // δ − δ0, what the force acts on
-  const double root = std::sqrt(r_star * delta);
-  const double s_n = 2.0 * c.e_star * root; // N/m
-  const double s_t = 8.0 * c.g_star * root; // N/m
-  const vec3 v_t = v_rel - v_n * n;
-
-  const double f_elastic = (2.0 / 3.0) * s_n * delta * scale; // (4/3) E* √R* δ^(3/2)
-  const double root_n = std::sqrt(s_n * m_star);
-  const double f_damping = -c.damping * root_n * v_n * scale;
-  const double f_n = f_elastic + f_damping;
-
-  // δ_t: rotated into the current tangent plane (magnitude kept), then advanced by v_t dt.
-  vec3 d_t = h.tangential_displacement;
-  const double old_norm2 = d_t.squaredNorm();
-  if (old_norm2 > 0.0) {
-    d_t -= n.dot(d_t) * n;
-    const double new_norm2 = d_t.squaredNorm();
-    if (new_norm2 > 0.0)
-      d_t *= std::sqrt(old_norm2 / new_norm2);
-  }
-  d_t += v_t * dt;
-  const double c_t =
-      c.damping * c.root_stiffness_ratio * root_n; // √(S_t m*) = √(S_t/S_n)·√(S_n m*)
-  vec3 f_t = -s_t * d_t - c_t * v_t;
-  const double limit = c.friction * std::max(f_n, 0.0);
-  // Sliding: F_t at the Coulomb limit, δ_t rescaled to match. Computed without branches: in a
-  // dense bed sliding and sticking contacts follow each other in no predictable order.
-  const double f_t_norm2 = f_t.squaredNorm();
-  const bool sliding = f_t_norm2 > limit * limit;
-  f_t *= sliding ? limit / std::sqrt(f_t_norm2) : 1.0;
-  const vec3 d_slide = (f_t + c_t * v_t) * (s_t > 0.0 ? -1.0 / s_t : 0.0);
-  for (int a = 0; a < 3; ++a)
-    d_t[a] = sliding ? d_slide[a] : d_t[a];
-
-  const vec3 f_nd = f_damping * n;
-  h.e_norm -= 0.5 * (h.normal_damping_force + f_nd).dot(dx);
-  h.e_tang -= 0.5 * (h.tangential_force + f_t).dot(dx);
-  h.tangential_displacement = d_t;
-  h.normal_damping_force = f_nd;
-  h.tangential_force = f_t;
-  h.overlap = overlap;
-  h.touching = true;
-  return {f_n * n + f_t, f_n};
 }
 
 } // namespace contact_law

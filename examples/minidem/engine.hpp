@@ -350,6 +350,8 @@ private:
     std::vector<change> changes;       // contact begins and ends, in pair order
     std::vector<std::size_t> reached;  // particles at E_comp ≥ Ef·m_p (SPEC §10)
     std::vector<std::uint32_t> active; // force_block's pairs to evaluate
+    contact_law::batch lanes;          // force_block's contacts being evaluated
+    std::uint32_t lane_pairs[contact_law::batch::lanes];
     std::exception_ptr error;
     void clear() {
       changes.clear();
@@ -556,10 +558,8 @@ private:
             coefficients_.data()};
   }
 
-  /// One pair's contact this step.
+  /// One pair's contact this step, besides its force (in the batch).
   struct contact_step {
-    vec3 force = vec3::Zero(); // N, on i
-    vec3 normal = vec3::Zero();
     double work_i = 0.0, work_j = 0.0; // J, towards E_comp of i and j (SPEC §10), with breakage
     std::uint8_t status = none;
     bool touching = false;
@@ -591,31 +591,46 @@ private:
       count += e.with_body | p.open[c] |
                ((p.position[e.i] - p.position[j]).squaredNorm() < reach * reach);
     }
+    // Then evaluated side by side (contact_law::batch), and added up in pair order.
+    auto& x = out.lanes;
+    int loaded = 0;
     for (std::size_t a = 0; a < count; ++a) {
-      const std::uint32_t c = active[a];
-      const auto r = evaluate(c, p);
-      if (r.status != none)
-        out.changes.push_back({std::uint32_t(c), r.status, r.normal});
-      if (!r.touching)
+      if (load(active[a], loaded, p, x))
+        out.lane_pairs[loaded++] = active[a];
+      if (loaded == 0 || (loaded < contact_law::batch::lanes && a + 1 < count))
         continue;
-      const auto& e = p.pairs[c];
-      const vec3 lever = r.normal.cross(r.force); // torque on either side: −r·n×F (finish_block)
-      p.force[e.i] += r.force;
-      p.torque[e.i] += lever;
-      if (model_) // 0 unless loading: no branch on it, it is unpredictable
-        compression_work_[e.i] += r.work_i;
-      if (e.with_body) {
-        force_[c] = r.force;
-      } else if (e.j < hi) {
-        p.force[e.j] -= r.force;
-        p.torque[e.j] += lever;
-        if (model_)
-          compression_work_[e.j] += r.work_j;
-      } else {
-        force_[c] = r.force;
-        torque_[c] = lever;
-        work_[c] = r.work_j;
+      contact_law::evaluate(x, dt_, options_.overlap_baseline);
+      for (int l = 0; l < loaded; ++l) {
+        const std::uint32_t c = out.lane_pairs[l];
+        const auto r = finish(c, l, p, x);
+        if (r.status != none)
+          out.changes.push_back({c, r.status, x.at(x.normal, l)});
+        if (!r.touching)
+          continue;
+        // Component by component: a vec3 made of the lane's values would go through the stack.
+        const auto& e = p.pairs[c];
+        for (int a = 0; a < 3; ++a) {
+          p.force[e.i][a] += x.force[a][l];
+          p.torque[e.i][a] += x.lever[a][l];
+        }
+        if (model_) // 0 unless loading: no branch on it, it is unpredictable
+          compression_work_[e.i] += r.work_i;
+        if (e.with_body) {
+          force_[c] = x.at(x.force, l);
+        } else if (e.j < hi) {
+          for (int a = 0; a < 3; ++a) {
+            p.force[e.j][a] -= x.force[a][l];
+            p.torque[e.j][a] += x.lever[a][l];
+          }
+          if (model_)
+            compression_work_[e.j] += r.work_j;
+        } else {
+          force_[c] = x.at(x.force, l);
+          torque_[c] = x.at(x.lever, l);
+          work_[c] = r.work_j;
+        }
       }
+      loaded = 0;
     }
   }
 
@@ -641,50 +656,47 @@ private:
     }
   }
 
-  /// The contact of pair c this step (contact_law::evaluate), with its events.
-  [[gnu::always_inline]] contact_step evaluate(std::size_t c, const arrays& p) {
+  /// Puts pair c's contact into lane l; false for a body it neither touches nor touched.
+  bool load(std::uint32_t c, int l, const arrays& p, contact_law::batch& x) {
     const auto& e = p.pairs[c];
-    auto& h = p.history[c];
-    const std::size_t i = e.i, nm = materials_.size();
-    contact_step out;
-    vec3 v_rel;
-    double overlap, r_star, m_star, scale = 1.0;
-    const contact_law::pair_constants* k;
+    const std::size_t i = e.i;
     if (!e.with_body) {
       const std::size_t j = e.j;
       const auto& q = p.coefficients[c];
       const vec3 d = p.position[i] - p.position[j];
-      const double dist2 = d.squaredNorm(), reach = p.radius[i] + q.r_j;
-      if (dist2 >= reach * reach && !p.open[c])
-        return out;
-      const double dist = std::sqrt(dist2);
-      out.normal = dist > 0.0 ? vec3(d * (1.0 / dist)) : vec3(0.0, 0.0, 1.0); // coincident: any
-      overlap = reach - dist;
-      v_rel =
-          p.velocity[i] - p.velocity[j] -
-          (p.radius[i] * p.angular_velocity[i] + q.r_j * p.angular_velocity[j]).cross(out.normal);
-      r_star = q.r_star;
-      m_star = q.m_star;
-      k = q.constants;
-      if (model_ && siblings_[c]) // SPEC §9: sibling repulsion scaled
-        scale = model_->sibling_force_scale(particles_, i, j);
+      x.dx[l] = d.x(), x.dy[l] = d.y(), x.dz[l] = d.z(), x.reach[l] = p.radius[i] + q.r_j;
+      x.is_pair[l] = 1.0;
+      x.load_motion(l, p.velocity[i] - p.velocity[j],
+                    p.radius[i] * p.angular_velocity[i] + q.r_j * p.angular_velocity[j]);
+      const double scale = model_ && siblings_[c] // SPEC §9: sibling repulsion scaled
+                               ? model_->sibling_force_scale(particles_, i, j)
+                               : 1.0;
+      x.load_constants(l, *q.constants, q.r_star, q.m_star, scale);
     } else {
       const auto& b = bodies_[e.j];
       const auto t = b.contact_with(p.position[i], p.radius[i]);
       if (t.overlap <= 0.0 && !p.open[c])
-        return out;
-      out.normal = t.normal;
-      overlap = t.overlap;
-      v_rel = p.velocity[i] - p.radius[i] * p.angular_velocity[i].cross(t.normal) - b.velocity();
-      r_star = harmonic(p.radius[i], t.radius);
-      m_star = harmonic(p.mass[i], t.mass);
-      k = &body_constants_[e.j * nm + p.material[i]];
+        return false;
+      x.dx[l] = t.normal.x(), x.dy[l] = t.normal.y(), x.dz[l] = t.normal.z();
+      x.reach[l] = t.overlap, x.is_pair[l] = 0.0;
+      x.load_motion(l, p.velocity[i] - b.velocity(), p.radius[i] * p.angular_velocity[i]);
+      x.load_constants(l, body_constants_[e.j * materials_.size() + p.material[i]],
+                       harmonic(p.radius[i], t.radius), harmonic(p.mass[i], t.mass), 1.0);
     }
+    x.load_history(l, p.history[c]);
+    return true;
+  }
+
+  /// Pair c's contact this step from lane l: its history stored back, its events and its work
+  /// towards E_comp (SPEC §10).
+  [[gnu::always_inline]] contact_step finish(std::uint32_t c, int l, const arrays& p,
+                                             const contact_law::batch& x) {
+    const auto& e = p.pairs[c];
+    auto& h = p.history[c];
     const bool was = p.open[c] != 0;
     const double before = h.overlap;
-    const auto r = contact_law::evaluate(*k, r_star, m_star, overlap, out.normal, v_rel, dt_, scale,
-                                         h, options_.overlap_baseline);
-    out.force = r.force;
+    x.store_history(l, h);
+    contact_step out;
     out.touching = h.touching;
     p.open[c] = h.touching ? 1 : 0;
     if (was && !h.touching)
@@ -694,13 +706,14 @@ private:
     if (model_ && h.touching) {
       // δ(t) − δ(t − dt); a contact that begins already overlapping (fragments placed inside
       // their parent, SPEC §9) did not load by its whole overlap in one step: the approach only.
-      const double fresh = std::min(h.overlap, -v_rel.dot(out.normal) * dt_);
+      const double fresh = std::min(h.overlap, -x.vn[l] * dt_);
       const double change = was ? h.overlap - before : fresh;
       // Sibling repulsion (SPEC §9) is the release of the placement overlap, not compression.
-      const double force = scale == 1.0 || options_.sibling_energy_breaks ? r.normal_force : 0.0;
+      const double force = x.scale[l] == 1.0 || options_.sibling_energy_breaks ? x.fn[l] : 0.0;
+      const std::size_t nm = materials_.size();
       const auto [share_i, share_j] =
-          e.with_body ? std::array{body_shares_[k - body_constants_.data()], 0.0}
-                      : pair_shares_[k - pair_constants_.data()];
+          e.with_body ? std::array{body_shares_[e.j * nm + p.material[e.i]], 0.0}
+                      : pair_shares_[p.coefficients[c].constants - pair_constants_.data()];
       out.work_i = dembreak::compression::work(force, share_i * change); // 0 unless loading
       out.work_j = dembreak::compression::work(force, share_j * change);
     }
