@@ -108,15 +108,17 @@ struct batch {
   double wx[lanes], wy[lanes], wz[lanes]; // m/s, R_i ω_i + R_j ω_j (or R_i ω_i)
   double r_star[lanes], m_star[lanes], scale[lanes];
   double e_star[lanes], g_star[lanes], damping[lanes], friction[lanes], root_ratio[lanes];
+  // SPEC §10, for a host with breakage: δ_i/δ and δ_j/δ, the shares of the overlap that count
+  // towards the bodies' E_comp (0: none).
+  double share_i[lanes], share_j[lanes];
   // The history (in and out).
   double tx[lanes], ty[lanes], tz[lanes];    // δ_t
   double ndx[lanes], ndy[lanes], ndz[lanes]; // F_nd·n of the last step
   double ftx[lanes], fty[lanes], ftz[lanes]; // F_t of the last step
   double e_norm[lanes], e_tang[lanes], overlap[lanes], baseline[lanes], touching[lanes];
   // Out, by component: the force on i (−force on j), the lever n × F (the torque on either
-  // body is −R n × F), and the unit normal from j to i; the normal force (F_n + F_nd)·scale along
-  // n, and v_rel·n.
-  double force[3][lanes], lever[3][lanes], normal[3][lanes], fn[lanes], vn[lanes];
+  // body is −R n × F), and the unit normal from j to i; the bodies' dE_comp (SPEC §10).
+  double force[3][lanes], lever[3][lanes], normal[3][lanes], work_i[lanes], work_j[lanes];
 
   void load_constants(int l, const pair_constants& c, double r_star_, double m_star_,
                       double scale_) {
@@ -180,6 +182,12 @@ evaluate(batch& b, double dt, bool baseline) {
     const double sx = vx * dt, sy = vy * dt, sz = vz * dt;
     const bool closed = !(overlap > 0.0);
     const double v_n = vx * nx + vy * ny + vz * nz;
+    // δ(t) − δ(t − dt) when loading (SPEC §10); a contact that begins already overlapping
+    // (fragments placed inside their parent, SPEC §9) did not load by its whole overlap in one
+    // step: the approach only.
+    const double change =
+        b.touching[l] != 0.0 ? overlap - b.overlap[l] : std::min(overlap, -v_n * dt);
+    const double loading = std::max(0.0, change);
 
     const double start = std::max(0.0, overlap + std::min(0.0, v_n) * dt); // beyond one approach
     const double base =
@@ -236,7 +244,9 @@ evaluate(batch& b, double dt, bool baseline) {
     b.force[0][l] = fx, b.force[1][l] = fy, b.force[2][l] = fz;
     b.lever[0][l] = ny * fz - nz * fy, b.lever[1][l] = nz * fx - nx * fz;
     b.lever[2][l] = nx * fy - ny * fx;
-    b.normal[0][l] = nx, b.normal[1][l] = ny, b.normal[2][l] = nz, b.fn[l] = fnc, b.vn[l] = v_n;
+    b.normal[0][l] = nx, b.normal[1][l] = ny, b.normal[2][l] = nz;
+    // SPEC §10: dE_comp = F_n·max(0, δ_i(t) − δ_i(t − dt)) (compression::work), F_n + F_nd.
+    b.work_i[l] = fnc * (b.share_i[l] * loading), b.work_j[l] = fnc * (b.share_j[l] * loading);
   }
 }
 

@@ -350,7 +350,7 @@ private:
     std::vector<change> changes;       // contact begins and ends, in pair order
     std::vector<std::size_t> reached;  // particles at E_comp ≥ Ef·m_p (SPEC §10)
     std::vector<std::uint32_t> active; // force_block's pairs to evaluate
-    contact_law::batch lanes;          // force_block's contacts being evaluated
+    contact_law::batch lanes{};        // force_block's contacts being evaluated
     std::uint32_t lane_pairs[contact_law::batch::lanes];
     std::exception_ptr error;
     void clear() {
@@ -672,6 +672,11 @@ private:
                                ? model_->sibling_force_scale(particles_, i, j)
                                : 1.0;
       x.load_constants(l, *q.constants, q.r_star, q.m_star, scale);
+      if (model_) { // sibling repulsion (SPEC §9) is the release of the placement overlap
+        const bool counts = scale == 1.0 || options_.sibling_energy_breaks;
+        const auto [share_i, share_j] = pair_shares_[q.constants - pair_constants_.data()];
+        x.share_i[l] = counts ? share_i : 0.0, x.share_j[l] = counts ? share_j : 0.0;
+      }
     } else {
       const auto& b = bodies_[e.j];
       const auto t = b.contact_with(p.position[i], p.radius[i]);
@@ -682,6 +687,8 @@ private:
       x.load_motion(l, p.velocity[i] - b.velocity(), p.radius[i] * p.angular_velocity[i]);
       x.load_constants(l, body_constants_[e.j * materials_.size() + p.material[i]],
                        harmonic(p.radius[i], t.radius), harmonic(p.mass[i], t.mass), 1.0);
+      if (model_)
+        x.share_i[l] = body_shares_[e.j * materials_.size() + p.material[i]], x.share_j[l] = 0.0;
     }
     x.load_history(l, p.history[c]);
     return true;
@@ -691,10 +698,8 @@ private:
   /// towards E_comp (SPEC §10).
   [[gnu::always_inline]] contact_step finish(std::uint32_t c, int l, const arrays& p,
                                              const contact_law::batch& x) {
-    const auto& e = p.pairs[c];
     auto& h = p.history[c];
     const bool was = p.open[c] != 0;
-    const double before = h.overlap;
     x.store_history(l, h);
     contact_step out;
     out.touching = h.touching;
@@ -703,20 +708,8 @@ private:
       out.status = ended;
     else if (!was && h.touching && model_) // a plain DEM only needs the ends
       out.status = began;
-    if (model_ && h.touching) {
-      // δ(t) − δ(t − dt); a contact that begins already overlapping (fragments placed inside
-      // their parent, SPEC §9) did not load by its whole overlap in one step: the approach only.
-      const double fresh = std::min(h.overlap, -x.vn[l] * dt_);
-      const double change = was ? h.overlap - before : fresh;
-      // Sibling repulsion (SPEC §9) is the release of the placement overlap, not compression.
-      const double force = x.scale[l] == 1.0 || options_.sibling_energy_breaks ? x.fn[l] : 0.0;
-      const std::size_t nm = materials_.size();
-      const auto [share_i, share_j] =
-          e.with_body ? std::array{body_shares_[e.j * nm + p.material[e.i]], 0.0}
-                      : pair_shares_[p.coefficients[c].constants - pair_constants_.data()];
-      out.work_i = dembreak::compression::work(force, share_i * change); // 0 unless loading
-      out.work_j = dembreak::compression::work(force, share_j * change);
-    }
+    out.work_i = x.work_i[l]; // 0 without breakage, or when not loading
+    out.work_j = x.work_j[l];
     return out;
   }
 
