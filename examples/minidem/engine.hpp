@@ -477,16 +477,15 @@ private:
       block_pairs_[b] = std::min(block_pairs_[b], block_pairs_[b + 1]);
     for (std::size_t k = 0; k < n; ++k)
       cross_start_[k + 1] += cross_start_[k];
-    cross_pairs_.resize(cross_start_[n]);
+    cross_.assign(cross_start_[n], {});
+    cross_slot_.resize(np);
     std::vector<std::uint32_t> fill(cross_start_.begin(), cross_start_.end() - 1);
     for (std::size_t c = 0; c < np; ++c) {
       const auto& e = list_.pairs[c];
       if (!e.with_body && e.i / options_.block_size != e.j / options_.block_size)
-        cross_pairs_[fill[e.j]++] = std::uint32_t(c);
+        cross_slot_[c] = fill[e.j]++;
     }
-    force_.resize(np);
-    torque_.resize(np);
-    work_.resize(np);
+    body_force_.resize(np);
     compression_work_.resize(model_ ? n : 0);
     structure_changed_ = false;
   }
@@ -499,6 +498,7 @@ private:
     scratch_.resize(std::size_t(threads));
     for (auto& s : scratch_)
       s.clear();
+    structure_changed_ = true; // until done: after an exception the next step rebuilds (cross_)
     if (threads == 1) {
       for (std::size_t b = 0; b < blocks; ++b)
         force_block(b, scratch_[0]);
@@ -523,11 +523,12 @@ private:
         if (s.error)
           std::rethrow_exception(s.error);
     }
+    structure_changed_ = false;
     for (auto& b : bodies_)
       b.ball.force.setZero();
     for (const auto c : body_pairs_)
       if (list_.open[c])
-        bodies_[list_.pairs[c].j].ball.force -= force_[c];
+        bodies_[list_.pairs[c].j].ball.force -= body_force_[c];
   }
 
   /// Per pair, from the last rebuild: R*, m*, constants and j's radius (particle pairs).
@@ -616,7 +617,7 @@ private:
         if (model_) // 0 unless loading: no branch on it, it is unpredictable
           compression_work_[e.i] += r.work_i;
         if (e.with_body) {
-          force_[c] = x.at(x.force, l);
+          body_force_[c] = x.at(x.force, l);
         } else if (e.j < hi) {
           for (int a = 0; a < 3; ++a) {
             p.force[e.j][a] -= x.force[a][l];
@@ -625,9 +626,7 @@ private:
           if (model_)
             compression_work_[e.j] += r.work_j;
         } else {
-          force_[c] = x.at(x.force, l);
-          torque_[c] = x.at(x.lever, l);
-          work_[c] = r.work_j;
+          cross_[cross_slot_[c]] = {x.at(x.force, l), x.at(x.lever, l), r.work_j};
         }
       }
       loaded = 0;
@@ -641,13 +640,12 @@ private:
                       hi = std::min(lo + options_.block_size, p.slots());
     for (std::size_t k = lo; k < hi; ++k) {
       for (std::uint32_t q = cross_start_[k]; q < cross_start_[k + 1]; ++q) {
-        const std::uint32_t c = cross_pairs_[q];
-        if (!list_.open[c])
-          continue;
-        p.force[k] -= force_[c];
-        p.torque[k] += torque_[c];
+        auto& r = cross_[q]; // zero unless touching: cleared here for the next step
+        p.force[k] -= r.force;
+        p.torque[k] += r.lever;
         if (model_)
-          compression_work_[k] += work_[c];
+          compression_work_[k] += r.work;
+        r = {};
       }
       p.torque[k] *= -p.radius[k];
       if (model_ && compression_work_[k] > 0.0 &&
@@ -840,12 +838,17 @@ private:
   std::vector<std::array<double, 2>> pair_shares_;
   std::vector<double> body_shares_;
   std::vector<std::uint32_t> block_pairs_; // pairs of block b: [block_pairs_[b], block_pairs_[b+1])
-  // CSR of the pairs (i in an earlier block, j) per j: the incidence lists hold them too, but
-  // filtering those in phase 2 costs 6 % more instructions per particle-step (callgrind).
-  std::vector<std::uint32_t> cross_start_, cross_pairs_;
-  // Per-pair results kept for phase 2 (pairs across blocks) and for the bodies.
-  std::vector<vec3> force_, torque_;
-  std::vector<double> work_;             // J, towards j's E_comp (SPEC §10)
+  // The pairs across blocks (i in an earlier block than j), grouped by j: phase 1 puts a
+  // touching pair's force, lever n × F and j's E_comp work (SPEC §10) into its slot
+  // cross_slot_[pair], phase 2 adds the slots of [cross_start_[j], cross_start_[j + 1]) to j in
+  // order and clears them.
+  struct cross_result {
+    vec3 force = vec3::Zero(), lever = vec3::Zero();
+    double work = 0.0;
+  };
+  std::vector<std::uint32_t> cross_start_, cross_slot_;
+  std::vector<cross_result> cross_;
+  std::vector<vec3> body_force_;         // N, per body pair: the force on the particle
   std::vector<thread_scratch> scratch_;  // per thread
   std::vector<double> compression_work_; // J, per particle this step (SPEC §10), with breakage
   std::vector<std::uint32_t> body_pairs_;
