@@ -54,6 +54,13 @@ target_compile_features(dembreakplugin PRIVATE cxx_std_20)
 target_include_directories(dembreakplugin SYSTEM PRIVATE "${LAMMPS_SOURCE_DIR}")
 # The reference engine's contact law (SPEC §13), shared so that both engines use one law.
 target_include_directories(dembreakplugin PRIVATE "${DEMBREAK_ROOT}/examples")
+# As for minidem (examples/CMakeLists.txt): the batched contact law is an OpenMP simd loop that
+# vectorizes only without errno and trapping math, and gives the same bits in every version only
+# without FMA contraction.
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_options(dembreakplugin PRIVATE -fopenmp-simd -fno-math-errno -fno-trapping-math
+    -ffp-contract=off)
+endif()
 # Must match how LAMMPS was built (scripts/setup-lammps: exceptions on, smallbig).
 target_compile_definitions(dembreakplugin PRIVATE LAMMPS_SMALLBIG LAMMPS_EXCEPTIONS
   OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)

@@ -117,56 +117,74 @@ void FixDembreakWall::post_force(int) {
   // This step's compression work per atom (SPEC §10), summed with the pair style's; none in setup.
   double* work = fix_ != nullptr && !setup ? fix_->compression_work() : nullptr;
 
+  const auto wall = FixDembreak::body_type::geometry(k_wall);
+  // The contacts go through the contact law eight at a time (minidem's contact_law::batch).
+  law::batch lanes{};
+  int atoms[law::batch::lanes];
+  int loaded = 0;
+  // A run's setup is no time step: contacts open and close, forces come from the stored
+  // state, but δ_t and the energies do not advance (dt = 0, nothing stored).
+  const auto finish = [&] {
+    law::evaluate(lanes, setup ? 0.0 : dt, true);
+    for (int l = 0; l < loaded; l++) {
+      const int i = atoms[l];
+      double* s = &slots_[static_cast<std::size_t>(i) * slot_size];
+      const bool touching = s[slot_size - 1] != 0.0;
+      if (lanes.touching[l] == 0.0) { // the contact ends (SPEC §11)
+        const double e_norm = std::max(lanes.e_norm[l], 0.0);
+        const double e_tang = std::max(lanes.e_tang[l], 0.0);
+        energy_ += e_norm + e_tang;
+        if (fix_ != nullptr) {
+          event e{.first = fix_->body(i), .second = wall, .e_norm = e_norm, .e_tang = e_tang};
+          e.normal = n;
+          fix_->end(e, true);
+        }
+        std::memset(s, 0, sizeof(double) * slot_size);
+        continue;
+      }
+      if (!touching && fix_ != nullptr)
+        fix_->begin({.first = fix_->body(i), .second = wall, .normal = n});
+      if (!setup) {
+        law::history h;
+        lanes.store_history(l, h);
+        dembreak_lammps::store_history(h, s);
+      }
+      s[slot_size - 1] = 1.0;
+      if (work != nullptr) // SPEC §10: the full overlap against geometry
+        work[i] += lanes.work_i[l];
+      for (int k = 0; k < 3; ++k) {
+        f[i][k] += lanes.force[k][l];
+        torque[i][k] -= radius[i] * lanes.lever[k][l];
+      }
+    }
+    loaded = 0;
+  };
+
   for (int i = 0; i < atom->nlocal; i++) {
     if (!(mask[i] & groupbit))
       continue;
-    double* s = &slots_[static_cast<std::size_t>(i) * slot_size];
+    const double* s = &slots_[static_cast<std::size_t>(i) * slot_size];
     const double overlap = radius[i] - gap(i);
     const bool touching = s[slot_size - 1] != 0.0;
     if (overlap <= 0.0 && !touching)
       continue;
-    law::history h = dembreak_lammps::load_history(s, touching);
-    const vec3 w(omega[i][0], omega[i][1], omega[i][2]);
-    const vec3 v_rel = vec3(v[i][0], v[i][1], v[i][2]) - radius[i] * w.cross(n);
+    const int l = loaded;
+    lanes.dx[l] = n[0], lanes.dy[l] = n[1], lanes.dz[l] = n[2];
+    lanes.reach[l] = overlap, lanes.is_pair[l] = 0.0;
+    lanes.load_motion(l, vec3(v[i][0], v[i][1], v[i][2]),
+                      radius[i] * vec3(omega[i][0], omega[i][1], omega[i][2]));
+    lanes.load_constants(l, constants_[atom->type[i]], radius[i], rmass[i], 1.0);
     // A fragment's first step: the overlap of placement is no loading (SPEC §10).
-    const double previous_overlap =
-        !touching && fix_ != nullptr && fix_->fresh(i) ? overlap : h.overlap;
-    // A run's setup is no time step: contacts open and close, forces come from the stored
-    // state, but δ_t and the energies do not advance (dt = 0, nothing stored).
-    law::history before = h;
-    const auto res = law::evaluate(constants_[atom->type[i]], radius[i], rmass[i], overlap, n,
-                                   v_rel, setup ? 0.0 : dt, 1.0, h, true);
-    if (setup && overlap > 0.0) {
-      h = before;
-      h.touching = true;
-    }
-    const auto wall = FixDembreak::body_type::geometry(k_wall);
-
-    if (overlap <= 0.0) { // the contact ends (SPEC §11)
-      const double e_norm = std::max(h.e_norm, 0.0), e_tang = std::max(h.e_tang, 0.0);
-      energy_ += e_norm + e_tang;
-      if (fix_ != nullptr) {
-        event e{.first = fix_->body(i), .second = wall, .e_norm = e_norm, .e_tang = e_tang};
-        e.normal = n;
-        fix_->end(e, true);
-      }
-      std::memset(s, 0, sizeof(double) * slot_size);
-      continue;
-    }
-    if (!touching && fix_ != nullptr)
-      fix_->begin({.first = fix_->body(i), .second = wall, .normal = n});
-    dembreak_lammps::store_history(h, s);
-    s[slot_size - 1] = 1.0;
-    // SPEC §10: the full overlap against geometry; compression::work is 0 unless loading.
-    if (work != nullptr)
-      work[i] += dembreak::compression::work(res.normal_force, fix_->wall_share(atom->type[i]) *
-                                                                   (overlap - previous_overlap));
-    const vec3 tq = n.cross(res.force);
-    for (int k = 0; k < 3; ++k) {
-      f[i][k] += res.force[k];
-      torque[i][k] -= radius[i] * tq[k];
-    }
+    const bool placed = !touching && fix_ != nullptr && fix_->fresh(i);
+    lanes.share_i[l] = work != nullptr && !placed ? fix_->wall_share(atom->type[i]) : 0.0;
+    lanes.share_j[l] = 0.0;
+    lanes.load_history(l, dembreak_lammps::load_history(s, touching));
+    atoms[l] = i;
+    if (++loaded == law::batch::lanes)
+      finish();
   }
+  if (loaded > 0)
+    finish();
 }
 
 double FixDembreakWall::compute_scalar() {

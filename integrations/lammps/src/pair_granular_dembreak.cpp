@@ -192,107 +192,109 @@ void PairGranularDembreak::compute(int eflag, int vflag) {
   const double* shares = fix_ != nullptr ? fix_->overlap_shares() : nullptr;
   const int nshares = atom->ntypes + 1;
   const bool siblings = fix_ != nullptr && fix_->siblings_exist(); // SPEC §9, fixed in a step
-  // Force and torque of a contact on i (and, newton off, on j only when j is owned).
-  const auto add_force = [&](int i, int j, const vec3& n, const vec3& fc) {
-    const vec3 tq = n.cross(fc);
-    for (int k = 0; k < 3; k++) {
-      f[i][k] += fc[k];
-      torque[i][k] -= radius[i] * tq[k];
-      if (j < nlocal) {
-        f[j][k] -= fc[k];
-        torque[j][k] -= radius[j] * tq[k];
+  // The contacts go through the contact law eight at a time (minidem's contact_law::batch);
+  // per lane: i, j and j's place in i's list.
+  law::batch lanes{};
+  struct lane_pair {
+    int i, j, jj;
+  } pairs[law::batch::lanes];
+  int loaded = 0;
+  // A run's setup is no time step: contacts open and close, forces come from the stored state,
+  // but δ_t and the energies do not advance (dt = 0, nothing stored).
+  const auto finish = [&] {
+    law::evaluate(lanes, setup ? 0.0 : dt, true);
+    for (int l = 0; l < loaded; l++) {
+      const auto [i, j, jj] = pairs[l];
+      int& touch = firsttouch[i][jj];
+      double* slot = &firsthistory[i][history_size * jj];
+      if (lanes.touching[l] == 0.0) { // the contact ends: its last trapezoid, then report
+        if (fix_ != nullptr) {
+          event e{.first = fix_->body(i), .second = fix_->body(j)};
+          e.e_norm = std::max(lanes.e_norm[l], 0.0);
+          e.e_tang = std::max(lanes.e_tang[l], 0.0);
+          e.normal = law::batch::at(lanes.normal, l);
+          fix_->end(e, j < nlocal || tag[i] < tag[j]);
+        }
+        std::memset(slot, 0, sizeof(double) * history_size);
+        touch = 0;
+        continue;
       }
+      if (touch == 0 && fix_ != nullptr)
+        fix_->begin({.first = fix_->body(i),
+                     .second = fix_->body(j),
+                     .normal = law::batch::at(lanes.normal, l)});
+      if (!setup) {
+        law::history h;
+        lanes.store_history(l, h);
+        dembreak_lammps::store_history(h, slot);
+      }
+      touch = 1;
+      // SPEC §10: each owned side's work, summed per atom (fix dembreak hands the sums to the
+      // model at the end of the step). A ghost's side is counted by its owner, where the pair is
+      // computed too (newton off).
+      if (work != nullptr) {
+        work[i] += lanes.work_i[l];
+        if (j < nlocal)
+          work[j] += lanes.work_j[l];
+      }
+      // Force and torque on i (and, newton off, on j only when j is owned).
+      for (int k = 0; k < 3; k++) {
+        f[i][k] += lanes.force[k][l];
+        torque[i][k] -= radius[i] * lanes.lever[k][l];
+        if (j < nlocal) {
+          f[j][k] -= lanes.force[k][l];
+          torque[j][k] -= radius[j] * lanes.lever[k][l];
+        }
+      }
+      if (evflag)
+        ev_tally_xyz(i, j, nlocal, 0, 0.0, 0.0, lanes.force[0][l], lanes.force[1][l],
+                     lanes.force[2][l], lanes.dx[l], lanes.dy[l], lanes.dz[l]);
     }
+    loaded = 0;
   };
 
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
     const int* jlist = firstneigh[i];
-    int* touch = firsttouch[i];
-    double* allhistory = firsthistory[i];
+    const int* touch = firsttouch[i];
+    const double* allhistory = firsthistory[i];
     // i's values, read once (the stores to f, torque and the history could alias them).
     const vec3 xi(x[i][0], x[i][1], x[i][2]);
     const vec3 vi(v[i][0], v[i][1], v[i][2]);
     const vec3 wi(omega[i][0], omega[i][1], omega[i][2]);
     const double ri = radius[i], mi = rmass[i];
     const int ti = type[i];
-    double work_i = 0.0; // i's compression work over its pairs here (SPEC §10)
     const int jnum = numneigh[i];
     for (int jj = 0; jj < jnum; jj++) {
       const int j = jlist[jj] & NEIGHMASK;
       const vec3 d = xi - vec3(x[j][0], x[j][1], x[j][2]);
-      const double rsq = d.squaredNorm();
       const double rj = radius[j];
       const double radsum = ri + rj;
-      if (rsq >= radsum * radsum && touch[jj] == 0)
+      if (d.squaredNorm() >= radsum * radsum && touch[jj] == 0)
         continue; // apart and never touched: nothing to do
-      double* slot = &allhistory[history_size * jj];
-      const double r = std::sqrt(rsq);
-      const vec3 n = r > 0.0 ? vec3(d / r) : vec3(0.0, 0.0, 1.0); // from j to i
-      const vec3 wj(omega[j][0], omega[j][1], omega[j][2]);
-      const vec3 v_rel = vi - vec3(v[j][0], v[j][1], v[j][2]) - (ri * wi + rj * wj).cross(n);
-      const double r_star = ri * rj / radsum;
+      const int l = loaded;
+      lanes.dx[l] = d[0], lanes.dy[l] = d[1], lanes.dz[l] = d[2];
+      lanes.reach[l] = radsum, lanes.is_pair[l] = 1.0;
+      lanes.load_motion(l, vi - vec3(v[j][0], v[j][1], v[j][2]),
+                        ri * wi + rj * vec3(omega[j][0], omega[j][1], omega[j][2]));
       const double mj = rmass[j];
-      const double m_star = mi * mj / (mi + mj);
       const int tj = type[j];
-      const law::pair_constants& c = at(ti, tj);
-      const double overlap = radsum - r;
-      law::history h = dembreak_lammps::load_history(slot, touch[jj] != 0);
-
-      // A run's setup is no time step: contacts open and close, forces come from the stored
-      // state, but δ_t and the energies do not advance (dt = 0).
-      const double step_dt = setup ? 0.0 : dt;
-      if (overlap <= 0.0) { // the contact ends: its last trapezoid, then report (SPEC §11)
-        law::evaluate(c, r_star, m_star, overlap, n, v_rel, step_dt, 1.0, h, true);
-        if (fix_ != nullptr) {
-          event e{.first = fix_->body(i), .second = fix_->body(j)};
-          e.e_norm = std::max(h.e_norm, 0.0);
-          e.e_tang = std::max(h.e_tang, 0.0);
-          e.normal = n;
-          fix_->end(e, j < nlocal || tag[i] < tag[j]);
-        }
-        std::memset(slot, 0, sizeof(double) * history_size);
-        touch[jj] = 0;
-        continue;
-      }
-
-      if (touch[jj] == 0 && fix_ != nullptr)
-        fix_->begin({.first = fix_->body(i), .second = fix_->body(j), .normal = n});
-      // A fragment's first step: the overlaps of placement are no loading (SPEC §10).
-      const bool placed = touch[jj] == 0 && fix_ != nullptr && (fix_->fresh(i) || fix_->fresh(j));
-      const double previous_overlap = placed ? overlap : h.overlap;
       const double scale = siblings ? fix_->sibling_scale(i, j) : 1.0; // SPEC §9
-      if (setup) {
-        law::history copy = h;
-        add_force(
-            i, j, n,
-            law::evaluate(c, r_star, m_star, overlap, n, v_rel, 0.0, scale, copy, true).force);
-        touch[jj] = 1;
-        continue;
-      }
-      // Contacts that begin overlapped (fragments) start from that overlap (SPEC §9, minidem).
-      const auto res = law::evaluate(c, r_star, m_star, overlap, n, v_rel, dt, scale, h, true);
-      dembreak_lammps::store_history(h, slot);
-      touch[jj] = 1;
-      // SPEC §10: each owned side's work, summed per atom (compression::work is 0 unless δ grows;
-      // fix dembreak hands the sums to the model at the end of the step). A ghost's side is
-      // counted by its owner, where the pair is computed too (newton off).
-      if (work != nullptr) {
-        const double change = overlap - previous_overlap;
-        work_i += dembreak::compression::work(res.normal_force, shares[ti * nshares + tj] * change);
-        if (j < nlocal)
-          work[j] +=
-              dembreak::compression::work(res.normal_force, shares[tj * nshares + ti] * change);
-      }
-
-      add_force(i, j, n, res.force);
-      if (evflag)
-        ev_tally_xyz(i, j, nlocal, 0, 0.0, 0.0, res.force[0], res.force[1], res.force[2], d[0],
-                     d[1], d[2]);
+      lanes.load_constants(l, at(ti, tj), ri * rj / radsum, mi * mj / (mi + mj), scale);
+      // Contacts that begin overlapped (fragments) start from that overlap (SPEC §9, minidem);
+      // a fragment's first step is no loading (SPEC §10).
+      const bool placed = touch[jj] == 0 && fix_ != nullptr && (fix_->fresh(i) || fix_->fresh(j));
+      lanes.share_i[l] = work != nullptr && !placed ? shares[ti * nshares + tj] : 0.0;
+      lanes.share_j[l] = work != nullptr && !placed ? shares[tj * nshares + ti] : 0.0;
+      lanes.load_history(
+          l, dembreak_lammps::load_history(&allhistory[history_size * jj], touch[jj] != 0));
+      pairs[l] = {i, j, jj};
+      if (++loaded == law::batch::lanes)
+        finish();
     }
-    if (work != nullptr)
-      work[i] += work_i;
   }
+  if (loaded > 0)
+    finish();
 }
 
 long PairGranularDembreak::count_overlaps() const {
