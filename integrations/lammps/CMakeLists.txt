@@ -94,6 +94,10 @@ add_test(NAME lammps.restart.np2 COMMAND "${RUN}" restart --np 2 ${COMMON})
 list(APPEND LAMMPS_TESTS lammps.restart.np2)
 add_test(NAME lammps.impactor_ranks COMMAND "${RUN}" impactor --np-list 1 2 ${COMMON})
 list(APPEND LAMMPS_TESTS lammps.impactor_ranks)
+# The proposed settings of SPEC §7 and §10 (family rule weighted, trigger end_of_loading).
+add_test(NAME lammps.impactor_ranks_proposed COMMAND "${RUN}" impactor --np-list 1 2
+  --options "rule weighted trigger end_of_loading" --compression ${COMMON})
+list(APPEND LAMMPS_TESTS lammps.impactor_ranks_proposed)
 add_test(NAME lammps.breakage_ranks COMMAND "${RUN}" breakage --np-list 1 2 ${COMMON})
 list(APPEND LAMMPS_TESTS lammps.breakage_ranks)
 set_tests_properties(${LAMMPS_TESTS} PROPERTIES LABELS lammps TIMEOUT 300)

@@ -181,7 +181,20 @@ FixDembreak::FixDembreak(LAMMPS* lmp, int narg, char** arg) : Fix(lmp, narg, arg
       options.families.classes = utils::inumeric(FLERR, value, false, lmp);
     else if (key == "file")
       prefix_ = value;
-    else
+    else if (key == "rule") // SPEC §7 family rule, as minidem's "family_rule"
+      try {
+        options.families.rule = dembreak::families::rule_named(value);
+      } catch (const std::exception& e) {
+        error->all(FLERR, std::string("fix dembreak: rule: ") + e.what());
+      }
+    else if (key == "trigger") { // SPEC §10, as minidem's "compression_trigger"
+      const std::string t = value;
+      if (t != "threshold" && t != "end_of_loading")
+        error->all(FLERR, "fix dembreak: trigger must be threshold or end_of_loading, not " + t);
+      options.compression_trigger = t == "threshold"
+                                        ? dembreak::compression::trigger::threshold
+                                        : dembreak::compression::trigger::end_of_loading;
+    } else
       error->all(FLERR, "fix dembreak: unknown keyword " + key);
   }
 
@@ -362,6 +375,10 @@ void FixDembreak::pre_force(int) {
 
 void FixDembreak::end_of_step() {
   add_compression();
+  // trigger end_of_loading: the strokes that are over break (SPEC §10). A stroke is kept by the
+  // atom's local index and uid: when LAMMPS sorts or migrates the atom, the stroke is dropped
+  // and taken up again at the atom's next loading step (E_comp stays past Ef·m_p).
+  model_->settle_loading(store_);
   int mine = model_->pending() > 0 ? 1 : 0, any = 0;
   MPI_Allreduce(&mine, &any, 1, MPI_INT, MPI_MAX, world);
   if (any != 0)

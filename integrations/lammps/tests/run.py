@@ -360,7 +360,7 @@ pair_coeff 1 2 5e9 0.25 214.76e9 0.3 0.39 0.5
 pair_coeff 2 2 214.76e9 0.3 0.39 0.5
 neighbor 0.001 bin
 neigh_modify delay 0 every 1 check yes
-fix B all dembreak ${material} NULL seed 5 min_size 0.002 sibling 0.001 file ${prefix}
+fix B all dembreak ${material} NULL seed 5 min_size 0.002 sibling 0.001 ${options} file ${prefix}
 fix floor all dembreak/wall zplane lo 0.0 214.76e9 0.3 0.39 0.5
 fix G all gravity 9.81 vector 0 0 -1
 fix I all nve/sphere
@@ -374,7 +374,9 @@ run 6000
 def impactor(args):
     """A steel ball (a NULL type: geometry for the energy split) at 15 m/s onto three pellets on
     a plate, on 1 and 2 ranks (one rank starts with no atoms): contact counts consistent every
-    200 steps, a balanced ledger, and the same breakages on both."""
+    200 steps, a balanced ledger, and the same breakages on both. --options adds fix dembreak
+    keywords (the proposed settings: rule weighted trigger end_of_loading), --compression asks
+    for at least one breakage under compression (SPEC §10)."""
     material = os.path.join(args.root, "examples", "materials", "iron_ore_pellet.json")
     finals = {}
     for np in args.np_list:
@@ -382,15 +384,21 @@ def impactor(args):
             data = os.path.join(d, "impactor.data")
             with open(data, "w") as f:
                 f.write(IMPACTOR_DATA)
-            rows = [r for r in results(run_lammps(args, np, IMPACTOR, d, {
+            script = IMPACTOR.replace("${options}", args.options)  # keywords, not one value
+            rows = [r for r in results(run_lammps(args, np, script, d, {
                 "plugin": args.plugin, "material": material, "data": data,
                 "prefix": os.path.join(d, "out")})) if "step" in r]
-            broken = [b["uid"] for b in read_csv(os.path.join(d, "out.breakages.csv"))]
+            breakages = read_csv(os.path.join(d, "out.breakages.csv"))
+            broken = [b["uid"] for b in breakages]
+            rules = sorted({b["rule"] for b in breakages})
         bad = [r for r in rows if not (r["begins"] - r["ends"] == r["open"] == r["live"])]
-        print(f"{np} rank(s): {rows[-1]['broken']:g} broken, {rows[-1]['begins']:g} contact "
-              f"begins, ledger error {rows[-1]['ledger']:.2g}, {len(bad)} count mismatches")
+        print(f"{np} rank(s): {rows[-1]['broken']:g} broken (rules {rules}), "
+              f"{rows[-1]['begins']:g} contact begins, ledger error {rows[-1]['ledger']:.2g}, "
+              f"{len(bad)} count mismatches")
         if bad or rows[-1]["ledger"] > 1e-12 or rows[-1]["broken"] < 3:
             raise SystemExit("FAIL")
+        if args.compression and "compression" not in rules:
+            raise SystemExit("FAIL: no breakage under compression (SPEC §10)")
         finals[np] = broken
     base = args.np_list[0]
     for np in args.np_list[1:]:
@@ -458,6 +466,9 @@ def main():
     ap.add_argument("--np-list", type=int, nargs="+", default=[1, 2])
     ap.add_argument("--steps", type=int, default=0)
     ap.add_argument("--sibling", type=float, default=0.001)
+    ap.add_argument("--options", default="", help="more fix dembreak keywords (impactor)")
+    ap.add_argument("--compression", action="store_true",
+                    help="impactor: require a breakage under compression")
     ap.add_argument("--embed", help="the library's drop-test host (examples/embed)")
     args = ap.parse_args()
     if args.steps == 0:
