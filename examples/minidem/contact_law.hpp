@@ -96,17 +96,20 @@ struct history {
 };
 
 /// Up to `lanes` contacts of one step side by side, as structure of arrays: the host gathers
-/// them (load_*), evaluate() computes all lanes in one loop that the compiler vectorizes, the
-/// host reads the results and stores the histories back (store_history). Lanes past the ones
-/// loaded are computed too, on whatever they hold, and ignored.
+/// them (load_pair or load_body, the shares, load_history), evaluate() computes all lanes in one
+/// loop that the compiler vectorizes, the host reads the results and stores the histories back
+/// (store_history). Lanes past the ones loaded are computed too, on whatever they hold, and
+/// ignored.
 struct batch {
   static constexpr int lanes = 8;
-  // Geometry. A particle pair (is_pair = 1): d = x_i − x_j and reach = R_i + R_j; a body
-  // (is_pair = 0): d = the unit normal from the body to i and reach = the overlap.
-  alignas(64) double dx[lanes], dy[lanes], dz[lanes], reach[lanes], is_pair[lanes];
+  // Geometry. A particle pair (is_pair = 1): d = x_i − x_j, the radii and masses of i and j; a
+  // body (is_pair = 0): d = the unit normal from the body to i, R* and m* in r_i and m_i, and
+  // the overlap.
+  alignas(64) double dx[lanes], dy[lanes], dz[lanes], is_pair[lanes], body_overlap[lanes];
+  double r_i[lanes], r_j[lanes], m_i[lanes], m_j[lanes];
   double vx[lanes], vy[lanes], vz[lanes]; // m/s, v_i − v_j (or − the body's) at t + dt/2
   double wx[lanes], wy[lanes], wz[lanes]; // m/s, R_i ω_i + R_j ω_j (or R_i ω_i)
-  double r_star[lanes], m_star[lanes], scale[lanes];
+  double scale[lanes];
   double e_star[lanes], g_star[lanes], damping[lanes], friction[lanes], root_ratio[lanes];
   // SPEC §10, for a host with breakage: δ_i/δ and δ_j/δ, the shares of the overlap that count
   // towards the bodies' E_comp (0: none).
@@ -120,14 +123,21 @@ struct batch {
   // body is −R n × F), and the unit normal from j to i; the bodies' dE_comp (SPEC §10).
   double force[3][lanes], lever[3][lanes], normal[3][lanes], work_i[lanes], work_j[lanes];
 
-  void load_constants(int l, const pair_constants& c, double r_star_, double m_star_,
-                      double scale_) {
-    r_star[l] = r_star_, m_star[l] = m_star_, scale[l] = scale_;
-    e_star[l] = c.e_star, g_star[l] = c.g_star, damping[l] = c.damping, friction[l] = c.friction;
-    root_ratio[l] = c.root_stiffness_ratio;
+  /// Lane l: particles i and j, d = x_i − x_j, v = v_i − v_j, w = R_i ω_i + R_j ω_j, `scale` on
+  /// the normal force (SPEC §9 siblings).
+  void load_pair(int l, const pair_constants& c, const vec3& d, double radius_i, double radius_j,
+                 double mass_i, double mass_j, const vec3& v, const vec3& w, double scale_) {
+    dx[l] = d.x(), dy[l] = d.y(), dz[l] = d.z(), is_pair[l] = 1.0;
+    r_i[l] = radius_i, r_j[l] = radius_j, m_i[l] = mass_i, m_j[l] = mass_j;
+    load_common(l, c, v, w, scale_);
   }
-  void load_motion(int l, const vec3& v, const vec3& w) {
-    vx[l] = v.x(), vy[l] = v.y(), vz[l] = v.z(), wx[l] = w.x(), wy[l] = w.y(), wz[l] = w.z();
+  /// Lane l: particle i and a body, the unit normal from the body to i, the overlap, R* and m*,
+  /// v = v_i − v_body, w = R_i ω_i.
+  void load_body(int l, const pair_constants& c, const vec3& normal, double overlap_, double r_star,
+                 double m_star, const vec3& v, const vec3& w) {
+    dx[l] = normal.x(), dy[l] = normal.y(), dz[l] = normal.z(), is_pair[l] = 0.0;
+    body_overlap[l] = overlap_, r_i[l] = r_star, m_i[l] = m_star;
+    load_common(l, c, v, w, 1.0);
   }
   void load_history(int l, const history& h) {
     tx[l] = h.tangential_displacement.x(), ty[l] = h.tangential_displacement.y();
@@ -145,6 +155,12 @@ struct batch {
     h.tangential_force = {ftx[l], fty[l], ftz[l]};
     h.e_norm = e_norm[l], h.e_tang = e_tang[l], h.overlap = overlap[l], h.baseline = baseline[l];
     h.touching = touching[l] != 0.0;
+  }
+  void load_common(int l, const pair_constants& c, const vec3& v, const vec3& w, double scale_) {
+    vx[l] = v.x(), vy[l] = v.y(), vz[l] = v.z(), wx[l] = w.x(), wy[l] = w.y(), wz[l] = w.z();
+    scale[l] = scale_;
+    e_star[l] = c.e_star, g_star[l] = c.g_star, damping[l] = c.damping, friction[l] = c.friction;
+    root_ratio[l] = c.root_stiffness_ratio;
   }
   [[nodiscard]] static vec3 at(const double (&v)[3][lanes], int l) {
     return {v[0][l], v[1][l], v[2][l]};
@@ -174,7 +190,10 @@ evaluate(batch& b, double dt, bool baseline) {
     const double nx = pair ? (apart ? b.dx[l] * inv : 0.0) : b.dx[l];
     const double ny = pair ? (apart ? b.dy[l] * inv : 0.0) : b.dy[l];
     const double nz = pair ? (apart ? b.dz[l] * inv : 1.0) : b.dz[l];
-    const double overlap = pair ? b.reach[l] - dist : b.reach[l];
+    const double overlap = pair ? (b.r_i[l] + b.r_j[l]) - dist : b.body_overlap[l];
+    // R* and m* (SPEC §13), given for a body.
+    const double r_star = pair ? b.r_i[l] * b.r_j[l] / (b.r_i[l] + b.r_j[l]) : b.r_i[l];
+    const double m_star = pair ? b.m_i[l] * b.m_j[l] / (b.m_i[l] + b.m_j[l]) : b.m_i[l];
     // v_rel = v − w × n, the contact point's relative velocity; Δx = v_rel dt.
     const double vx = b.vx[l] - (b.wy[l] * nz - b.wz[l] * ny);
     const double vy = b.vy[l] - (b.wz[l] * nx - b.wx[l] * nz);
@@ -193,13 +212,13 @@ evaluate(batch& b, double dt, bool baseline) {
     const double base =
         std::min(baseline & (b.touching[l] == 0.0) ? start : b.baseline[l], overlap);
     const double delta = overlap - base; // δ − δ0, what the force acts on
-    const double root = std::sqrt(b.r_star[l] * delta);
+    const double root = std::sqrt(r_star * delta);
     const double s_n = 2.0 * b.e_star[l] * root; // N/m
     const double s_t = 8.0 * b.g_star[l] * root; // N/m
     const double vtx = vx - v_n * nx, vty = vy - v_n * ny, vtz = vz - v_n * nz;
 
     const double f_elastic = (2.0 / 3.0) * s_n * delta * b.scale[l]; // (4/3) E* √R* δ^(3/2)
-    const double root_n = std::sqrt(s_n * b.m_star[l]);
+    const double root_n = std::sqrt(s_n * m_star);
     const double f_damping = -b.damping[l] * root_n * v_n * b.scale[l];
     const double f_n = f_elastic + f_damping;
 

@@ -438,7 +438,7 @@ private:
     body_pairs_.clear();
     const auto& p = particles_;
     const std::size_t np = list_.pairs.size(), n = p.slots(), nm = materials_.size();
-    coefficients_.resize(np);
+    kind_.resize(np);
     siblings_.assign(model_ ? np : 0, 0);
     pair_shares_.resize(nm * nm);
     body_shares_.resize(bodies_.size() * nm);
@@ -447,8 +447,6 @@ private:
     for (std::size_t c = np; c-- > 0;) {
       const auto& e = list_.pairs[c];
       block_pairs_[e.i / options_.block_size] = std::uint32_t(c); // pairs are sorted by i
-      auto& q = coefficients_[c];
-      q = {};
       if (e.with_body) {
         body_pairs_.push_back(std::uint32_t(c));
         if (model_)
@@ -457,14 +455,10 @@ private:
         continue;
       }
       const std::size_t i = e.i, j = e.j;
-      q.r_j = p.radius[j];
-      q.r_star = p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]);
-      q.m_star = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
-      q.constants = &pair_constants_[p.material[i] * nm + p.material[j]];
+      kind_[c] = std::uint32_t(p.material[i] * nm + p.material[j]);
       if (model_) {
-        pair_shares_[p.material[i] * nm + p.material[j]] = {
-            model_->overlap_share(p, i, body_of::particle(j)),
-            model_->overlap_share(p, j, body_of::particle(i))};
+        pair_shares_[kind_[c]] = {model_->overlap_share(p, i, body_of::particle(j)),
+                                  model_->overlap_share(p, j, body_of::particle(i))};
         // Groups are set when fragments are made (a rebuild follows) and cleared later, never
         // joined: a pair apart at the rebuild stays apart until the next.
         siblings_[c] = model_->sibling_force_scale(particles_, i, j) != 1.0;
@@ -531,12 +525,6 @@ private:
         bodies_[list_.pairs[c].j].ball.force -= body_force_[c];
   }
 
-  /// Per pair, from the last rebuild: R*, m*, constants and j's radius (particle pairs).
-  struct pair_coefficients {
-    double r_j = 0.0, r_star = 0.0, m_star = 0.0;
-    const contact_law::pair_constants* constants = nullptr;
-  };
-
   /// The arrays of the force loop as raw pointers: Eigen's stores may alias anything, so through
   /// the vectors every store would make the compiler reload their data pointers.
   struct arrays {
@@ -548,15 +536,15 @@ private:
     const pair_entry* pairs;
     contact_law::history* history;
     std::uint8_t* open;
-    const pair_coefficients* coefficients;
+    const std::uint32_t* kind;
   };
   arrays arrays_now() {
     auto& p = particles_;
-    return {p.position.data(),   p.velocity.data(),    p.angular_velocity.data(),
-            p.radius.data(),     p.mass.data(),        p.material.data(),
-            p.alive.data(),      p.force.data(),       p.torque.data(),
-            list_.pairs.data(),  list_.history.data(), list_.open.data(),
-            coefficients_.data()};
+    return {p.position.data(),  p.velocity.data(),    p.angular_velocity.data(),
+            p.radius.data(),    p.mass.data(),        p.material.data(),
+            p.alive.data(),     p.force.data(),       p.torque.data(),
+            list_.pairs.data(), list_.history.data(), list_.open.data(),
+            kind_.data()};
   }
 
   /// One pair's contact this step, besides its force (in the batch).
@@ -587,7 +575,7 @@ private:
     for (std::uint32_t c = block_pairs_[b]; c < block_pairs_[b + 1]; ++c) {
       const auto& e = p.pairs[c];
       const std::uint32_t j = e.with_body ? e.i : e.j; // a body pair is always evaluated
-      const double reach = p.radius[e.i] + p.coefficients[c].r_j;
+      const double reach = p.radius[e.i] + p.radius[j];
       active[count] = c;
       count += e.with_body | p.open[c] |
                ((p.position[e.i] - p.position[j]).squaredNorm() < reach * reach);
@@ -668,19 +656,16 @@ private:
     const std::size_t i = e.i;
     if (!e.with_body) {
       const std::size_t j = e.j;
-      const auto& q = p.coefficients[c];
-      const vec3 d = p.position[i] - p.position[j];
-      x.dx[l] = d.x(), x.dy[l] = d.y(), x.dz[l] = d.z(), x.reach[l] = p.radius[i] + q.r_j;
-      x.is_pair[l] = 1.0;
-      x.load_motion(l, p.velocity[i] - p.velocity[j],
-                    p.radius[i] * p.angular_velocity[i] + q.r_j * p.angular_velocity[j]);
+      const double r_i = p.radius[i], r_j = p.radius[j];
       const double scale = model_ && siblings_[c] // SPEC §9: sibling repulsion scaled
                                ? model_->sibling_force_scale(particles_, i, j)
                                : 1.0;
-      x.load_constants(l, *q.constants, q.r_star, q.m_star, scale);
+      x.load_pair(l, pair_constants_[p.kind[c]], p.position[i] - p.position[j], r_i, r_j, p.mass[i],
+                  p.mass[j], p.velocity[i] - p.velocity[j],
+                  r_i * p.angular_velocity[i] + r_j * p.angular_velocity[j], scale);
       if (model_) { // sibling repulsion (SPEC §9) is the release of the placement overlap
         const bool counts = scale == 1.0 || options_.sibling_energy_breaks;
-        const auto [share_i, share_j] = pair_shares_[q.constants - pair_constants_.data()];
+        const auto [share_i, share_j] = pair_shares_[p.kind[c]];
         x.share_i[l] = counts ? share_i : 0.0, x.share_j[l] = counts ? share_j : 0.0;
       }
     } else {
@@ -688,11 +673,9 @@ private:
       const auto t = b.contact_with(p.position[i], p.radius[i]);
       if (t.overlap <= 0.0 && !p.open[c])
         return false;
-      x.dx[l] = t.normal.x(), x.dy[l] = t.normal.y(), x.dz[l] = t.normal.z();
-      x.reach[l] = t.overlap, x.is_pair[l] = 0.0;
-      x.load_motion(l, p.velocity[i] - b.velocity(), p.radius[i] * p.angular_velocity[i]);
-      x.load_constants(l, body_constants_[e.j * materials_.size() + p.material[i]],
-                       harmonic(p.radius[i], t.radius), harmonic(p.mass[i], t.mass), 1.0);
+      x.load_body(l, body_constants_[e.j * materials_.size() + p.material[i]], t.normal, t.overlap,
+                  harmonic(p.radius[i], t.radius), harmonic(p.mass[i], t.mass),
+                  p.velocity[i] - b.velocity(), p.radius[i] * p.angular_velocity[i]);
       if (model_)
         x.share_i[l] = body_shares_[e.j * materials_.size() + p.material[i]], x.share_j[l] = 0.0;
     }
@@ -838,7 +821,7 @@ private:
   std::unique_ptr<model_type> model_;
   std::vector<contact_law::pair_constants> pair_constants_; // [material_i · nm + material_j]
   std::vector<contact_law::pair_constants> body_constants_; // [body · nm + material]
-  std::vector<pair_coefficients> coefficients_;
+  std::vector<std::uint32_t> kind_; // per particle pair: material_i · nm + material_j
   // With breakage: per pair, in one sibling group at the rebuild (SPEC §9); the overlap shares
   // δ_i/δ, δ_j/δ of SPEC §10 per pair of materials (as pair_constants_) and δ_i/δ per body and
   // material (as body_constants_).

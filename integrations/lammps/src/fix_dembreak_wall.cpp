@@ -169,11 +169,9 @@ void FixDembreakWall::post_force(int) {
     if (overlap <= 0.0 && !touching)
       continue;
     const int l = loaded;
-    lanes.dx[l] = n[0], lanes.dy[l] = n[1], lanes.dz[l] = n[2];
-    lanes.reach[l] = overlap, lanes.is_pair[l] = 0.0;
-    lanes.load_motion(l, vec3(v[i][0], v[i][1], v[i][2]),
-                      radius[i] * vec3(omega[i][0], omega[i][1], omega[i][2]));
-    lanes.load_constants(l, constants_[atom->type[i]], radius[i], rmass[i], 1.0);
+    lanes.load_body(l, constants_[atom->type[i]], n, overlap, radius[i], rmass[i],
+                    vec3(v[i][0], v[i][1], v[i][2]),
+                    radius[i] * vec3(omega[i][0], omega[i][1], omega[i][2]));
     // A fragment's first step: the overlap of placement is no loading (SPEC §10).
     const bool placed = !touching && fix_ != nullptr && fix_->fresh(i);
     lanes.share_i[l] = work != nullptr && !placed ? fix_->wall_share(atom->type[i]) : 0.0;

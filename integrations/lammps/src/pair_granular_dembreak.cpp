@@ -273,14 +273,10 @@ void PairGranularDembreak::compute(int eflag, int vflag) {
       if (d.squaredNorm() >= radsum * radsum && touch[jj] == 0)
         continue; // apart and never touched: nothing to do
       const int l = loaded;
-      lanes.dx[l] = d[0], lanes.dy[l] = d[1], lanes.dz[l] = d[2];
-      lanes.reach[l] = radsum, lanes.is_pair[l] = 1.0;
-      lanes.load_motion(l, vi - vec3(v[j][0], v[j][1], v[j][2]),
-                        ri * wi + rj * vec3(omega[j][0], omega[j][1], omega[j][2]));
-      const double mj = rmass[j];
       const int tj = type[j];
       const double scale = siblings ? fix_->sibling_scale(i, j) : 1.0; // SPEC §9
-      lanes.load_constants(l, at(ti, tj), ri * rj / radsum, mi * mj / (mi + mj), scale);
+      lanes.load_pair(l, at(ti, tj), d, ri, rj, mi, rmass[j], vi - vec3(v[j][0], v[j][1], v[j][2]),
+                      ri * wi + rj * vec3(omega[j][0], omega[j][1], omega[j][2]), scale);
       // Contacts that begin overlapped (fragments) start from that overlap (SPEC §9, minidem);
       // a fragment's first step is no loading (SPEC §10).
       const bool placed = touch[jj] == 0 && fix_ != nullptr && (fix_->fresh(i) || fix_->fresh(j));
