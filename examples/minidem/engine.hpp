@@ -439,9 +439,10 @@ private:
     const auto& p = particles_;
     const std::size_t np = list_.pairs.size(), n = p.slots(), nm = materials_.size();
     kind_.resize(np);
-    siblings_.assign(model_ ? np : 0, 0);
-    pair_shares_.resize(nm * nm);
-    body_shares_.resize(bodies_.size() * nm);
+    // Without breakage: no siblings, shares 0 (the same loop, nothing to branch on).
+    siblings_.assign(np, 0);
+    pair_shares_.assign(nm * nm, {0.0, 0.0});
+    body_shares_.assign(bodies_.size() * nm, 0.0);
     block_pairs_.assign((n + options_.block_size - 1) / options_.block_size + 1, std::uint32_t(np));
     cross_start_.assign(n + 1, 0);
     for (std::size_t c = np; c-- > 0;) {
@@ -644,8 +645,9 @@ private:
         r = {};
       }
       p.torque[k] *= -p.radius[k];
-      if (model_ && compression_work_[k] > 0.0 &&
-          model_->add_compression(p, k, compression_work_[k]))
+      // Also with no work: whether a particle loads this step is unpredictable, and adding
+      // nothing changes nothing (a particle past Ef·m_p is reported again, which is harmless).
+      if (model_ && model_->add_compression(p, k, compression_work_[k]))
         out.reached.push_back(k); // acted on after the loop
     }
   }
@@ -657,17 +659,18 @@ private:
     if (!e.with_body) {
       const std::size_t j = e.j;
       const double r_i = p.radius[i], r_j = p.radius[j];
-      const double scale = model_ && siblings_[c] // SPEC §9: sibling repulsion scaled
-                               ? model_->sibling_force_scale(particles_, i, j)
-                               : 1.0;
+      double scale = 1.0;
+      auto [share_i, share_j] = pair_shares_[p.kind[c]]; // 0 without breakage
+      if (siblings_[c]) { // SPEC §9: sibling repulsion scaled; the release of the placement
+                          // overlap, it is no compression
+        scale = model_->sibling_force_scale(particles_, i, j);
+        if (scale != 1.0 && !options_.sibling_energy_breaks)
+          share_i = share_j = 0.0;
+      }
       x.load_pair(l, pair_constants_[p.kind[c]], p.position[i] - p.position[j], r_i, r_j, p.mass[i],
                   p.mass[j], p.velocity[i] - p.velocity[j],
                   r_i * p.angular_velocity[i] + r_j * p.angular_velocity[j], scale);
-      if (model_) { // sibling repulsion (SPEC §9) is the release of the placement overlap
-        const bool counts = scale == 1.0 || options_.sibling_energy_breaks;
-        const auto [share_i, share_j] = pair_shares_[p.kind[c]];
-        x.share_i[l] = counts ? share_i : 0.0, x.share_j[l] = counts ? share_j : 0.0;
-      }
+      x.share_i[l] = share_i, x.share_j[l] = share_j;
     } else {
       const auto& b = bodies_[e.j];
       const auto t = b.contact_with(p.position[i], p.radius[i]);
@@ -676,8 +679,7 @@ private:
       x.load_body(l, body_constants_[e.j * materials_.size() + p.material[i]], t.normal, t.overlap,
                   harmonic(p.radius[i], t.radius), harmonic(p.mass[i], t.mass),
                   p.velocity[i] - b.velocity(), p.radius[i] * p.angular_velocity[i]);
-      if (model_)
-        x.share_i[l] = body_shares_[e.j * materials_.size() + p.material[i]], x.share_j[l] = 0.0;
+      x.share_i[l] = body_shares_[e.j * materials_.size() + p.material[i]], x.share_j[l] = 0.0;
     }
     x.load_history(l, p.history[c]);
     return true;
