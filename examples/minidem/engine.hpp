@@ -196,17 +196,22 @@ public:
     if (structure_changed_)
       update_time_step();
     const double dt = dt_, half = 0.5 * dt_;
-    const std::size_t n = particles_.slots();
-    parallel_range(n, [&](std::size_t b, std::size_t e) {
+    displacement2_.assign(std::size_t(options_.threads), 0.0);
+    parallel_range([&](std::size_t t, std::size_t b, std::size_t e) {
       integrator::kick(particles_, half, b, e);
       integrator::drift(particles_, dt, b, e);
+      if (!structure_changed_)
+        displacement2_[t] = list_.displacement2(particles_, b, e);
     });
     move_bodies(half, dt);
-    if (structure_changed_ || list_.stale(particles_, bodies_))
+    if (structure_changed_ ||
+        list_.stale(particles_, bodies_,
+                    *std::max_element(displacement2_.begin(), displacement2_.end())))
       rebuild();
     compute_forces();
-    parallel_range(n,
-                   [&](std::size_t b, std::size_t e) { integrator::kick(particles_, half, b, e); });
+    parallel_range([&](std::size_t, std::size_t b, std::size_t e) {
+      integrator::kick(particles_, half, b, e);
+    });
     for (auto& b : bodies_)
       if (b.kind == body::shape::sphere && !b.ball.fixed)
         b.ball.velocity += half * (b.ball.force / b.ball.mass + options_.gravity);
@@ -367,18 +372,22 @@ private:
     }
   };
 
-  /// Runs f(begin, end) on the engine's threads, one contiguous block per thread in thread
-  /// order (what schedule(static) does).
-  template <class F> void parallel_range(std::size_t n, F&& f) {
+  /// Runs f(thread, begin, end) over the particles on the engine's threads: each thread takes
+  /// the particles of the blocks the force loop gives it, so that a particle's data stay in one
+  /// core's cache through the step (if another core reads them every step, as a serial pass
+  /// would, the 2-thread speed-up falls from 1.8 to 1.3).
+  template <class F> void parallel_range(F&& f) {
+    const std::size_t n = particles_.slots(), size = options_.block_size;
+    const std::size_t blocks = (n + size - 1) / size;
     const int threads = options_.threads;
-    if (threads == 1 || n < 256) {
-      f(std::size_t{0}, n);
+    if (threads == 1 || blocks < 2) {
+      f(std::size_t{0}, std::size_t{0}, n);
       return;
     }
 #pragma omp parallel num_threads(threads)
     {
       const auto t = std::size_t(omp_get_thread_num()), nt = std::size_t(omp_get_num_threads());
-      f(n * t / nt, n * (t + 1) / nt);
+      f(t, std::min(n, blocks * t / nt * size), std::min(n, blocks * (t + 1) / nt * size));
     }
   }
 
@@ -843,6 +852,7 @@ private:
   std::vector<cross_result> cross_;
   std::vector<vec3> body_force_;         // N, per body pair: the force on the particle
   std::vector<thread_scratch> scratch_;  // per thread
+  std::vector<double> displacement2_;    // m², per thread: largest squared move since the rebuild
   std::vector<double> compression_work_; // J, per particle this step (SPEC §10), with breakage
   std::vector<std::uint32_t> body_pairs_;
   std::vector<double> body_stiffness_; // Pa, per body

@@ -46,16 +46,23 @@ public:
   explicit neighbour_list(double skin = 0.0) : skin_(skin) {}
   [[nodiscard]] double skin() const noexcept { return skin_; }
 
-  /// True when some pair may have come within contact range without being listed.
-  [[nodiscard]] bool stale(const particles& p, const std::vector<body>& bodies) const {
-    if (p.slots() != reference_.size())
-      return true;
+  /// The largest squared displacement (m²) since the last rebuild of the particles in
+  /// [begin, end); for stale(), which hosts may so compute in parallel.
+  [[nodiscard]] double displacement2(const particles& p, std::size_t begin, std::size_t end) const {
     double max2 = 0.0;
-    const std::size_t n = p.slots();
-    for (std::size_t k = 0; k < n; ++k)
+    for (std::size_t k = begin; k < std::min(end, reference_.size()); ++k)
       if (p.alive[k])
         max2 = std::max(max2, (p.position[k] - reference_[k]).squaredNorm());
-    const double max_disp = std::sqrt(max2);
+    return max2;
+  }
+
+  /// True when some pair may have come within contact range without being listed, given
+  /// displacement2 over all particles.
+  [[nodiscard]] bool stale(const particles& p, const std::vector<body>& bodies,
+                           double displacement2) const {
+    if (p.slots() != reference_.size())
+      return true;
+    const double max_disp = std::sqrt(displacement2);
     if (2.0 * max_disp > skin_)
       return true;
     for (const auto& b : bodies)
