@@ -68,10 +68,11 @@ struct engine_options {
   // (contact_law.hpp), so that placement creates no energy; false: the full overlap repels.
   bool overlap_baseline = true;
   std::optional<std::pair<vec3, vec3>> bounds; // m, particles leaving this box are lost
-  // Particle ids per block of the force loop. The blocks, not the threads, fix the order of
-  // every force sum, so results are bit-identical for any thread count (at one block size);
-  // larger blocks have fewer pairs across blocks, smaller ones balance threads better.
-  std::size_t block_size = 1024;
+  // Particle ids per block of the force loop; 0: max(1024, ⌈n/8⌉) for n particle slots. The
+  // blocks, not the threads, fix the order of every force sum, so results are bit-identical for
+  // any thread count (at one block size); larger blocks have fewer pairs across blocks (on the
+  // 40k bed, blocks of 1024 ids are thinner than a layer), smaller ones balance threads better.
+  std::size_t block_size = 0;
 };
 
 /// Dissipated energy (J), normal and tangential parts (SPEC §13).
@@ -106,8 +107,6 @@ public:
       throw std::invalid_argument("minidem: time_step >= 0 and rayleigh_fraction in (0, 1]");
     if (options_.threads < 1)
       throw std::invalid_argument("minidem: threads must be >= 1");
-    if (options_.block_size < 1)
-      throw std::invalid_argument("minidem: block_size must be >= 1");
     const std::size_t nm = materials_.size();
     pair_constants_.resize(nm * nm);
     for (std::size_t a = 0; a < nm; ++a)
@@ -377,7 +376,7 @@ private:
   /// core's cache through the step (if another core reads them every step, as a serial pass
   /// would, the 2-thread speed-up falls from 1.8 to 1.3).
   template <class F> void parallel_range(F&& f) {
-    const std::size_t n = particles_.slots(), size = options_.block_size;
+    const std::size_t n = particles_.slots(), size = block_size_;
     const std::size_t blocks = (n + size - 1) / size;
     const int threads = options_.threads;
     if (threads == 1 || blocks < 2) {
@@ -452,11 +451,13 @@ private:
     siblings_.assign(np, 0);
     pair_shares_.assign(nm * nm, {0.0, 0.0});
     body_shares_.assign(bodies_.size() * nm, 0.0);
-    block_pairs_.assign((n + options_.block_size - 1) / options_.block_size + 1, std::uint32_t(np));
+    block_size_ =
+        options_.block_size > 0 ? options_.block_size : std::max<std::size_t>(1024, (n + 7) / 8);
+    block_pairs_.assign((n + block_size_ - 1) / block_size_ + 1, std::uint32_t(np));
     cross_start_.assign(n + 1, 0);
     for (std::size_t c = np; c-- > 0;) {
       const auto& e = list_.pairs[c];
-      block_pairs_[e.i / options_.block_size] = std::uint32_t(c); // pairs are sorted by i
+      block_pairs_[e.i / block_size_] = std::uint32_t(c); // pairs are sorted by i
       if (e.with_body) {
         body_pairs_.push_back(std::uint32_t(c));
         if (model_)
@@ -473,7 +474,7 @@ private:
         // joined: a pair apart at the rebuild stays apart until the next.
         siblings_[c] = model_->sibling_force_scale(particles_, i, j) != 1.0;
       }
-      if (i / options_.block_size != j / options_.block_size)
+      if (i / block_size_ != j / block_size_)
         ++cross_start_[j + 1];
     }
     std::reverse(body_pairs_.begin(), body_pairs_.end());
@@ -486,7 +487,7 @@ private:
     std::vector<std::uint32_t> fill(cross_start_.begin(), cross_start_.end() - 1);
     for (std::size_t c = 0; c < np; ++c) {
       const auto& e = list_.pairs[c];
-      if (!e.with_body && e.i / options_.block_size != e.j / options_.block_size)
+      if (!e.with_body && e.i / block_size_ != e.j / block_size_)
         cross_slot_[c] = fill[e.j]++;
     }
     body_force_.resize(np);
@@ -568,8 +569,7 @@ private:
   /// order, added to both particles when j is in the block too (else kept for phase 2).
   void force_block(std::size_t b, thread_scratch& out) {
     const auto p = arrays_now();
-    const std::size_t lo = b * options_.block_size,
-                      hi = std::min(lo + options_.block_size, particles_.slots());
+    const std::size_t lo = b * block_size_, hi = std::min(lo + block_size_, particles_.slots());
     for (std::size_t k = lo; k < hi; ++k) {
       p.force[k] = p.alive[k] ? vec3(p.mass[k] * options_.gravity) : vec3::Zero();
       p.torque[k].setZero();
@@ -642,8 +642,7 @@ private:
   /// Phase 2 for the particles of block b: the pairs from earlier blocks, in pair order.
   void finish_block(std::size_t b, thread_scratch& out) {
     auto& p = particles_;
-    const std::size_t lo = b * options_.block_size,
-                      hi = std::min(lo + options_.block_size, p.slots());
+    const std::size_t lo = b * block_size_, hi = std::min(lo + block_size_, p.slots());
     for (std::size_t k = lo; k < hi; ++k) {
       for (std::uint32_t q = cross_start_[k]; q < cross_start_[k + 1]; ++q) {
         auto& r = cross_[q]; // zero unless touching: cleared here for the next step
@@ -839,6 +838,7 @@ private:
   std::vector<std::uint8_t> siblings_;
   std::vector<std::array<double, 2>> pair_shares_;
   std::vector<double> body_shares_;
+  std::size_t block_size_ = 1024;          // ids per block, from the last rebuild
   std::vector<std::uint32_t> block_pairs_; // pairs of block b: [block_pairs_[b], block_pairs_[b+1])
   // The pairs across blocks (i in an earlier block than j), grouped by j: phase 1 puts a
   // touching pair's force, lever n × F and j's E_comp work (SPEC §10) into its slot
