@@ -7,7 +7,7 @@ Monodisperse spheres d = 10 mm, 2700 kg/m³, E = 1e8 Pa, ν = 0.3, e = 0.5, μ =
 with a floor and four side walls, dt = 1e-5 s, skin 1 mm. The bed is built once per size by
 settling a jittered simple-cubic lattice (n×n×25) with minidem and written as a LAMMPS data file
 (atom_style sphere); both engines start from that file, run 500 warm-up steps and 2000 timed
-ones. The engines are run interleaved, each case repeated and the best kept; the table gives
+ones. The engines and the bed sizes are run interleaved, each case repeated and the best kept; the table gives
 particle-steps per second and the ratios. Installs the Debian package lammps if it is missing.
 """
 import argparse
@@ -121,28 +121,31 @@ def main():
     args.out, args.build = os.path.abspath(args.out), os.path.abspath(args.build)
     ensure_lammps()
     os.makedirs(args.out, exist_ok=True)
-    results = {}
+    results, all_cases = {}, {}
     for n in args.sizes:
         data, side = settled_bed(args.build, n, args.out)
         source = {"type": "lammps_data", "file": data, "material": 0}
-        cases = {
-            "minidem 1 thread": lambda t: minidem(args.build, scenario(side, source, TIMED, WARMUP),
-                                                  os.path.join(args.out, "run"), 1),
-            "lammps 1 rank": lambda t: lammps(data, side, 1, args.out),
-            "minidem 2 threads": lambda t: minidem(args.build, scenario(side, source, TIMED, WARMUP),
-                                                   os.path.join(args.out, "run"), 2),
-            "lammps 2 ranks": lambda t: lammps(data, side, 2, args.out),
-            "minidem 1 thread, breakage hooks": lambda t: minidem(
+        all_cases[n] = {
+            "minidem 1 thread": lambda t, side=side, source=source: minidem(
+                args.build, scenario(side, source, TIMED, WARMUP), os.path.join(args.out, "run"), 1),
+            "lammps 1 rank": lambda t, data=data, side=side: lammps(data, side, 1, args.out),
+            "minidem 2 threads": lambda t, side=side, source=source: minidem(
+                args.build, scenario(side, source, TIMED, WARMUP), os.path.join(args.out, "run"), 2),
+            "lammps 2 ranks": lambda t, data=data, side=side: lammps(data, side, 2, args.out),
+            "minidem 1 thread, breakage hooks": lambda t, side=side, source=source: minidem(
                 args.build, scenario(side, source, TIMED, WARMUP, breakage=True),
                 os.path.join(args.out, "run"), 1),
         }
-        best = {k: 0.0 for k in cases}
-        atoms = 0
-        for r in range(args.repeats):
-            for name, run in cases.items():  # interleaved: one of each per repeat
+        results[n] = {"particles": 0, "best": {k: 0.0 for k in all_cases[n]}}
+    # Interleaved: one of each case of each size per repeat, so that a change of the machine's
+    # load between sizes does not show as a size effect.
+    for r in range(args.repeats):
+        for n, cases in all_cases.items():
+            best = results[n]["best"]
+            for name, run in cases.items():
                 res = run(r)
                 if isinstance(res, tuple):
-                    rate, atoms = res
+                    rate, results[n]["particles"] = res
                 else:
                     rate = res["particle_steps_per_second"]
                     if name.endswith("hooks") and res["broken"] != 0:
@@ -150,7 +153,6 @@ def main():
                 best[name] = max(best[name], rate)
                 print(f"{n}x{n}x{LAYERS} repeat {r + 1} {name}: {rate / 1e6:.2f} M particle-steps/s",
                       file=sys.stderr)
-        results[n] = {"particles": atoms, "best": best}
 
     print("\n| bed | engine | best M particle-steps/s |")
     print("|---|---|---|")
@@ -170,7 +172,8 @@ def main():
         ns = sorted(results)
         small, large = results[ns[0]]["best"], results[ns[-1]]["best"]
         print(f"\nper-particle cost, {results[ns[-1]]['particles']} vs {results[ns[0]]['particles']} "
-              f"(goal within 15 %): {small['minidem 1 thread'] / large['minidem 1 thread']:.2f}x")
+              f"(goal within 15 %): {small['minidem 1 thread'] / large['minidem 1 thread']:.2f}x "
+              f"(LAMMPS: {small['lammps 1 rank'] / large['lammps 1 rank']:.2f}x)")
     with open(os.path.join(args.out, "results.json"), "w") as f:
         json.dump(results, f, indent=1)
 
