@@ -8,10 +8,11 @@
 //      phase 1 takes the pairs (i, j) of a block's particles i in pair order and adds each force
 //      to i, and to j when j is in the same block; phase 2 adds, per particle, the pairs from
 //      earlier blocks in pair order. The blocks, not the threads, fix every sum, so results are
-//      bit-identical for any thread count. With breakage, the loading contacts of particles with
-//      ≥ 2 contacts (counted at the start of the step) give their work to E_comp (SPEC §10) in
-//      the same loops, summed per particle and handed to the model once per particle
-//      (add_compression);
+//      bit-identical for any thread count. The contacts go through the contact law eight at a
+//      time (contact_law::batch: gathered, evaluated in one vectorized loop, scattered in pair
+//      order). With breakage, the loading contacts of particles with ≥ 2 contacts (counted at
+//      the start of the step) give their work to E_comp (SPEC §10) in the same loops, summed per
+//      particle and handed to the model once per particle (add_compression);
 //   4. second kick;
 //   5. on one thread: contact begins and ends in pair order (ends with the contact's dissipated
 //      energies), then the particles whose E_comp reached Ef·m_p (compression_reached);
@@ -373,8 +374,8 @@ private:
 
   /// Runs f(thread, begin, end) over the particles on the engine's threads: each thread takes
   /// the particles of the blocks the force loop gives it, so that a particle's data stay in one
-  /// core's cache through the step (if another core reads them every step, as a serial pass
-  /// would, the 2-thread speed-up falls from 1.8 to 1.3).
+  /// core's cache through the step (when a serial pass read them every step, the 2-thread
+  /// speed-up on the 10k bed was 1.3 instead of about 1.7).
   template <class F> void parallel_range(F&& f) {
     const std::size_t n = particles_.slots(), size = block_size_;
     const std::size_t blocks = (n + size - 1) / size;
