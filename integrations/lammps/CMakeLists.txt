@@ -87,8 +87,17 @@ foreach(np 1 2)
   list(APPEND LAMMPS_TESTS lammps.collision_energy.np${np} lammps.contact_count.np${np}
     lammps.contact_count_breakage.np${np})
 endforeach()
+# The reference engine for the pellet drops: this build's, or the top-level build's
+# (scripts/test builds build/ before build-lammps).
+if(TARGET minidem)
+  set(MINIDEM $<TARGET_FILE:minidem>)
+else()
+  set(MINIDEM "${DEMBREAK_ROOT}/build/examples/minidem" CACHE FILEPATH
+    "minidem executable for the pellet-drop comparison")
+endif()
 add_test(NAME lammps.pellet_drops.np2
-  COMMAND "${RUN}" pellets --np 2 --embed $<TARGET_FILE:dembreak_embed> ${COMMON})
+  COMMAND "${RUN}" pellets --np 2 --embed $<TARGET_FILE:dembreak_embed> --minidem "${MINIDEM}"
+  ${COMMON})
 list(APPEND LAMMPS_TESTS lammps.pellet_drops.np2)
 add_test(NAME lammps.restart.np2 COMMAND "${RUN}" restart --np 2 ${COMMON})
 list(APPEND LAMMPS_TESTS lammps.restart.np2)

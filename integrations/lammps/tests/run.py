@@ -241,7 +241,10 @@ def pellets(args):
     """Pellet drops (SPEC §12, IV.2) in LAMMPS against the library's own drop test (embed): the
     dissipated specific energy per impact is measured in LAMMPS with an unbreakable pellet, then
     embed applies it analytically to the same 80 uids; cumulative broken per impact must agree
-    within 3 binomial standard deviations (in practice they are nearly identical)."""
+    within 3 binomial standard deviations (in practice they are nearly identical). With
+    --minidem, also against the reference engine running the same drops
+    (examples/scenarios/pellet_drops_8m.json: the same 80 uids, seed, material, contact law and
+    plate), within the same bound."""
     case = os.path.join(HERE, "..", "cases", "pellet_drops.lmp")
     with open(case) as f:
         text = f.read()
@@ -263,16 +266,27 @@ def pellets(args):
     ref = [int(m) for m in re.findall(r'"broken": (\d+)', emb)]
     print(f"dissipated specific energy per impact {energy:.5g} J/kg "
           f"(theory (1 - 0.39^2) g h = {(1 - 0.39 ** 2) * 9.81 * 8.0:.5g})")
+    references = {"embed": ref}
+    if args.minidem:
+        scenario = os.path.join(args.root, "examples", "scenarios", "pellet_drops_8m.json")
+        with tempfile.TemporaryDirectory() as d:
+            subprocess.run([args.minidem, "run", scenario, "--out", d, "--set",
+                            "/walls/0/youngs_modulus=214.76e9"],  # the case's plate
+                           check=True, stdout=subprocess.DEVNULL)
+            references["minidem"] = [int(r["broken"])
+                                     for r in read_csv(os.path.join(d, "cycles.csv"))]
     print("impact   " + " ".join(f"{k + 1:3d}" for k in range(impacts)))
     print("LAMMPS   " + " ".join(f"{b:3d}" for b in lmp))
-    print("embed    " + " ".join(f"{b:3d}" for b in ref))
-    for k, (a, b) in enumerate(zip(lmp, ref)):
-        p = max((a + b) / (2 * n), 1 / n)
-        bound = 3 * math.sqrt(2 * n * p * (1 - p)) + 1
-        if abs(a - b) > bound:
-            raise SystemExit(f"FAIL: impact {k + 1}: {a} vs {b} broken (bound {bound:.1f})")
-    if len(lmp) != impacts or len(ref) != impacts:
-        raise SystemExit("FAIL: missing impacts")
+    for name, counts in references.items():
+        print(f"{name:9s}" + " ".join(f"{b:3d}" for b in counts))
+        if len(lmp) != impacts or len(counts) != impacts:
+            raise SystemExit("FAIL: missing impacts")
+        for k, (a, b) in enumerate(zip(lmp, counts)):
+            p = max((a + b) / (2 * n), 1 / n)
+            bound = 3 * math.sqrt(2 * n * p * (1 - p)) + 1
+            if abs(a - b) > bound:
+                raise SystemExit(f"FAIL: impact {k + 1}: {a} vs {b} broken by {name} "
+                                 f"(bound {bound:.1f})")
     print("PASS")
 
 
@@ -467,6 +481,7 @@ def main():
     ap.add_argument("--steps", type=int, default=0)
     ap.add_argument("--sibling", type=float, default=0.001)
     ap.add_argument("--options", default="", help="more fix dembreak keywords (impactor)")
+    ap.add_argument("--minidem", help="pellets: the reference engine's executable, compared too")
     ap.add_argument("--compression", action="store_true",
                     help="impactor: require a breakage under compression")
     ap.add_argument("--embed", help="the library's drop-test host (examples/embed)")
