@@ -107,6 +107,9 @@ list(APPEND LAMMPS_TESTS lammps.impactor_ranks)
 add_test(NAME lammps.impactor_ranks_proposed COMMAND "${RUN}" impactor --np-list 1 2
   --options "rule weighted trigger end_of_loading" --compression ${COMMON})
 list(APPEND LAMMPS_TESTS lammps.impactor_ranks_proposed)
+add_test(NAME lammps.impactor_ranks_to_finest COMMAND "${RUN}" impactor --np-list 1 2
+  --options "mass_balance to_finest keep_surplus yes" ${COMMON})
+list(APPEND LAMMPS_TESTS lammps.impactor_ranks_to_finest)
 add_test(NAME lammps.breakage_ranks COMMAND "${RUN}" breakage --np-list 1 2 ${COMMON})
 list(APPEND LAMMPS_TESTS lammps.breakage_ranks)
 set_tests_properties(${LAMMPS_TESTS} PROPERTIES LABELS lammps TIMEOUT 300)

@@ -161,6 +161,7 @@ FixDembreak::FixDembreak(LAMMPS* lmp, int narg, char** arg) : Fix(lmp, narg, arg
     error->all(FLERR, "fix dembreak: one material file (or NULL) per atom type is needed");
 
   dembreak::model_options options;
+  dembreak::mass_balance::selectable balance;
   for (int k = 3 + ntypes; k < narg; k += 2) {
     const std::string key = arg[k];
     if (k + 1 >= narg)
@@ -194,6 +195,17 @@ FixDembreak::FixDembreak(LAMMPS* lmp, int narg, char** arg) : Fix(lmp, narg, arg
       options.compression_trigger = t == "threshold"
                                         ? dembreak::compression::trigger::threshold
                                         : dembreak::compression::trigger::end_of_loading;
+    } else if (key == "mass_balance") // SPEC §8, as minidem's "mass_balance"
+      try {
+        balance.choice = dembreak::mass_balance::policy_named(value);
+      } catch (const std::exception& e) {
+        error->all(FLERR, std::string("fix dembreak: ") + e.what());
+      }
+    else if (key == "keep_surplus") {
+      const std::string v = value;
+      if (v != "yes" && v != "no")
+        error->all(FLERR, "fix dembreak: keep_surplus must be yes or no, not " + v);
+      balance.keep_surplus = v == "yes";
     } else
       error->all(FLERR, "fix dembreak: unknown keyword " + key);
   }
@@ -216,7 +228,7 @@ FixDembreak::FixDembreak(LAMMPS* lmp, int narg, char** arg) : Fix(lmp, narg, arg
     }
     if (materials.empty())
       error->all(FLERR, "fix dembreak: every type is NULL");
-    model_ = std::make_unique<model_type>(materials, options);
+    model_ = std::make_unique<model_type>(materials, options, balance);
   } catch (const std::exception& e) {
     error->all(FLERR, std::string("fix dembreak: ") + e.what());
   }
