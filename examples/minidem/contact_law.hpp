@@ -156,6 +156,7 @@ struct batch {
     h.e_norm = e_norm[l], h.e_tang = e_tang[l], h.overlap = overlap[l], h.baseline = baseline[l];
     h.touching = touching[l] != 0.0;
   }
+  /// The part of load_pair and load_body they share: motion, normal-force scale, constants.
   void load_common(int l, const pair_constants& c, const vec3& v, const vec3& w, double scale_) {
     vx[l] = v.x(), vy[l] = v.y(), vz[l] = v.z(), wx[l] = w.x(), wy[l] = w.y(), wz[l] = w.z();
     scale[l] = scale_;
