@@ -27,7 +27,8 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_L
 endif()
 # The contact law (contact_law::evaluate) runs on a batch of contacts in one loop that must
 # vectorize: without errno (never read) a square root is one instruction, and without trapping
-# math (no FP exception is ever unmasked) its selects become blends. Neither changes a result.
+# math (no FP exception is ever unmasked) its selects become blends; neither changes a result.
+# Without FMA contraction its AVX-512, AVX2 and x86-64 versions give the same bits.
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(minidem_engine INTERFACE -fno-math-errno -fno-trapping-math -ffp-contract=off)
 endif()

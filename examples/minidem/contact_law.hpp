@@ -1,4 +1,5 @@
-// Hertz–Mindlin no-slip contact law of the reference engine (SPEC §13), as stateless functions.
+// Hertz–Mindlin no-slip contact law of the reference engine (SPEC §13), evaluated on batches of
+// contacts (batch, evaluate below).
 //
 // For bodies i, j with 1/E* = Σ(1 − ν²)/E, 1/G* = Σ 2(2 − ν)(1 + ν)/E, 1/R* = Σ 1/R,
 // 1/m* = Σ 1/m (a wall: R, m → ∞), overlap δ > 0 and tangential displacement δ_t:
@@ -99,7 +100,7 @@ struct history {
 /// them (load_pair or load_body, the shares, load_history), evaluate() computes all lanes in one
 /// loop that the compiler vectorizes, the host reads the results and stores the histories back
 /// (store_history). Lanes past the ones loaded are computed too, on whatever they hold, and
-/// ignored.
+/// ignored: value-initialise a batch (`batch b{};`) so that they hold numbers.
 struct batch {
   static constexpr int lanes = 8;
   // Geometry. A particle pair (is_pair = 1): d = x_i − x_j, the radii and masses of i and j; a

@@ -73,6 +73,8 @@ struct engine_options {
   // blocks, not the threads, fix the order of every force sum, so results are bit-identical for
   // any thread count (at one block size); larger blocks have fewer pairs across blocks (on the
   // 40k bed, blocks of 1024 ids are thinner than a layer), smaller ones balance threads better.
+  // The automatic size gives at most 8 blocks above 8192 particles: with more than 8 threads,
+  // set a size.
   std::size_t block_size = 0;
 };
 
@@ -229,8 +231,9 @@ public:
   // --- state -----------------------------------------------------------------------------------
   [[nodiscard]] const particles& store() const noexcept { return particles_; }
   /// Mutable particles, for set-up between steps (positions, velocities); do not insert or
-  /// remove through it (use add_particle / remove_particle), nor change radius, mass or material
-  /// (the neighbour list keeps per-pair constants of them).
+  /// remove through it (use add_particle / remove_particle), nor change radius or material (the
+  /// neighbour list's cut-offs and per-pair material index come from them) or mass (the model's
+  /// overlap shares are kept per pair of materials).
   [[nodiscard]] particles& store() noexcept { return particles_; }
   [[nodiscard]] const std::vector<body>& bodies() const noexcept { return bodies_; }
   [[nodiscard]] std::vector<body>& bodies() noexcept { return bodies_; }
@@ -617,18 +620,18 @@ private:
           continue;
         // Component by component: a vec3 made of the lane's values would go through the stack.
         const auto& e = p.pairs[c];
-        for (int a = 0; a < 3; ++a) {
-          p.force[e.i][a] += x.force[a][l];
-          p.torque[e.i][a] += x.lever[a][l];
+        for (int k = 0; k < 3; ++k) {
+          p.force[e.i][k] += x.force[k][l];
+          p.torque[e.i][k] += x.lever[k][l];
         }
         if (model_) // 0 unless loading: no branch on it, it is unpredictable
           compression_work_[e.i] += r.work_i;
         if (e.with_body) {
           body_force_[c] = x.at(x.force, l);
         } else if (e.j < hi) {
-          for (int a = 0; a < 3; ++a) {
-            p.force[e.j][a] -= x.force[a][l];
-            p.torque[e.j][a] += x.lever[a][l];
+          for (int k = 0; k < 3; ++k) {
+            p.force[e.j][k] -= x.force[k][l];
+            p.torque[e.j][k] += x.lever[k][l];
           }
           if (model_)
             compression_work_[e.j] += r.work_j;
@@ -655,7 +658,8 @@ private:
       }
       p.torque[k] *= -p.radius[k];
       // Also with no work: whether a particle loads this step is unpredictable, and adding
-      // nothing changes nothing (a particle past Ef·m_p is reported again, which is harmless).
+      // nothing changes nothing (with end_of_loading a particle past Ef·m_p is reported again,
+      // which is harmless).
       if (model_ && model_->add_compression(p, k, compression_work_[k]))
         out.reached.push_back(k); // acted on after the loop
     }

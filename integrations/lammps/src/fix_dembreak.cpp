@@ -408,8 +408,9 @@ void FixDembreak::add_compression() {
       if (!std::isfinite(w))
         error->one(FLERR, "fix dembreak: non-finite compression work of atom " +
                               std::to_string(atom->tag[i]));
-      if (compressible_[static_cast<std::size_t>(i)] != 0 && w > 0.0 &&
-          model_->add_compression(store_, i, w))
+      // Also with no work (as minidem): with trigger end_of_loading an atom past Ef·m_p whose
+      // stroke was dropped (sorted or migrated) is taken up again at once.
+      if (compressible_[static_cast<std::size_t>(i)] != 0 && model_->add_compression(store_, i, w))
         reached.push_back(i);
     }
     if (reached.empty())

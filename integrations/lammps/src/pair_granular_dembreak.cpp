@@ -207,8 +207,8 @@ void PairGranularDembreak::compute(int eflag, int vflag) {
       const auto [i, j, jj] = pairs[l];
       int& touch = firsttouch[i][jj];
       double* slot = &firsthistory[i][history_size * jj];
-      if (lanes.touching[l] == 0.0) { // the contact ends: its last trapezoid, then report
-        if (fix_ != nullptr) {
+      if (lanes.touching[l] == 0.0) {        // the contact ends: its last trapezoid, then report
+        if (fix_ != nullptr && touch != 0) { // (a pair listed in range by rounding only: none)
           event e{.first = fix_->body(i), .second = fix_->body(j)};
           e.e_norm = std::max(lanes.e_norm[l], 0.0);
           e.e_tang = std::max(lanes.e_tang[l], 0.0);
@@ -285,7 +285,10 @@ void PairGranularDembreak::compute(int eflag, int vflag) {
       lanes.load_history(
           l, dembreak_lammps::load_history(&allhistory[history_size * jj], touch[jj] != 0));
       pairs[l] = {i, j, jj};
-      if (++loaded == law::batch::lanes)
+      // While sibling groups exist a contact end may clear one, which changes the scale of the
+      // pairs after it: then each contact is evaluated before the next is loaded, as before
+      // the batches, so that results do not depend on where a rank's batches start.
+      if (++loaded == law::batch::lanes || siblings)
         finish();
     }
   }
