@@ -194,6 +194,9 @@ public:
     structure_changed_ = true;
   }
 
+  /// One step (see the top of this header). If it throws (a non-finite position, an error of
+  /// the model), do not step the engine again: the contact begins and ends of that step are
+  /// lost, so the model's contact counts would no longer match.
   void step() {
     if (structure_changed_)
       update_time_step();
