@@ -21,6 +21,8 @@
 // the bodies separate. Inserting fragments then creates no elastic energy.
 #pragma once
 
+#include <dembreak/compression.hpp>
+
 #include <Eigen/Core>
 
 #include <algorithm>
@@ -208,7 +210,6 @@ evaluate(batch& b, double dt, bool baseline) {
     // step: the approach only.
     const double change =
         b.touching[l] != 0.0 ? overlap - b.overlap[l] : std::min(overlap, -v_n * dt);
-    const double loading = std::max(0.0, change);
 
     const double start = std::max(0.0, overlap + std::min(0.0, v_n) * dt); // beyond one approach
     const double base =
@@ -266,8 +267,9 @@ evaluate(batch& b, double dt, bool baseline) {
     b.lever[0][l] = ny * fz - nz * fy, b.lever[1][l] = nz * fx - nx * fz;
     b.lever[2][l] = nx * fy - ny * fx;
     b.normal[0][l] = nx, b.normal[1][l] = ny, b.normal[2][l] = nz;
-    // SPEC §10: dE_comp = F_n·max(0, δ_i(t) − δ_i(t − dt)) (compression::work), F_n + F_nd.
-    b.work_i[l] = fnc * (b.share_i[l] * loading), b.work_j[l] = fnc * (b.share_j[l] * loading);
+    // SPEC §10: dE_comp = F_n·max(0, δ_i(t) − δ_i(t − dt)), F_n + F_nd.
+    b.work_i[l] = dembreak::compression::work(fnc, b.share_i[l] * change);
+    b.work_j[l] = dembreak::compression::work(fnc, b.share_j[l] * change);
   }
 }
 
