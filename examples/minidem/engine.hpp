@@ -392,9 +392,16 @@ private:
     }
 #pragma omp parallel num_threads(threads)
     {
-      const auto t = std::size_t(omp_get_thread_num()), nt = std::size_t(omp_get_num_threads());
-      f(t, std::min(n, blocks * t / nt * size), std::min(n, blocks * (t + 1) / nt * size));
+      const auto [t, first, last] = my_blocks(blocks);
+      f(t, std::min(n, first * size), std::min(n, last * size));
     }
+  }
+
+  /// Inside a parallel region: this thread's index and its blocks [first, last) of `blocks`,
+  /// contiguous and in thread order, for the force loop and the integrator alike.
+  static std::array<std::size_t, 3> my_blocks(std::size_t blocks) {
+    const auto t = std::size_t(omp_get_thread_num()), nt = std::size_t(omp_get_num_threads());
+    return {t, blocks * t / nt, blocks * (t + 1) / nt};
   }
 
   void update_time_step() {
@@ -519,15 +526,15 @@ private:
     } else {
 #pragma omp parallel num_threads(threads)
       {
-        const auto t = std::size_t(omp_get_thread_num()), nt = std::size_t(omp_get_num_threads());
+        const auto [t, first, last] = my_blocks(blocks);
         auto& s = scratch_[t];
         s.guard([&] {
-          for (std::size_t b = blocks * t / nt; b < blocks * (t + 1) / nt; ++b)
+          for (std::size_t b = first; b < last; ++b)
             force_block(b, s);
         });
 #pragma omp barrier
         s.guard([&] {
-          for (std::size_t b = blocks * t / nt; b < blocks * (t + 1) / nt; ++b)
+          for (std::size_t b = first; b < last; ++b)
             finish_block(b, s);
         });
       }
