@@ -572,13 +572,6 @@ private:
             kind_.data()};
   }
 
-  /// One pair's contact this step, besides its force (in the batch).
-  struct contact_step {
-    double work_i = 0.0, work_j = 0.0; // J, towards E_comp of i and j (SPEC §10), with breakage
-    std::uint8_t status = none;
-    bool touching = false;
-  };
-
   /// Phase 1 for the particles of block b: gravity, then the pairs of its particles in pair
   /// order, added to both particles when j is in the block too (else kept for phase 2).
   void force_block(std::size_t b, thread_scratch& out) {
@@ -623,10 +616,9 @@ private:
       contact_law::evaluate(x, dt_, options_.overlap_baseline);
       for (int l = 0; l < loaded; ++l) {
         const std::uint32_t c = out.lane_pairs[l];
-        const auto r = finish(c, l, p, x);
-        if (r.status != none)
-          out.changes.push_back({c, r.status, x.at(x.normal, l)});
-        if (!r.touching)
+        if (const status r = finish(c, l, p, x); r != none)
+          out.changes.push_back({c, r, x.at(x.normal, l)});
+        if (x.touching[l] == 0.0)
           continue;
         // Component by component: a vec3 made of the lane's values would go through the stack.
         const auto& e = p.pairs[c];
@@ -635,7 +627,7 @@ private:
           p.torque[e.i][k] += x.lever[k][l];
         }
         if (model_) // 0 unless loading: no branch on it, it is unpredictable
-          compression_work_[e.i] += r.work_i;
+          compression_work_[e.i] += x.work_i[l];
         if (e.with_body) {
           body_force_[c] = x.at(x.force, l);
         } else if (e.j < hi) {
@@ -644,9 +636,9 @@ private:
             p.torque[e.j][k] += x.lever[k][l];
           }
           if (model_)
-            compression_work_[e.j] += r.work_j;
+            compression_work_[e.j] += x.work_j[l];
         } else {
-          cross_[cross_slot_[c]] = {x.at(x.force, l), x.at(x.lever, l), r.work_j};
+          cross_[cross_slot_[c]] = {x.at(x.force, l), x.at(x.lever, l), x.work_j[l]};
         }
       }
       loaded = 0;
@@ -708,23 +700,19 @@ private:
     return true;
   }
 
-  /// Pair c's contact this step from lane l: its history stored back, its events and its work
-  /// towards E_comp (SPEC §10).
-  [[gnu::always_inline]] contact_step finish(std::uint32_t c, int l, const arrays& p,
-                                             const contact_law::batch& x) {
+  /// Pair c's contact this step from lane l: its history stored back; returns whether it
+  /// began or ended.
+  [[gnu::always_inline]] status finish(std::uint32_t c, int l, const arrays& p,
+                                       const contact_law::batch& x) {
     auto& h = p.history[c];
     const bool was = p.open[c] != 0;
     x.store_history(l, h);
-    contact_step out;
-    out.touching = h.touching;
     p.open[c] = h.touching ? 1 : 0;
     if (was && !h.touching)
-      out.status = ended;
-    else if (!was && h.touching && model_) // a plain DEM only needs the ends
-      out.status = began;
-    out.work_i = x.work_i[l]; // 0 without breakage, or when not loading
-    out.work_j = x.work_j[l];
-    return out;
+      return ended;
+    if (!was && h.touching && model_) // a plain DEM only needs the ends
+      return began;
+    return none;
   }
 
   event make_event(const pair_entry& e, const vec3& n) const {
