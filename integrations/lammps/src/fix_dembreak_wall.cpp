@@ -144,11 +144,8 @@ void FixDembreakWall::post_force(int) {
       }
       if (!touching && fix_ != nullptr)
         fix_->begin({.first = fix_->body(i), .second = wall, .normal = n});
-      if (!setup) {
-        law::history h;
-        lanes.store_history(l, h);
-        dembreak_lammps::store_history(h, s);
-      }
+      if (!setup)
+        dembreak_lammps::store_lane(lanes, l, s);
       s[slot_size - 1] = 1.0;
       if (work != nullptr) // SPEC §10: the full overlap against geometry
         work[i] += lanes.work_i[l];

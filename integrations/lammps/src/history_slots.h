@@ -33,4 +33,11 @@ inline void store_history(const minidem::contact_law::history& in, double* h) {
   h[12] = in.baseline;
 }
 
+/// Lane l of a contact batch back into a slot (pair style and wall fix).
+inline void store_lane(const minidem::contact_law::batch& b, int l, double* h) {
+  minidem::contact_law::history out;
+  b.store_history(l, out);
+  store_history(out, h);
+}
+
 } // namespace dembreak_lammps

@@ -223,11 +223,8 @@ void PairGranularDembreak::compute(int eflag, int vflag) {
         fix_->begin({.first = fix_->body(i),
                      .second = fix_->body(j),
                      .normal = law::batch::at(lanes.normal, l)});
-      if (!setup) {
-        law::history h;
-        lanes.store_history(l, h);
-        dembreak_lammps::store_history(h, slot);
-      }
+      if (!setup)
+        dembreak_lammps::store_lane(lanes, l, slot);
       touch = 1;
       // SPEC §10: each owned side's work, summed per atom (fix dembreak hands the sums to the
       // model at the end of the step). A ghost's side is counted by its owner, where the pair is
