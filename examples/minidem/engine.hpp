@@ -1,22 +1,25 @@
 // The minidem engine: particles, bodies, neighbour list, contact law and integrator tied together,
 // and the host side of dembreak (SPEC §9–11, DESIGN "The reference mini-DEM").
 //
-// One step (velocity Verlet, integrator.hpp):
-//   1. kick + drift of particles and free bodies; a piston moves by its prescribed velocity;
-//   2. the neighbour list is rebuilt if stale (or after insertion / deletion);
-//   3. contact forces, in parallel over fixed blocks of particle ids (engine_options::block_size):
-//      phase 1 takes the pairs (i, j) of a block's particles i in pair order and adds each force
-//      to i, and to j when j is in the same block; phase 2 adds, per particle, the pairs from
-//      earlier blocks in pair order. The blocks, not the threads, fix every sum, so results are
-//      bit-identical for any thread count. The contacts go through the contact law eight at a
-//      time (contact_law::batch: gathered, evaluated in one vectorized loop, scattered in pair
-//      order). With breakage, the loading contacts of particles with ≥ 2 contacts (counted at
-//      the start of the step) give their work to E_comp (SPEC §10) in the same loops, summed per
-//      particle and handed to the model once per particle (add_compression);
-//   4. second kick;
-//   5. on one thread: contact begins and ends in pair order (ends with the contact's dissipated
-//      energies), then the particles whose E_comp reached Ef·m_p (compression_reached);
-//   6. between steps: broken particles are replaced by fragments (apply_pending, after their
+// One step (velocity Verlet, integrator.hpp), in one parallel region with barriers between the
+// parts (each thread takes the particles of its blocks throughout):
+//   1. kick + drift of particles; then on one thread: free bodies kick and drift, a piston moves
+//      by its prescribed velocity, and the neighbour list is rebuilt if stale (or after
+//      insertion / deletion);
+//   2. contact forces over fixed blocks of particle ids (engine_options::block_size): phase 1
+//      takes the pairs (i, j) of a block's particles i in pair order and adds each force to i,
+//      and to j when j is in the same block; phase 2 adds, per particle, the pairs from earlier
+//      blocks in pair order, and then kicks the particle (its force is complete). The blocks,
+//      not the threads, fix every sum, so results are bit-identical for any thread count. The
+//      contacts go through the contact law eight at a time (contact_law::batch: gathered,
+//      evaluated in one vectorized loop, scattered in pair order). With breakage, the loading
+//      contacts of particles with ≥ 2 contacts (counted at the start of the step) give their
+//      work to E_comp (SPEC §10) in the same loops, summed per particle and handed to the model
+//      once per particle (add_compression);
+//   3. after the region: the bodies' second kick; contact begins and ends in pair order (ends
+//      with the contact's dissipated energies), then the particles whose E_comp reached Ef·m_p
+//      (compression_reached);
+//   4. between steps: broken particles are replaced by fragments (apply_pending, after their
 //      remaining contacts are ended), particles that left the bounds are removed (lost), and the
 //      time step follows the smallest particle (a fraction of its Rayleigh time, SPEC §9, §13).
 // With breakage switched off (no enable_breakage) it is a plain DEM.
@@ -201,22 +204,64 @@ public:
     if (structure_changed_)
       update_time_step();
     const double dt = dt_, half = 0.5 * dt_;
-    displacement2_.assign(std::size_t(options_.threads), 0.0);
-    parallel_range([&](std::size_t t, std::size_t b, std::size_t e) {
+    const std::size_t n = particles_.slots();
+    const int threads = n > block_size_ ? options_.threads : 1; // one block: one thread
+    scratch_.resize(std::size_t(threads));
+    for (auto& s : scratch_)
+      s.clear();
+    // One parallel region per step (a barrier costs less than a region, and each thread keeps
+    // its particles in its core's cache from the first kick to the second).
+    auto phases = [&](std::size_t t, std::size_t nt) {
+      auto& s = scratch_[t];
+      const std::size_t size = block_size_, before = (n + size - 1) / size;
+      const std::size_t b = std::min(n, before * t / nt * size),
+                        e = std::min(n, before * (t + 1) / nt * size);
       integrator::kick(particles_, half, b, e);
       integrator::drift(particles_, dt, b, e);
-      if (!structure_changed_)
-        displacement2_[t] = list_.displacement2(particles_, b, e);
-    });
-    move_bodies(half, dt);
-    if (structure_changed_ ||
-        list_.stale(particles_, bodies_,
-                    *std::max_element(displacement2_.begin(), displacement2_.end())))
-      rebuild();
-    compute_forces();
-    parallel_range([&](std::size_t, std::size_t b, std::size_t e) {
-      integrator::kick(particles_, half, b, e);
-    });
+      s.displacement2 = structure_changed_ ? 0.0 : list_.displacement2(particles_, b, e);
+#pragma omp barrier
+      if (t == 0)
+        s.guard([&] {
+          move_bodies(half, dt);
+          double d2 = 0.0;
+          for (const auto& o : scratch_)
+            d2 = std::max(d2, o.displacement2);
+          if (structure_changed_ || list_.stale(particles_, bodies_, d2))
+            rebuild();
+          structure_changed_ = true; // until done: after an exception the next step rebuilds
+        });
+#pragma omp barrier
+      if (scratch_[0].error)
+        return;
+      const std::size_t blocks = block_pairs_.size() - 1, first = blocks * t / nt,
+                        last = blocks * (t + 1) / nt;
+      s.guard([&] {
+        for (std::size_t k = first; k < last; ++k)
+          force_block(k, s);
+      });
+#pragma omp barrier
+      if (std::any_of(scratch_.begin(), scratch_.end(), [](const auto& o) { return o.error; }))
+        return;
+      s.guard([&] {
+        for (std::size_t k = first; k < last; ++k)
+          finish_block(k, half, s);
+      });
+    };
+    if (threads == 1) {
+      phases(0, 1);
+    } else {
+#pragma omp parallel num_threads(threads)
+      phases(std::size_t(omp_get_thread_num()), std::size_t(omp_get_num_threads()));
+    }
+    for (auto& s : scratch_)
+      if (s.error)
+        std::rethrow_exception(s.error);
+    structure_changed_ = false;
+    for (auto& b : bodies_)
+      b.ball.force.setZero();
+    for (const auto c : body_pairs_)
+      if (list_.open[c])
+        bodies_[list_.pairs[c].j].ball.force -= body_force_[c];
     for (auto& b : bodies_)
       if (b.kind == body::shape::sphere && !b.ball.fixed)
         b.ball.velocity += half * (b.ball.force / b.ball.mass + options_.gravity);
@@ -232,24 +277,50 @@ public:
   }
 
   // --- state -----------------------------------------------------------------------------------
-  [[nodiscard]] const particles& store() const noexcept { return particles_; }
+  [[nodiscard]] const particles& store() const noexcept {
+    return particles_;
+  }
   /// Mutable particles, for set-up between steps (positions, velocities); do not insert or
   /// remove through it (use add_particle / remove_particle), nor change radius or material (the
   /// neighbour list's cut-offs and per-pair material index come from them) or mass (the model's
   /// overlap shares are kept per pair of materials).
-  [[nodiscard]] particles& store() noexcept { return particles_; }
-  [[nodiscard]] const std::vector<body>& bodies() const noexcept { return bodies_; }
-  [[nodiscard]] std::vector<body>& bodies() noexcept { return bodies_; }
-  [[nodiscard]] const std::vector<material>& materials() const noexcept { return materials_; }
-  [[nodiscard]] const engine_options& options() const noexcept { return options_; }
-  [[nodiscard]] double time() const noexcept { return time_; }
-  [[nodiscard]] std::size_t steps() const noexcept { return steps_; }
-  [[nodiscard]] std::size_t broken() const noexcept { return broken_; }
-  [[nodiscard]] std::size_t neighbour_builds() const noexcept { return list_.builds; }
-  [[nodiscard]] const model_type* model() const noexcept { return model_.get(); }
-  [[nodiscard]] const neighbour_list& neighbours() const noexcept { return list_; }
+  [[nodiscard]] particles& store() noexcept {
+    return particles_;
+  }
+  [[nodiscard]] const std::vector<body>& bodies() const noexcept {
+    return bodies_;
+  }
+  [[nodiscard]] std::vector<body>& bodies() noexcept {
+    return bodies_;
+  }
+  [[nodiscard]] const std::vector<material>& materials() const noexcept {
+    return materials_;
+  }
+  [[nodiscard]] const engine_options& options() const noexcept {
+    return options_;
+  }
+  [[nodiscard]] double time() const noexcept {
+    return time_;
+  }
+  [[nodiscard]] std::size_t steps() const noexcept {
+    return steps_;
+  }
+  [[nodiscard]] std::size_t broken() const noexcept {
+    return broken_;
+  }
+  [[nodiscard]] std::size_t neighbour_builds() const noexcept {
+    return list_.builds;
+  }
+  [[nodiscard]] const model_type* model() const noexcept {
+    return model_.get();
+  }
+  [[nodiscard]] const neighbour_list& neighbours() const noexcept {
+    return list_;
+  }
   /// The time step of the last step (s).
-  [[nodiscard]] double last_time_step() const noexcept { return dt_; }
+  [[nodiscard]] double last_time_step() const noexcept {
+    return dt_;
+  }
   /// The time step of the next step (s).
   [[nodiscard]] double time_step() {
     if (structure_changed_)
@@ -259,8 +330,12 @@ public:
 
   /// Mass (kg): added with add_particle, in particles now, removed by remove_particle or by
   /// leaving the bounds.
-  [[nodiscard]] double added_mass() const noexcept { return added_mass_; }
-  [[nodiscard]] double removed_mass() const noexcept { return removed_mass_; }
+  [[nodiscard]] double added_mass() const noexcept {
+    return added_mass_;
+  }
+  [[nodiscard]] double removed_mass() const noexcept {
+    return removed_mass_;
+  }
   [[nodiscard]] double particle_mass() const {
     double m = 0.0;
     for (std::size_t k = 0; k < particles_.slots(); ++k)
@@ -352,7 +427,7 @@ private:
   enum status : std::uint8_t { none = 0, began = 1, ended = 2 };
 
   /// What one thread's share of the force loop leaves for the serial part of the step.
-  struct thread_scratch {
+  struct alignas(64) thread_scratch { // a cache line of its own: written in the hot loop
     struct change {
       std::uint32_t pair;
       std::uint8_t status;
@@ -363,6 +438,7 @@ private:
     std::vector<std::uint32_t> active; // force_block's pairs to evaluate
     contact_law::batch lanes{};        // force_block's contacts being evaluated
     std::uint32_t lane_pairs[contact_law::batch::lanes];
+    double displacement2 = 0.0; // m², largest squared move since the rebuild
     std::exception_ptr error;
     void clear() {
       changes.clear();
@@ -377,32 +453,6 @@ private:
       }
     }
   };
-
-  /// Runs f(thread, begin, end) over the particles on the engine's threads: each thread takes
-  /// the particles of the blocks the force loop gives it, so that a particle's data stay in one
-  /// core's cache through the step (when a serial pass read them every step, the 2-thread
-  /// speed-up on the 10k bed was 1.3 instead of about 1.7).
-  template <class F> void parallel_range(F&& f) {
-    const std::size_t n = particles_.slots(), size = block_size_;
-    const std::size_t blocks = (n + size - 1) / size;
-    const int threads = options_.threads;
-    if (threads == 1 || blocks < 2) {
-      f(std::size_t{0}, std::size_t{0}, n);
-      return;
-    }
-#pragma omp parallel num_threads(threads)
-    {
-      const auto [t, first, last] = my_blocks(blocks);
-      f(t, std::min(n, first * size), std::min(n, last * size));
-    }
-  }
-
-  /// Inside a parallel region: this thread's index and its blocks [first, last) of `blocks`,
-  /// contiguous and in thread order, for the force loop and the integrator alike.
-  static std::array<std::size_t, 3> my_blocks(std::size_t blocks) {
-    const auto t = std::size_t(omp_get_thread_num()), nt = std::size_t(omp_get_num_threads());
-    return {t, blocks * t / nt, blocks * (t + 1) / nt};
-  }
 
   void update_time_step() {
     if (options_.time_step > 0.0) {
@@ -509,47 +559,6 @@ private:
     structure_changed_ = false;
   }
 
-  /// Contact forces, torques and events of all pairs (see the header comment): phase 1 per block
-  /// of particles, phase 2 per particle for the pairs that cross blocks.
-  void compute_forces() {
-    const std::size_t blocks = block_pairs_.size() - 1;
-    const int threads = options_.threads;
-    scratch_.resize(std::size_t(threads));
-    for (auto& s : scratch_)
-      s.clear();
-    structure_changed_ = true; // until done: after an exception the next step rebuilds (cross_)
-    if (threads == 1) {
-      for (std::size_t b = 0; b < blocks; ++b)
-        force_block(b, scratch_[0]);
-      for (std::size_t b = 0; b < blocks; ++b)
-        finish_block(b, scratch_[0]);
-    } else {
-#pragma omp parallel num_threads(threads)
-      {
-        const auto [t, first, last] = my_blocks(blocks);
-        auto& s = scratch_[t];
-        s.guard([&] {
-          for (std::size_t b = first; b < last; ++b)
-            force_block(b, s);
-        });
-#pragma omp barrier
-        s.guard([&] {
-          for (std::size_t b = first; b < last; ++b)
-            finish_block(b, s);
-        });
-      }
-      for (auto& s : scratch_)
-        if (s.error)
-          std::rethrow_exception(s.error);
-    }
-    structure_changed_ = false;
-    for (auto& b : bodies_)
-      b.ball.force.setZero();
-    for (const auto c : body_pairs_)
-      if (list_.open[c])
-        bodies_[list_.pairs[c].j].ball.force -= body_force_[c];
-  }
-
   /// The arrays of the force loop as raw pointers: Eigen's stores may alias anything, so through
   /// the vectors every store would make the compiler reload their data pointers.
   struct arrays {
@@ -645,8 +654,9 @@ private:
     }
   }
 
-  /// Phase 2 for the particles of block b: the pairs from earlier blocks, in pair order.
-  void finish_block(std::size_t b, thread_scratch& out) {
+  /// Phase 2 for the particles of block b: the pairs from earlier blocks, in pair order; then,
+  /// its force being complete, the particle's second kick.
+  void finish_block(std::size_t b, double half, thread_scratch& out) {
     auto& p = particles_;
     const std::size_t lo = b * block_size_, hi = std::min(lo + block_size_, p.slots());
     for (std::size_t k = lo; k < hi; ++k) {
@@ -659,6 +669,7 @@ private:
         r = {};
       }
       p.torque[k] *= -p.radius[k];
+      integrator::kick(p, half, k, k + 1);
       // Also with no work: whether a particle loads this step is unpredictable, and adding
       // nothing changes nothing (with end_of_loading a particle past Ef·m_p is reported again,
       // which is harmless).
@@ -855,7 +866,6 @@ private:
   std::vector<cross_result> cross_;
   std::vector<vec3> body_force_;         // N, per body pair: the force on the particle
   std::vector<thread_scratch> scratch_;  // per thread
-  std::vector<double> displacement2_;    // m², per thread: largest squared move since the rebuild
   std::vector<double> compression_work_; // J, per particle this step (SPEC §10), with breakage
   std::vector<std::uint32_t> body_pairs_;
   std::vector<double> body_stiffness_; // Pa, per body
