@@ -77,13 +77,15 @@ public:
                                                                    std::vector<body>& bodies) {
     ++builds;
     const std::size_t n = p.slots();
-    reference_ = p.position;
+    reference_.assign(p.position.begin(), p.position.end());
     for (auto& b : bodies)
       b.moved_since_rebuild.setZero();
     build_cells(p);
 
-    std::vector<pair_entry> fresh;
-    fresh.reserve(pairs.size() + n);
+    // Into the spare buffers (the last build's, kept): no allocation, no page faults, no
+    // zero-fill (these were a third of a rebuild's time on the 10k bed).
+    auto& fresh = spare_pairs_;
+    fresh.clear();
     std::vector<std::uint32_t> near;
     for (std::size_t i = 0; i < n; ++i) {
       if (!p.alive[i])
@@ -116,7 +118,8 @@ public:
     }
 
     // Carry the histories over (both lists are sorted by key).
-    std::vector<contact_law::history> carried(fresh.size());
+    auto& carried = spare_history_;
+    carried.clear();
     std::vector<std::pair<pair_entry, contact_law::history>> dropped;
     std::size_t o = 0;
     for (std::size_t k = 0; k < fresh.size(); ++k) {
@@ -124,14 +127,14 @@ public:
       for (; o < pairs.size() && pairs[o].key() < key; ++o)
         if (history[o].touching)
           dropped.emplace_back(pairs[o], history[o]);
-      if (o < pairs.size() && pairs[o].key() == key)
-        carried[k] = history[o++];
+      const bool kept = o < pairs.size() && pairs[o].key() == key;
+      carried.push_back(kept ? history[o++] : contact_law::history{});
     }
     for (; o < pairs.size(); ++o)
       if (history[o].touching)
         dropped.emplace_back(pairs[o], history[o]);
-    pairs = std::move(fresh);
-    history = std::move(carried);
+    pairs.swap(fresh);
+    history.swap(carried);
     open.resize(history.size());
     for (std::size_t k = 0; k < history.size(); ++k)
       open[k] = history[k].touching ? 1 : 0;
@@ -232,6 +235,8 @@ private:
   int dims_[3] = {1, 1, 1};
   std::vector<std::uint32_t> cell_start_, cell_items_;
   std::vector<vec3> reference_;
+  std::vector<pair_entry> spare_pairs_;             // the list before the last rebuild
+  std::vector<contact_law::history> spare_history_; // its histories
 };
 
 } // namespace minidem
