@@ -63,9 +63,12 @@ def minidem(build, scen, out, threads):
     path = os.path.join(out, "scenario.json")
     with open(path, "w") as f:
         json.dump(scen, f, indent=1)
+    # Threads bound to cores, one each, as mpirun binds LAMMPS's ranks (--report-bindings:
+    # "rank 0 bound to core 0, rank 1 to core 1"), so that neither engine's workers migrate.
     subprocess.run([os.path.join(build, "examples", "minidem"), "run", path, "--out", out,
                     "--threads", str(threads)], check=True, stdout=subprocess.DEVNULL,
-                   stderr=subprocess.DEVNULL)
+                   stderr=subprocess.DEVNULL,
+                   env=dict(os.environ, OMP_PROC_BIND="close", OMP_PLACES="cores"))
     with open(os.path.join(out, "summary.json")) as f:
         return json.load(f)
 
