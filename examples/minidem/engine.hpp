@@ -6,7 +6,7 @@
 //   1. kick + drift of particles; then on one thread: free bodies kick and drift, a piston moves
 //      by its prescribed velocity, and the neighbour list is rebuilt if stale (or after
 //      insertion / deletion);
-//   2. contact forces over fixed blocks of particle ids (engine_options::block_size): phase 1
+//   2. contact forces over blocks of particle ids (engine_options::block_size): phase 1
 //      takes the pairs (i, j) of a block's particles i in pair order and adds each force to i,
 //      and to j when j is in the same block; phase 2 adds, per particle, the pairs from earlier
 //      blocks in pair order, and then kicks the particle (its force is complete). The blocks,
@@ -72,12 +72,13 @@ struct engine_options {
   // (contact_law.hpp), so that placement creates no energy; false: the full overlap repels.
   bool overlap_baseline = true;
   std::optional<std::pair<vec3, vec3>> bounds; // m, particles leaving this box are lost
-  // Particle ids per block of the force loop; 0: max(1024, ⌈n/8⌉) for n particle slots. The
-  // blocks, not the threads, fix the order of every force sum, so results are bit-identical for
-  // any thread count (at one block size); larger blocks have fewer pairs across blocks (on the
-  // 40k bed, blocks of 1024 ids are thinner than a layer), smaller ones balance threads better.
-  // The automatic size gives at most 8 blocks above 8192 particles: with more than 8 threads,
-  // set a size.
+  // Particle ids per block of the force loop; 0: as many blocks as max(1024, ⌈n/8⌉) ids would
+  // give for n particle slots, cut at equal work at each rebuild (see make_blocks). The blocks,
+  // not the threads, fix the order of every force sum, so results are bit-identical for any
+  // thread count (at one block size); larger blocks have fewer pairs across blocks (on the 40k
+  // bed, blocks of 1024 ids are thinner than a layer), smaller ones balance threads better. The
+  // automatic size gives at most 8 blocks above 8192 particles: with more than 8 threads, set a
+  // size.
   std::size_t block_size = 0;
 };
 
@@ -205,7 +206,8 @@ public:
       update_time_step();
     const double dt = dt_, half = 0.5 * dt_;
     const std::size_t n = particles_.slots();
-    const int threads = n > block_size_ ? options_.threads : 1; // one block: one thread
+    const std::size_t before = block_start_.size() - 1;    // blocks of the last rebuild
+    const int threads = before > 1 ? options_.threads : 1; // one block: one thread
     scratch_.resize(std::size_t(threads));
     for (auto& s : scratch_)
       s.clear();
@@ -213,9 +215,8 @@ public:
     // its particles in its core's cache from the first kick to the second).
     auto phases = [&](std::size_t t, std::size_t nt) {
       auto& s = scratch_[t];
-      const std::size_t size = block_size_, before = (n + size - 1) / size;
-      const std::size_t b = std::min(n, before * t / nt * size),
-                        e = std::min(n, before * (t + 1) / nt * size);
+      const auto edge = [&](std::size_t k) { return k == before ? n : block_start_[k]; };
+      const std::size_t b = edge(before * t / nt), e = edge(before * (t + 1) / nt);
       integrator::kick(particles_, half, b, e);
       integrator::drift(particles_, dt, b, e);
       s.displacement2 = structure_changed_ ? 0.0 : list_.displacement2(particles_, b, e);
@@ -515,13 +516,12 @@ private:
     siblings_.assign(np, 0);
     pair_shares_.assign(nm * nm, {0.0, 0.0});
     body_shares_.assign(bodies_.size() * nm, 0.0);
-    block_size_ =
-        options_.block_size > 0 ? options_.block_size : std::max<std::size_t>(1024, (n + 7) / 8);
-    block_pairs_.assign((n + block_size_ - 1) / block_size_ + 1, std::uint32_t(np));
+    make_blocks();
+    block_pairs_.assign(block_start_.size(), std::uint32_t(np));
     cross_start_.assign(n + 1, 0);
     for (std::size_t c = np; c-- > 0;) {
       const auto& e = list_.pairs[c];
-      block_pairs_[e.i / block_size_] = std::uint32_t(c); // pairs are sorted by i
+      block_pairs_[block_of_[e.i]] = std::uint32_t(c); // pairs are sorted by i
       if (e.with_body) {
         body_pairs_.push_back(std::uint32_t(c));
         if (model_)
@@ -538,7 +538,7 @@ private:
         // joined: a pair apart at the rebuild stays apart until the next.
         siblings_[c] = model_->sibling_force_scale(particles_, i, j) != 1.0;
       }
-      if (i / block_size_ != j / block_size_)
+      if (block_of_[i] != block_of_[j])
         ++cross_start_[j + 1];
     }
     std::reverse(body_pairs_.begin(), body_pairs_.end());
@@ -551,12 +551,54 @@ private:
     std::vector<std::uint32_t> fill(cross_start_.begin(), cross_start_.end() - 1);
     for (std::size_t c = 0; c < np; ++c) {
       const auto& e = list_.pairs[c];
-      if (!e.with_body && e.i / block_size_ != e.j / block_size_)
+      if (!e.with_body && block_of_[e.i] != block_of_[e.j])
         cross_slot_[c] = fill[e.j]++;
     }
     body_force_.resize(np);
     compression_work_.resize(model_ ? n : 0);
     structure_changed_ = false;
+  }
+
+  /// The blocks of the force loop for the list just built (block_start_, block_of_): with
+  /// engine_options::block_size, that many ids each; else max(1024, ⌈n/8⌉) ids' worth of
+  /// blocks, cut at equal work. A particle's work is 1 + its pairs (as i) + 8 per pair that
+  /// force_block would evaluate now (open, in contact range or with a body): an evaluated
+  /// contact cost about 8 scanned pairs (per-block times on the 10k bed). The top of a bed has
+  /// pairs within the skin but fewer contacts: blocks of equal ids gave one thread of two 53 %
+  /// of the work there.
+  void make_blocks() {
+    const std::size_t n = particles_.slots(), np = list_.pairs.size();
+    const std::size_t size =
+        options_.block_size > 0 ? options_.block_size : std::max<std::size_t>(1024, (n + 7) / 8);
+    const std::size_t blocks = std::max<std::size_t>(1, (n + size - 1) / size);
+    block_start_.assign(blocks + 1, n);
+    block_start_[0] = 0;
+    if (options_.block_size > 0) {
+      for (std::size_t b = 1; b < blocks; ++b)
+        block_start_[b] = b * size;
+    } else {
+      std::vector<double> work(n + 1, 0.0); // work of the particles before k
+      for (std::size_t c = 0; c < np; ++c) {
+        const auto& e = list_.pairs[c];
+        const auto& p = particles_;
+        const auto in_range = [&] {
+          const double reach = p.radius[e.i] + p.radius[e.j];
+          return (p.position[e.i] - p.position[e.j]).squaredNorm() < reach * reach;
+        };
+        const bool evaluated = e.with_body || list_.open[c] || in_range();
+        work[e.i + 1] += 1.0 + 8.0 * double(evaluated);
+      }
+      for (std::size_t k = 0; k < n; ++k)
+        work[k + 1] += work[k] + 1.0;
+      for (std::size_t b = 1; b < blocks; ++b)
+        block_start_[b] = std::size_t(
+            std::lower_bound(work.begin(), work.end(), work[n] * double(b) / double(blocks)) -
+            work.begin());
+    }
+    block_of_.resize(n);
+    for (std::size_t b = 0; b < blocks; ++b)
+      std::fill(block_of_.begin() + block_start_[b], block_of_.begin() + block_start_[b + 1],
+                std::uint32_t(b));
   }
 
   /// The arrays of the force loop as raw pointers: Eigen's stores may alias anything, so through
@@ -585,7 +627,7 @@ private:
   /// order, added to both particles when j is in the block too (else kept for phase 2).
   void force_block(std::size_t b, thread_scratch& out) {
     const auto p = arrays_now();
-    const std::size_t lo = b * block_size_, hi = std::min(lo + block_size_, particles_.slots());
+    const std::size_t lo = block_start_[b], hi = block_start_[b + 1];
     for (std::size_t k = lo; k < hi; ++k) {
       p.force[k] = p.alive[k] ? vec3(p.mass[k] * options_.gravity) : vec3::Zero();
       p.torque[k].setZero();
@@ -658,7 +700,7 @@ private:
   /// its force being complete, the particle's second kick.
   void finish_block(std::size_t b, double half, thread_scratch& out) {
     auto& p = particles_;
-    const std::size_t lo = b * block_size_, hi = std::min(lo + block_size_, p.slots());
+    const std::size_t lo = block_start_[b], hi = block_start_[b + 1];
     for (std::size_t k = lo; k < hi; ++k) {
       for (std::uint32_t q = cross_start_[k]; q < cross_start_[k + 1]; ++q) {
         auto& r = cross_[q]; // zero unless touching: cleared here for the next step
@@ -852,7 +894,9 @@ private:
   std::vector<std::uint8_t> siblings_;
   std::vector<std::array<double, 2>> pair_shares_;
   std::vector<double> body_shares_;
-  std::size_t block_size_ = 1024;          // ids per block, from the last rebuild
+  // The blocks of the last rebuild: block b is particles [block_start_[b], block_start_[b+1]).
+  std::vector<std::size_t> block_start_{0};
+  std::vector<std::uint32_t> block_of_;    // per particle
   std::vector<std::uint32_t> block_pairs_; // pairs of block b: [block_pairs_[b], block_pairs_[b+1])
   // The pairs across blocks (i in an earlier block than j), grouped by j: phase 1 puts a
   // touching pair's force, lever n × F and j's E_comp work (SPEC §10) into its slot
