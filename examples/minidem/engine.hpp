@@ -220,7 +220,7 @@ public:
       integrator::kick(particles_, half, b, e);
       integrator::drift(particles_, dt, b, e);
       s.displacement2 = structure_changed_ ? 0.0 : list_.displacement2(particles_, b, e);
-#pragma omp barrier
+      barrier(nt);
       if (t == 0)
         s.guard([&] {
           move_bodies(half, dt);
@@ -231,7 +231,7 @@ public:
             rebuild();
           structure_changed_ = true; // until done: after an exception the next step rebuilds
         });
-#pragma omp barrier
+      barrier(nt);
       if (scratch_[0].error)
         return;
       const std::size_t blocks = block_pairs_.size() - 1, first = blocks * t / nt,
@@ -240,7 +240,7 @@ public:
         for (std::size_t k = first; k < last; ++k)
           force_block(k, s);
       });
-#pragma omp barrier
+      barrier(nt);
       if (std::any_of(scratch_.begin(), scratch_.end(), [](const auto& o) { return o.error; }))
         return;
       s.guard([&] {
@@ -426,6 +426,14 @@ private:
   }
 
   enum status : std::uint8_t { none = 0, began = 1, ended = 2 };
+
+  /// A barrier of the step's threads; none on one thread, so that a host may call step() from
+  /// inside a parallel region of its own.
+  static void barrier(std::size_t threads) {
+    if (threads > 1) {
+#pragma omp barrier
+    }
+  }
 
   /// What one thread's share of the force loop leaves for the serial part of the step.
   struct alignas(64) thread_scratch { // a cache line of its own: written in the hot loop
