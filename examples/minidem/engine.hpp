@@ -248,12 +248,10 @@ public:
           finish_block(k, half, s);
       });
     };
-    if (threads == 1) {
+    if (threads == 1)
       phases(0, 1);
-    } else {
-#pragma omp parallel num_threads(threads)
-      phases(std::size_t(omp_get_thread_num()), std::size_t(omp_get_num_threads()));
-    }
+    else
+      in_parallel(threads, phases);
     for (auto& s : scratch_)
       if (s.error)
         std::rethrow_exception(s.error);
@@ -278,50 +276,24 @@ public:
   }
 
   // --- state -----------------------------------------------------------------------------------
-  [[nodiscard]] const particles& store() const noexcept {
-    return particles_;
-  }
+  [[nodiscard]] const particles& store() const noexcept { return particles_; }
   /// Mutable particles, for set-up between steps (positions, velocities); do not insert or
   /// remove through it (use add_particle / remove_particle), nor change radius or material (the
   /// neighbour list's cut-offs and per-pair material index come from them) or mass (the model's
   /// overlap shares are kept per pair of materials).
-  [[nodiscard]] particles& store() noexcept {
-    return particles_;
-  }
-  [[nodiscard]] const std::vector<body>& bodies() const noexcept {
-    return bodies_;
-  }
-  [[nodiscard]] std::vector<body>& bodies() noexcept {
-    return bodies_;
-  }
-  [[nodiscard]] const std::vector<material>& materials() const noexcept {
-    return materials_;
-  }
-  [[nodiscard]] const engine_options& options() const noexcept {
-    return options_;
-  }
-  [[nodiscard]] double time() const noexcept {
-    return time_;
-  }
-  [[nodiscard]] std::size_t steps() const noexcept {
-    return steps_;
-  }
-  [[nodiscard]] std::size_t broken() const noexcept {
-    return broken_;
-  }
-  [[nodiscard]] std::size_t neighbour_builds() const noexcept {
-    return list_.builds;
-  }
-  [[nodiscard]] const model_type* model() const noexcept {
-    return model_.get();
-  }
-  [[nodiscard]] const neighbour_list& neighbours() const noexcept {
-    return list_;
-  }
+  [[nodiscard]] particles& store() noexcept { return particles_; }
+  [[nodiscard]] const std::vector<body>& bodies() const noexcept { return bodies_; }
+  [[nodiscard]] std::vector<body>& bodies() noexcept { return bodies_; }
+  [[nodiscard]] const std::vector<material>& materials() const noexcept { return materials_; }
+  [[nodiscard]] const engine_options& options() const noexcept { return options_; }
+  [[nodiscard]] double time() const noexcept { return time_; }
+  [[nodiscard]] std::size_t steps() const noexcept { return steps_; }
+  [[nodiscard]] std::size_t broken() const noexcept { return broken_; }
+  [[nodiscard]] std::size_t neighbour_builds() const noexcept { return list_.builds; }
+  [[nodiscard]] const model_type* model() const noexcept { return model_.get(); }
+  [[nodiscard]] const neighbour_list& neighbours() const noexcept { return list_; }
   /// The time step of the last step (s).
-  [[nodiscard]] double last_time_step() const noexcept {
-    return dt_;
-  }
+  [[nodiscard]] double last_time_step() const noexcept { return dt_; }
   /// The time step of the next step (s).
   [[nodiscard]] double time_step() {
     if (structure_changed_)
@@ -331,12 +303,8 @@ public:
 
   /// Mass (kg): added with add_particle, in particles now, removed by remove_particle or by
   /// leaving the bounds.
-  [[nodiscard]] double added_mass() const noexcept {
-    return added_mass_;
-  }
-  [[nodiscard]] double removed_mass() const noexcept {
-    return removed_mass_;
-  }
+  [[nodiscard]] double added_mass() const noexcept { return added_mass_; }
+  [[nodiscard]] double removed_mass() const noexcept { return removed_mass_; }
   [[nodiscard]] double particle_mass() const {
     double m = 0.0;
     for (std::size_t k = 0; k < particles_.slots(); ++k)
@@ -426,6 +394,12 @@ private:
   }
 
   enum status : std::uint8_t { none = 0, began = 1, ended = 2 };
+
+  /// f(thread, threads) on `threads` threads.
+  template <class F> static void in_parallel(int threads, const F& f) {
+#pragma omp parallel num_threads(threads)
+    f(std::size_t(omp_get_thread_num()), std::size_t(omp_get_num_threads()));
+  }
 
   /// A barrier of the step's threads; none on one thread, so that a host may call step() from
   /// inside a parallel region of its own.
@@ -585,10 +559,10 @@ private:
       for (std::size_t b = 1; b < blocks; ++b)
         block_start_[b] = b * size;
     } else {
+      const auto& p = particles_;
       std::vector<double> work(n + 1, 0.0); // work of the particles before k
       for (std::size_t c = 0; c < np; ++c) {
         const auto& e = list_.pairs[c];
-        const auto& p = particles_;
         const auto in_range = [&] {
           const double reach = p.radius[e.i] + p.radius[e.j];
           return (p.position[e.i] - p.position[e.j]).squaredNorm() < reach * reach;
