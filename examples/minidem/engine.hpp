@@ -2,7 +2,8 @@
 // and the host side of dembreak (SPEC §9–11, DESIGN "The reference mini-DEM").
 //
 // One step (velocity Verlet, integrator.hpp), in one parallel region with barriers between the
-// parts (each thread takes the particles of its blocks throughout):
+// parts (each thread takes the particles of its blocks throughout; kick and drift those of the
+// last rebuild):
 //   1. kick + drift of particles; then on one thread: free bodies kick and drift, a piston moves
 //      by its prescribed velocity, and the neighbour list is rebuilt if stale (or after
 //      insertion / deletion);
@@ -206,13 +207,16 @@ public:
       update_time_step();
     const double dt = dt_, half = 0.5 * dt_;
     const std::size_t n = particles_.slots();
-    const std::size_t before = block_start_.size() - 1;    // blocks of the last rebuild
-    const int threads = before > 1 ? options_.threads : 1; // one block: one thread
+    // Kick and drift take the blocks of the last rebuild (one before the first); the force loop
+    // those after this step's rebuild, if any. One block: one thread.
+    const std::size_t before = std::max<std::size_t>(1, block_start_.size() - 1);
+    const int threads = before > 1 ? options_.threads : 1;
     scratch_.resize(std::size_t(threads));
     for (auto& s : scratch_)
       s.clear();
     // One parallel region per step (a barrier costs less than a region, and each thread keeps
-    // its particles in its core's cache from the first kick to the second).
+    // its particles in its core's cache from the first kick to the second). Each part keeps its
+    // own errors, so that a check after a barrier reads nothing the next part writes.
     auto phases = [&](std::size_t t, std::size_t nt) {
       auto& s = scratch_[t];
       const auto edge = [&](std::size_t k) { return k == before ? n : block_start_[k]; };
@@ -222,28 +226,30 @@ public:
       s.displacement2 = structure_changed_ ? 0.0 : list_.displacement2(particles_, b, e);
       barrier(nt);
       if (t == 0)
-        s.guard([&] {
+        s.guard(serial, [&] {
           move_bodies(half, dt);
           double d2 = 0.0;
           for (const auto& o : scratch_)
             d2 = std::max(d2, o.displacement2);
-          if (structure_changed_ || list_.stale(particles_, bodies_, d2))
-            rebuild();
+          const bool stale = structure_changed_ || list_.stale(particles_, bodies_, d2);
           structure_changed_ = true; // until done: after an exception the next step rebuilds
+          if (stale)
+            rebuild();
         });
       barrier(nt);
-      if (scratch_[0].error)
+      if (scratch_[0].error[serial])
         return;
       const std::size_t blocks = block_pairs_.size() - 1, first = blocks * t / nt,
                         last = blocks * (t + 1) / nt;
-      s.guard([&] {
+      s.guard(phase_1, [&] {
         for (std::size_t k = first; k < last; ++k)
           force_block(k, s);
       });
       barrier(nt);
-      if (std::any_of(scratch_.begin(), scratch_.end(), [](const auto& o) { return o.error; }))
+      if (std::any_of(scratch_.begin(), scratch_.end(),
+                      [](const auto& o) { return o.error[phase_1]; }))
         return;
-      s.guard([&] {
+      s.guard(phase_2, [&] {
         for (std::size_t k = first; k < last; ++k)
           finish_block(k, half, s);
       });
@@ -253,8 +259,9 @@ public:
     else
       in_parallel(threads, phases);
     for (auto& s : scratch_)
-      if (s.error)
-        std::rethrow_exception(s.error);
+      for (const auto& error : s.error)
+        if (error)
+          std::rethrow_exception(error);
     structure_changed_ = false;
     for (auto& b : bodies_)
       b.ball.force.setZero();
@@ -394,6 +401,7 @@ private:
   }
 
   enum status : std::uint8_t { none = 0, began = 1, ended = 2 };
+  enum part : int { serial = 0, phase_1 = 1, phase_2 = 2 }; // of a step, for its errors
 
   /// f(thread, threads) on `threads` threads.
   template <class F> static void in_parallel(int threads, const F& f) {
@@ -421,18 +429,21 @@ private:
     std::vector<std::uint32_t> active; // force_block's pairs to evaluate
     contact_law::batch lanes{};        // force_block's contacts being evaluated
     std::uint32_t lane_pairs[contact_law::batch::lanes];
-    double displacement2 = 0.0; // m², largest squared move since the rebuild
-    std::exception_ptr error;
+    double displacement2 = 0.0;  // m², largest squared move since the rebuild
+    std::exception_ptr error[3]; // of the step's parts: serial, phase_1, phase_2
     void clear() {
       changes.clear();
       reached.clear();
-      error = nullptr;
+      displacement2 = 0.0;
+      for (auto& e : error)
+        e = nullptr;
     }
-    template <class F> void guard(F&& f) { // no exception may leave an OpenMP region
+    // No exception may leave an OpenMP region.
+    template <class F> void guard(int part, F&& f) {
       try {
         f();
       } catch (...) {
-        error = std::current_exception();
+        error[part] = std::current_exception();
       }
     }
   };
@@ -538,7 +549,6 @@ private:
     }
     body_force_.resize(np);
     compression_work_.resize(model_ ? n : 0);
-    structure_changed_ = false;
   }
 
   /// The blocks of the force loop for the list just built (block_start_, block_of_): with
@@ -560,7 +570,8 @@ private:
         block_start_[b] = b * size;
     } else {
       const auto& p = particles_;
-      std::vector<double> work(n + 1, 0.0); // work of the particles before k
+      auto& work = block_work_; // of the particles before k
+      work.assign(n + 1, 0.0);
       for (std::size_t c = 0; c < np; ++c) {
         const auto& e = list_.pairs[c];
         const auto in_range = [&] {
@@ -879,6 +890,7 @@ private:
   // The blocks of the last rebuild: block b is particles [block_start_[b], block_start_[b+1]).
   std::vector<std::size_t> block_start_{0};
   std::vector<std::uint32_t> block_of_;    // per particle
+  std::vector<double> block_work_;         // make_blocks' prefix sums, kept between rebuilds
   std::vector<std::uint32_t> block_pairs_; // pairs of block b: [block_pairs_[b], block_pairs_[b+1])
   // The pairs across blocks (i in an earlier block than j), grouped by j: phase 1 puts a
   // touching pair's force, lever n × F and j's E_comp work (SPEC §10) into its slot

@@ -77,7 +77,7 @@ public:
                                                                    std::vector<body>& bodies) {
     ++builds;
     const std::size_t n = p.slots();
-    reference_.assign(p.position.begin(), p.position.end());
+    reference_ = p.position;
     for (auto& b : bodies)
       b.moved_since_rebuild.setZero();
     build_cells(p);

@@ -236,3 +236,34 @@ TEST_CASE("1, 2 and 3 threads give bit-identical results (with breakage)") {
     CHECK(std::memcmp(one.data(), other.data(), one.size() * sizeof(vec3)) == 0);
   }
 }
+
+TEST_CASE(
+    "free particles follow the velocity-Verlet path from the first step on, 1 and 2 threads") {
+  // Velocity Verlet is exact for a constant force once it has started; minidem's first half kick
+  // uses the force at insertion, zero, so after n steps (t = n dt):
+  //   v = v0 + g (t - dt/2),   x = x0 + v0 t + g t²/2 - g dt t/2.
+  // A step that skipped the first kick and drift (as once happened when the blocks were not yet
+  // built) is off by v0 dt.
+  for (const int threads : {1, 2}) {
+    auto o = options(0.5, 0.5, 0.05, threads);
+    o.gravity = {0.0, 0.0, -9.81};
+    engine eng({test_material()}, o);
+    const vec3 v0(0.3, -0.2, 1.5);
+    const auto start = [](std::size_t k) {
+      return vec3(0.03 * double(k % 50), 0.03 * double(k / 50), 0.0);
+    };
+    for (std::size_t k = 0; k < 2500; ++k) // more than one block of the force loop, far apart
+      eng.add_particle({.position = start(k), .velocity = v0, .radius = radius});
+    const double dt = eng.time_step();
+    for (const int steps : {1, 3}) {
+      while (eng.steps() < std::size_t(steps))
+        eng.step();
+      const double t = dt * steps;
+      for (const std::size_t k : {std::size_t{0}, std::size_t{1249}, std::size_t{2499}}) {
+        const vec3 x = start(k) + v0 * t + 0.5 * o.gravity * t * t - 0.5 * o.gravity * dt * t;
+        CHECK((eng.store().position[k] - x).norm() < 1e-15);
+        CHECK((eng.store().velocity[k] - (v0 + o.gravity * (t - 0.5 * dt))).norm() < 1e-14);
+      }
+    }
+  }
+}
