@@ -89,14 +89,9 @@ struct energy_split {
   double tangential = 0.0;
 };
 
-/// The model's roles as minidem uses them: the defaults, with the mass balance chosen at run time.
-struct model_config : dembreak::default_config {
-  using mass_balance_model = dembreak::mass_balance::selectable;
-};
-
 class engine {
 public:
-  using model_type = dembreak::breakage_model<particles, model_config>;
+  using model_type = dembreak::breakage_model<particles, dembreak::selectable_config>;
   using event = model_type::event;
   using body_of = dembreak::contact_body<std::size_t>;
 

@@ -58,6 +58,12 @@ struct default_config {
   using mass_balance_model = mass_balance::fines_bank;      // §8
 };
 
+/// The defaults with the mass balance chosen at run time: a mass_balance::selectable given to
+/// the constructor (how minidem and the LAMMPS plugin offer SPEC §8's three policies).
+struct selectable_config : default_config {
+  using mass_balance_model = mass_balance::selectable;
+};
+
 /// Options of a breakage_model that are not material parameters.
 struct model_options {
   std::uint64_t seed = 0;

@@ -51,19 +51,12 @@ template <> struct dembreak::particle_store_traits<dembreak_lammps::store> {
   static id_type insert(store& s, const fragment& f);
 };
 
-namespace dembreak_lammps {
-/// The model's roles: the defaults, with the mass balance chosen in the input (as minidem).
-struct model_config : dembreak::default_config {
-  using mass_balance_model = dembreak::mass_balance::selectable;
-};
-} // namespace dembreak_lammps
-
 namespace LAMMPS_NS {
 
 class FixDembreak : public Fix {
 public:
-  using model_type =
-      dembreak::breakage_model<dembreak_lammps::store, dembreak_lammps::model_config>;
+  // The defaults, with the mass balance chosen in the input (as minidem).
+  using model_type = dembreak::breakage_model<dembreak_lammps::store, dembreak::selectable_config>;
   using event = dembreak::contact_event<int>;
   using body_type = dembreak::contact_body<int>;
   static constexpr int state_size = 9; // doubles per atom in exchange and restart buffers
