@@ -564,18 +564,11 @@ private:
       for (std::size_t b = 1; b < blocks; ++b)
         block_start_[b] = b * size;
     } else {
-      const auto& p = particles_;
+      const auto p = arrays_now();
       auto& work = block_work_; // of the particles before k
       work.assign(n + 1, 0.0);
-      for (std::size_t c = 0; c < np; ++c) {
-        const auto& e = list_.pairs[c];
-        const auto in_range = [&] {
-          const double reach = p.radius[e.i] + p.radius[e.j];
-          return (p.position[e.i] - p.position[e.j]).squaredNorm() < reach * reach;
-        };
-        const bool evaluated = e.with_body || list_.open[c] || in_range();
-        work[e.i + 1] += 1.0 + 8.0 * double(evaluated);
-      }
+      for (std::uint32_t c = 0; c < np; ++c)
+        work[p.pairs[c].i + 1] += 1.0 + 8.0 * double(evaluated(c, p));
       for (std::size_t k = 0; k < n; ++k)
         work[k + 1] += work[k] + 1.0;
       for (std::size_t b = 1; b < blocks; ++b)
@@ -611,6 +604,17 @@ private:
             kind_.data()};
   }
 
+  /// Whether force_block evaluates pair c now: open, in contact range, or with a body (always).
+  /// Without branches: most pairs of a dense bed are within the skin but apart, in no
+  /// predictable order.
+  [[gnu::always_inline]] static bool evaluated(std::uint32_t c, const arrays& p) {
+    const auto& e = p.pairs[c];
+    const std::uint32_t j = e.with_body ? e.i : e.j;
+    const double reach = p.radius[e.i] + p.radius[j];
+    return e.with_body | p.open[c] |
+           ((p.position[e.i] - p.position[j]).squaredNorm() < reach * reach);
+  }
+
   /// Phase 1 for the particles of block b: gravity, then the pairs of its particles in pair
   /// order, added to both particles when j is in the block too (else kept for phase 2).
   void force_block(std::size_t b, thread_scratch& out) {
@@ -622,19 +626,14 @@ private:
     }
     if (model_)
       std::fill(compression_work_.begin() + lo, compression_work_.begin() + hi, 0.0);
-    // The pairs in contact range or open, found without branches (most pairs of a dense bed are
-    // within the skin but apart, in no predictable order), then evaluated.
+    // The pairs to evaluate (see evaluated), found without branches.
     auto& active = out.active;
     if (active.size() < block_pairs_[b + 1] - block_pairs_[b])
       active.resize(block_pairs_[b + 1] - block_pairs_[b]);
     std::size_t count = 0;
     for (std::uint32_t c = block_pairs_[b]; c < block_pairs_[b + 1]; ++c) {
-      const auto& e = p.pairs[c];
-      const std::uint32_t j = e.with_body ? e.i : e.j; // a body pair is always evaluated
-      const double reach = p.radius[e.i] + p.radius[j];
       active[count] = c;
-      count += e.with_body | p.open[c] |
-               ((p.position[e.i] - p.position[j]).squaredNorm() < reach * reach);
+      count += evaluated(c, p);
     }
     // Then evaluated side by side (contact_law::batch), and added up in pair order.
     auto& x = out.lanes;
