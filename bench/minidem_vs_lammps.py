@@ -128,16 +128,20 @@ def main():
     for n in args.sizes:
         data, side = settled_bed(args.build, n, args.out)
         source = {"type": "lammps_data", "file": data, "material": 0}
+        def with_minidem(threads, breakage=False, side=side, source=source):
+            return lambda t: minidem(args.build,
+                                     scenario(side, source, TIMED, WARMUP, breakage=breakage),
+                                     os.path.join(args.out, "run"), threads)
+
+        def with_lammps(ranks, data=data, side=side):
+            return lambda t: lammps(data, side, ranks, args.out)
+
         all_cases[n] = {
-            "minidem 1 thread": lambda t, side=side, source=source: minidem(
-                args.build, scenario(side, source, TIMED, WARMUP), os.path.join(args.out, "run"), 1),
-            "lammps 1 rank": lambda t, data=data, side=side: lammps(data, side, 1, args.out),
-            "minidem 2 threads": lambda t, side=side, source=source: minidem(
-                args.build, scenario(side, source, TIMED, WARMUP), os.path.join(args.out, "run"), 2),
-            "lammps 2 ranks": lambda t, data=data, side=side: lammps(data, side, 2, args.out),
-            "minidem 1 thread, breakage hooks": lambda t, side=side, source=source: minidem(
-                args.build, scenario(side, source, TIMED, WARMUP, breakage=True),
-                os.path.join(args.out, "run"), 1),
+            "minidem 1 thread": with_minidem(1),
+            "lammps 1 rank": with_lammps(1),
+            "minidem 2 threads": with_minidem(2),
+            "lammps 2 ranks": with_lammps(2),
+            "minidem 1 thread, breakage hooks": with_minidem(1, breakage=True),
         }
         results[n] = {"particles": 0, "best": {k: 0.0 for k in all_cases[n]}}
     # Interleaved: one of each case of each size per repeat, so that a change of the machine's
