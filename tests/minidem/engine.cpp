@@ -182,15 +182,16 @@ TEST_CASE("breakage conserves mass exactly and carries the momentum to the fragm
 
 namespace {
 
-/// A 10×10×10 jittered lattice of weak ore falling into a box, breaking on the floor.
-std::vector<vec3> falling_bed(int threads) {
+/// A 10×10×10 jittered lattice of weak ore falling into a box, breaking on the floor; with
+/// block_size 0, 10×10×15 particles in the engine's automatic blocks (two, cut at equal work).
+std::vector<vec3> falling_bed(int threads, std::size_t block_size) {
   const auto ore = weak_ore(30.0);
   engine_options o;
   o.restitution = 0.5;
   o.friction = 0.5;
   o.rayleigh_fraction = 0.1;
   o.threads = threads;
-  o.block_size = 256; // four blocks: pairs within and across blocks
+  o.block_size = block_size;
   engine eng({engine_material(ore)}, o);
   eng.enable_breakage({ore}, {.seed = 3, .min_size = 0.004});
   const double r = 0.005, side = 0.12;
@@ -205,7 +206,7 @@ std::vector<vec3> falling_bed(int threads) {
   wall({side, 0, 0}, {-1, 0, 0});
   wall({0, 0, 0}, {0, 1, 0});
   wall({0, side, 0}, {0, -1, 0});
-  for (int k = 0; k < 1000; ++k) {
+  for (int k = 0; k < (block_size == 0 ? 1500 : 1000); ++k) {
     const vec3 x(0.011 * (k % 10) + 0.008, 0.011 * (k / 10 % 10) + 0.008,
                  0.011 * (k / 100) + 0.006);
     const vec3 jitter(std::sin(12.9 * k), std::sin(78.2 * k), std::sin(37.7 * k));
@@ -228,12 +229,16 @@ std::vector<vec3> falling_bed(int threads) {
 } // namespace
 
 TEST_CASE("1, 2 and 3 threads give bit-identical results (with breakage)") {
-  const auto one = falling_bed(1);
-  for (const int threads : {2, 3}) {
-    CAPTURE(threads);
-    const auto other = falling_bed(threads);
-    REQUIRE(one.size() == other.size());
-    CHECK(std::memcmp(one.data(), other.data(), one.size() * sizeof(vec3)) == 0);
+  // Blocks of 256 ids (four: pairs within and across blocks) and the automatic ones.
+  for (const std::size_t block_size : {std::size_t{256}, std::size_t{0}}) {
+    CAPTURE(block_size);
+    const auto one = falling_bed(1, block_size);
+    for (const int threads : {2, 3}) {
+      CAPTURE(threads);
+      const auto other = falling_bed(threads, block_size);
+      REQUIRE(one.size() == other.size());
+      CHECK(std::memcmp(one.data(), other.data(), one.size() * sizeof(vec3)) == 0);
+    }
   }
 }
 
