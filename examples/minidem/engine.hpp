@@ -23,6 +23,10 @@
 //   4. between steps: broken particles are replaced by fragments (apply_pending, after their
 //      remaining contacts are ended), particles that left the bounds are removed (lost), and the
 //      time step follows the smallest particle (a fraction of its Rayleigh time, SPEC §9, §13).
+// Before the first step, parts 1–3 run once with dt = 0 for the forces F(0) of the first kick
+// (as LAMMPS's setup does); the overlaps of the initial configuration are real contacts then.
+// A particle inserted later starts with its weight as its force (particles::insert): its
+// contacts begin from the overlap baseline, with no force.
 // With breakage switched off (no enable_breakage) it is a plain DEM.
 #pragma once
 
@@ -69,8 +73,9 @@ struct engine_options {
   // Report the energy of contacts between overlapping siblings (SPEC §9) to the model as impact
   // and compression energy; off by default: it is the release of the placement overlap.
   bool sibling_energy_breaks = false;
-  // Contacts that begin overlapped (fragments, SPEC §9) start from that overlap as a baseline
-  // (contact_law.hpp), so that placement creates no energy; false: the full overlap repels.
+  // Contacts that begin overlapped after the first step (fragments, SPEC §9) start from that
+  // overlap as a baseline (contact_law.hpp), so that placement creates no energy; false: the
+  // full overlap repels. The initial configuration's overlaps always repel (step).
   bool overlap_baseline = true;
   std::optional<std::pair<vec3, vec3>> bounds; // m, particles leaving this box are lost
   // Particle ids per block of the force loop; 0: as many blocks as max(1024, ⌈n/8⌉) ids would
@@ -97,6 +102,7 @@ public:
 
   engine(std::vector<material> materials, engine_options options)
       : materials_(std::move(materials)), options_(options), list_(options.skin) {
+    particles_.gravity = options_.gravity;
     if (materials_.empty())
       throw std::invalid_argument("minidem: at least one material");
     if (!(options_.skin > 0.0))
@@ -191,6 +197,8 @@ public:
     particles_.position[id] = position;
     particles_.velocity[id] = velocity;
     particles_.angular_velocity[id] = angular_velocity;
+    particles_.force[id] = particles_.mass[id] * options_.gravity; // as particles::insert
+    particles_.torque[id].setZero();
     structure_changed_ = true;
   }
 
@@ -200,73 +208,14 @@ public:
   void step() {
     if (structure_changed_)
       update_time_step();
-    const double dt = dt_, half = 0.5 * dt_;
-    const std::size_t n = particles_.slots();
-    // Kick and drift take the blocks of the last rebuild (one before the first); the force loop
-    // those after this step's rebuild, if any. One block: one thread.
-    const std::size_t before = std::max<std::size_t>(1, block_start_.size() - 1);
-    const int threads = before > 1 ? options_.threads : 1;
-    scratch_.resize(std::size_t(threads));
-    for (auto& s : scratch_)
-      s.clear();
-    // One parallel region per step (a barrier costs less than a region, and each thread keeps
-    // its particles in its core's cache from the first kick to the second). Each part keeps its
-    // own errors, so that a check after a barrier reads nothing the next part writes.
-    auto phases = [&](std::size_t t, std::size_t nt) {
-      auto& s = scratch_[t];
-      const auto edge = [&](std::size_t k) { return k == before ? n : block_start_[k]; };
-      const std::size_t b = edge(before * t / nt), e = edge(before * (t + 1) / nt);
-      integrator::kick(particles_, half, b, e);
-      integrator::drift(particles_, dt, b, e);
-      s.displacement2 = structure_changed_ ? 0.0 : list_.displacement2(particles_, b, e);
-      barrier(nt);
-      if (t == 0)
-        s.guard(serial, [&] {
-          move_bodies(half, dt);
-          double d2 = 0.0;
-          for (const auto& o : scratch_)
-            d2 = std::max(d2, o.displacement2);
-          const bool stale = structure_changed_ || list_.stale(particles_, bodies_, d2);
-          structure_changed_ = true; // until done: after an exception the next step rebuilds
-          if (stale)
-            rebuild();
-        });
-      barrier(nt);
-      if (scratch_[0].error[serial])
-        return;
-      const std::size_t blocks = block_pairs_.size() - 1, first = blocks * t / nt,
-                        last = blocks * (t + 1) / nt;
-      s.guard(phase_1, [&] {
-        for (std::size_t k = first; k < last; ++k)
-          force_block(k, s);
-      });
-      barrier(nt);
-      if (std::any_of(scratch_.begin(), scratch_.end(),
-                      [](const auto& o) { return o.error[phase_1]; }))
-        return;
-      s.guard(phase_2, [&] {
-        for (std::size_t k = first; k < last; ++k)
-          finish_block(k, half, s);
-      });
-    };
-    if (threads == 1)
-      phases(0, 1);
-    else
-      in_parallel(threads, phases);
-    for (auto& s : scratch_)
-      for (const auto& error : s.error)
-        if (error)
-          std::rethrow_exception(error);
-    structure_changed_ = false;
-    for (auto& b : bodies_)
-      b.ball.force.setZero();
-    for (const auto c : body_pairs_)
-      if (list_.open[c])
-        bodies_[list_.pairs[c].j].ball.force -= body_force_[c];
-    for (auto& b : bodies_)
-      if (b.kind == body::shape::sphere && !b.ball.fixed)
-        b.ball.velocity += half * (b.ball.force / b.ball.mass + options_.gravity);
-    process_events();
+    if (!set_up_) {
+      // F(0), for the first kick of velocity Verlet: the same parts with dt = 0 move nothing
+      // and add no energy. The contacts of the initial configuration are real (a bed read from
+      // a data file keeps its forces); the overlap baseline is for particles inserted later.
+      advance(0.0, false);
+      set_up_ = true;
+    }
+    advance(dt_, options_.overlap_baseline);
     time_ += dt_;
     ++steps_;
     between_steps();
@@ -460,6 +409,78 @@ private:
       dt_ = 1e-6; // no particles yet: any step, recomputed when some enter
   }
 
+  /// One step of length dt (0: the forces now, moving nothing), parts 1–3 at the top; with
+  /// `baseline` contacts that begin overlapped start from that overlap (contact_law.hpp).
+  void advance(double dt, bool baseline) {
+    const double half = 0.5 * dt;
+    const std::size_t n = particles_.slots();
+    // Kick and drift take the blocks of the last rebuild (one before the first); the force loop
+    // those after this step's rebuild, if any. One block: one thread.
+    const std::size_t before = std::max<std::size_t>(1, block_start_.size() - 1);
+    const int threads = before > 1 ? options_.threads : 1;
+    scratch_.resize(std::size_t(threads));
+    for (auto& s : scratch_)
+      s.clear();
+    // One parallel region per step (a barrier costs less than a region, and each thread keeps
+    // its particles in its core's cache from the first kick to the second). Each part keeps its
+    // own errors, so that a check after a barrier reads nothing the next part writes.
+    auto phases = [&](std::size_t t, std::size_t nt) {
+      auto& s = scratch_[t];
+      const auto edge = [&](std::size_t k) { return k == before ? n : block_start_[k]; };
+      const std::size_t b = edge(before * t / nt), e = edge(before * (t + 1) / nt);
+      integrator::kick(particles_, half, b, e);
+      integrator::drift(particles_, dt, b, e);
+      s.displacement2 = structure_changed_ ? 0.0 : list_.displacement2(particles_, b, e);
+      barrier(nt);
+      if (t == 0)
+        s.guard(serial, [&] {
+          move_bodies(half, dt);
+          double d2 = 0.0;
+          for (const auto& o : scratch_)
+            d2 = std::max(d2, o.displacement2);
+          const bool stale = structure_changed_ || list_.stale(particles_, bodies_, d2);
+          structure_changed_ = true; // until done: after an exception the next step rebuilds
+          if (stale)
+            rebuild();
+        });
+      barrier(nt);
+      if (scratch_[0].error[serial])
+        return;
+      const std::size_t blocks = block_pairs_.size() - 1, first = blocks * t / nt,
+                        last = blocks * (t + 1) / nt;
+      s.guard(phase_1, [&] {
+        for (std::size_t k = first; k < last; ++k)
+          force_block(k, dt, baseline, s);
+      });
+      barrier(nt);
+      if (std::any_of(scratch_.begin(), scratch_.end(),
+                      [](const auto& o) { return o.error[phase_1]; }))
+        return;
+      s.guard(phase_2, [&] {
+        for (std::size_t k = first; k < last; ++k)
+          finish_block(k, half, s);
+      });
+    };
+    if (threads == 1)
+      phases(0, 1);
+    else
+      in_parallel(threads, phases);
+    for (auto& s : scratch_)
+      for (const auto& error : s.error)
+        if (error)
+          std::rethrow_exception(error);
+    structure_changed_ = false;
+    for (auto& b : bodies_)
+      b.ball.force.setZero();
+    for (const auto c : body_pairs_)
+      if (list_.open[c])
+        bodies_[list_.pairs[c].j].ball.force -= body_force_[c];
+    for (auto& b : bodies_)
+      if (b.kind == body::shape::sphere && !b.ball.fixed)
+        b.ball.velocity += half * (b.ball.force / b.ball.mass + options_.gravity);
+    process_events();
+  }
+
   void move_bodies(double half, double dt) {
     for (auto& b : bodies_) {
       vec3 move = vec3::Zero();
@@ -617,7 +638,7 @@ private:
 
   /// Phase 1 for the particles of block b: gravity, then the pairs of its particles in pair
   /// order, added to both particles when j is in the block too (else kept for phase 2).
-  void force_block(std::size_t b, thread_scratch& out) {
+  void force_block(std::size_t b, double dt, bool baseline, thread_scratch& out) {
     const auto p = arrays_now();
     const std::size_t lo = block_start_[b], hi = block_start_[b + 1];
     for (std::size_t k = lo; k < hi; ++k) {
@@ -651,7 +672,7 @@ private:
         out.lane_pairs[loaded++] = active[a];
       if (loaded == 0 || (loaded < contact_law::batch::lanes && a + 1 < count))
         continue;
-      contact_law::evaluate(x, dt_, options_.overlap_baseline);
+      contact_law::evaluate(x, dt, baseline);
       for (int l = 0; l < loaded; ++l) {
         const std::uint32_t c = out.lane_pairs[l];
         if (const status r = finish(c, l, p, x); r != none)
@@ -903,6 +924,7 @@ private:
   std::vector<double> body_stiffness_; // Pa, per body
   energy_split dissipated_;
   double time_ = 0.0, dt_ = 0.0;
+  bool set_up_ = false; // F(0) computed (step)
   double added_mass_ = 0.0, removed_mass_ = 0.0;
   std::size_t steps_ = 0, broken_ = 0;
   std::uint64_t next_uid_ = 1;

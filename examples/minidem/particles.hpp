@@ -45,6 +45,9 @@ public:
   std::vector<std::uint8_t> alive;
   std::vector<dembreak::particle_state> state; // the breakage model's per-particle state
   std::vector<std::uint64_t> origin;           // uid of the particle it was broken from at first
+  // m/s²; an inserted particle's force is its weight until the next force evaluation (the first
+  // kick of velocity Verlet uses it; contacts that begin overlapped start with no force).
+  vec3 gravity = vec3::Zero();
 
   /// Mass and momentum that entered and left through insert and remove (bookkeeping).
   struct flow {
@@ -78,7 +81,7 @@ public:
     position[id] = p.position;
     velocity[id] = p.velocity;
     angular_velocity[id] = p.angular_velocity;
-    force[id].setZero();
+    force[id] = m * gravity;
     torque[id].setZero();
     radius[id] = p.radius;
     mass[id] = m;

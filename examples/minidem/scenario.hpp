@@ -5,6 +5,7 @@
 //   "materials": [{"file": "../materials/copper_ore.json"}],   paths relative to the scenario
 //   "contact": {"restitution": 0.5, "friction": 0.5,           particle–particle
 //               "overlap_baseline": true},                      fragments start force-free
+//                                                  (the initial particles' overlaps are real)
 //   "gravity": [0, 0, -9.81],
 //   "time_step": {"rayleigh_fraction": 0.05} | {"dt": 1e-5},
 //   "skin": 0.001,                                               m

@@ -60,15 +60,18 @@ TEST_CASE("removing a particle ends its contacts; adding a smaller one shortens 
 }
 
 TEST_CASE("a contact that begins overlapped starts from its overlap (placement, SPEC §9)") {
-  // Two spheres at rest inserted 1 mm into each other and into a plate: with the baseline no
-  // force acts, so they stay at rest; without it the overlap repels them. An approach from the
-  // baseline loads the contact like a fresh one: a sphere pushed 1 mm deeper into the plate
-  // starting from a baseline of 1 mm feels the Hertz force of 1 mm, (4/3) E* √R δ^(3/2).
+  // Two spheres at rest inserted between steps (as fragments are) 1 mm into each other and into
+  // a plate: with the baseline no force acts, so they stay at rest; without it the overlap
+  // repels them. An approach from the baseline loads the contact like a fresh one: a sphere
+  // pushed 1 mm deeper into the plate starting from a baseline of 1 mm feels the Hertz force of
+  // 1 mm, (4/3) E* √R δ^(3/2).
   for (const bool baseline : {true, false}) {
     auto o = options(0.5, 0.5, 0.05);
     o.overlap_baseline = baseline;
     engine eng({test_material()}, o);
     eng.add_body(plane_body({0, 0, 0}, {0, 0, 1}, 0.5, 0.5));
+    eng.add_particle({.position = {1, 1, 1}, .radius = radius}); // far away
+    eng.step(); // the initial configuration: its overlaps would be real contacts
     eng.add_particle({.position = {0, 0, radius - 1e-3}, .radius = radius});
     eng.add_particle({.position = {0, 0, 3 * radius - 2e-3}, .radius = radius});
     eng.run(5);
@@ -83,6 +86,8 @@ TEST_CASE("a contact that begins overlapped starts from its overlap (placement, 
   auto o = options(0.5, 0.0, 0.05);
   engine eng({test_material()}, o);
   eng.add_body(plane_body({0, 0, 0}, {0, 0, 1}, 1.0, 0.0));
+  eng.add_particle({.position = {1, 1, 1}, .radius = radius});
+  eng.step();
   const auto id = eng.add_particle({.position = {0, 0, radius - 1e-3}, .radius = radius});
   eng.run(1);
   eng.store().position[id].z() -= 1e-3; // 1 mm deeper, at rest
@@ -90,6 +95,37 @@ TEST_CASE("a contact that begins overlapped starts from its overlap (placement, 
   const double e_star = 1.0 / (2.0 * (1.0 - poisson_ratio * poisson_ratio) / youngs_modulus);
   const double hertz = 4.0 / 3.0 * e_star * std::sqrt(radius) * std::pow(1e-3, 1.5);
   CHECK(eng.store().force[id].z() == doctest::Approx(hertz).epsilon(0.02)); // moved during a step
+}
+
+TEST_CASE("the overlaps of the initial configuration are real contacts from the first kick on") {
+  // Two spheres at rest, 1 µm into each other, no gravity (a bed read from a data file). One
+  // step of velocity Verlet with the law of SPEC §13 by hand: F(0) = (4/3) E* √R* δ0^(3/2),
+  // R* = R/2, m* = m/2; each sphere gets v½ = F(0)/m dt/2 apart, so δ1 = δ0 − 2 v½ dt; then
+  // F(dt) = (4/3) E* √R* δ1^(3/2) − 2 √(5/6) β √(S_n m*) 2 v½ (damping against the
+  // separation), S_n = 2 E* √(R* δ1), and v(dt) = v½ + F(dt)/m dt/2. Without F(0) the first
+  // kick would give about half of that; with the placement baseline, nothing.
+  for (const int threads : {1, 2}) {
+    engine eng({test_material()}, options(0.5, 0.5, 0.05, threads));
+    const double overlap = 1e-6;
+    const auto a = eng.add_particle({.position = {-radius + overlap / 2, 0, 0}, .radius = radius});
+    const auto b = eng.add_particle({.position = {radius - overlap / 2, 0, 0}, .radius = radius});
+    const double dt = eng.time_step(), m = eng.store().mass[a];
+    eng.step();
+    const double e_star = 1.0 / (2.0 * (1.0 - poisson_ratio * poisson_ratio) / youngs_modulus);
+    const double r_star = radius / 2, log_e = std::log(0.5);
+    const double beta = log_e / std::sqrt(log_e * log_e + std::numbers::pi * std::numbers::pi);
+    const auto hertz = [&](double d) {
+      return 4.0 / 3.0 * e_star * std::sqrt(r_star) * d * std::sqrt(d);
+    };
+    const double v_half = hertz(overlap) / m * dt / 2, d1 = overlap - 2 * v_half * dt;
+    const double s_n = 2 * e_star * std::sqrt(r_star * d1);
+    const double f1 =
+        hertz(d1) + 2 * std::sqrt(5.0 / 6.0) * beta * std::sqrt(s_n * m / 2) * 2 * v_half;
+    const double v = v_half + f1 / m * dt / 2;
+    CHECK(std::abs(eng.store().velocity[a].x() / -v - 1.0) < 1e-10); // relative: v is ~1e-5 m/s
+    CHECK(std::abs(eng.store().velocity[b].x() / v - 1.0) < 1e-10);
+    CHECK(eng.contacts() == 1);
+  }
 }
 
 TEST_CASE("two spheres squeezed by a piston gather E_comp = ∫F dδ_i (SPEC §10)") {
@@ -244,11 +280,11 @@ TEST_CASE("1, 2 and 3 threads give bit-identical results (with breakage)") {
 
 TEST_CASE(
     "free particles follow the velocity-Verlet path from the first step on, 1 and 2 threads") {
-  // Velocity Verlet is exact for a constant force once it has started; minidem's first half kick
-  // uses the force at insertion, zero, so after n steps (t = n dt):
-  //   v = v0 + g (t - dt/2),   x = x0 + v0 t + g t²/2 - g dt t/2.
-  // A step that skipped the first kick and drift (as once happened when the blocks were not yet
-  // built) is off by v0 dt.
+  // Velocity Verlet is exact for a constant force: after n steps (t = n dt) v = v0 + g t and
+  // x = x0 + v0 t + g t²/2, also for particles inserted between steps (their force is their
+  // weight until it is evaluated). Without F(0) the first kick would be missing (v off by
+  // g dt/2); a step that skipped the first kick and drift (as once happened when the blocks were
+  // not yet built) is off by v0 dt.
   for (const int threads : {1, 2}) {
     auto o = options(0.5, 0.5, 0.05, threads);
     o.gravity = {0.0, 0.0, -9.81};
@@ -260,15 +296,24 @@ TEST_CASE(
     for (std::size_t k = 0; k < 2500; ++k) // more than one block of the force loop, far apart
       eng.add_particle({.position = start(k), .velocity = v0, .radius = radius});
     const double dt = eng.time_step();
-    for (const int steps : {1, 3}) {
-      while (eng.steps() < std::size_t(steps))
-        eng.step();
-      const double t = dt * steps;
-      for (const std::size_t k : {std::size_t{0}, std::size_t{1249}, std::size_t{2499}}) {
-        const vec3 x = start(k) + v0 * t + 0.5 * o.gravity * t * t - 0.5 * o.gravity * dt * t;
-        CHECK((eng.store().position[k] - x).norm() < 1e-15);
-        CHECK((eng.store().velocity[k] - (v0 + o.gravity * (t - 0.5 * dt))).norm() < 1e-14);
-      }
-    }
+    const auto exact = [&](const vec3& x0, double t) {
+      return std::pair{vec3(x0 + v0 * t + 0.5 * o.gravity * t * t), vec3(v0 + o.gravity * t)};
+    };
+    const auto check = [&](std::size_t k, const vec3& x0, double t) {
+      CAPTURE(k);
+      const auto [x, v] = exact(x0, t);
+      CHECK((eng.store().position[k] - x).norm() < 1e-15);
+      CHECK((eng.store().velocity[k] - v).norm() < 1e-14);
+    };
+    eng.step();
+    const vec3 later_start(0.0, 0.0, 1.0);
+    const auto later =
+        eng.add_particle({.position = later_start, .velocity = v0, .radius = radius});
+    for (const std::size_t k : {std::size_t{0}, std::size_t{1249}, std::size_t{2499}})
+      check(k, start(k), dt);
+    eng.run(2);
+    for (const std::size_t k : {std::size_t{0}, std::size_t{1249}, std::size_t{2499}})
+      check(k, start(k), 3 * dt);
+    check(later, later_start, 2 * dt);
   }
 }
