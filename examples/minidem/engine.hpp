@@ -23,10 +23,11 @@
 //   4. between steps: broken particles are replaced by fragments (apply_pending, after their
 //      remaining contacts are ended), particles that left the bounds are removed (lost), and the
 //      time step follows the smallest particle (a fraction of its Rayleigh time, SPEC §9, §13).
-// Before the first step, parts 1–3 run once with dt = 0 for the forces F(0) of the first kick
-// (as LAMMPS's setup does); the overlaps of the initial configuration are real contacts then.
-// A particle inserted later starts with its weight as its force (particles::insert): its
-// contacts begin from the overlap baseline, with no force.
+// Before the first step that has particles, parts 1–3 run once with dt = 0 for the forces F(0)
+// of the first kick (as LAMMPS's setup does): the overlaps of that initial configuration are
+// real contacts. A particle inserted later starts with its weight as its force
+// (particles::insert); with overlap_baseline its contacts begin from the overlap beyond one
+// step of approach, with no force.
 // With breakage switched off (no enable_breakage) it is a plain DEM.
 #pragma once
 
@@ -73,9 +74,9 @@ struct engine_options {
   // Report the energy of contacts between overlapping siblings (SPEC §9) to the model as impact
   // and compression energy; off by default: it is the release of the placement overlap.
   bool sibling_energy_breaks = false;
-  // Contacts that begin overlapped after the first step (fragments, SPEC §9) start from that
-  // overlap as a baseline (contact_law.hpp), so that placement creates no energy; false: the
-  // full overlap repels. The initial configuration's overlaps always repel (step).
+  // Contacts that begin overlapped (fragments, SPEC §9) start from that overlap as a baseline
+  // (contact_law.hpp), so that placement creates no energy; false: the full overlap repels.
+  // The contacts of the particles present at the first step always repel (step).
   bool overlap_baseline = true;
   std::optional<std::pair<vec3, vec3>> bounds; // m, particles leaving this box are lost
   // Particle ids per block of the force loop; 0: as many blocks as max(1024, ⌈n/8⌉) ids would
@@ -188,7 +189,8 @@ public:
     structure_changed_ = true;
   }
 
-  /// Puts a particle somewhere else between steps, with new velocities; its contacts end first.
+  /// Puts a particle somewhere else between steps, with new velocities; its contacts end first
+  /// and its force is its weight until the next step evaluates it.
   void relocate(std::size_t id, const vec3& position, const vec3& velocity,
                 const vec3& angular_velocity) {
     if (id >= particles_.slots() || !particles_.alive[id])
@@ -213,7 +215,7 @@ public:
       // and add no energy. The contacts of the initial configuration are real (a bed read from
       // a data file keeps its forces); the overlap baseline is for particles inserted later.
       advance(0.0, false);
-      set_up_ = true;
+      set_up_ = particles_.count() > 0; // else the particles added later are the initial ones
     }
     advance(dt_, options_.overlap_baseline);
     time_ += dt_;
@@ -482,6 +484,8 @@ private:
   }
 
   void move_bodies(double half, double dt) {
+    if (!(dt > 0.0))
+      return; // the forces F(0) (step)
     for (auto& b : bodies_) {
       vec3 move = vec3::Zero();
       if (b.kind == body::shape::sphere) {

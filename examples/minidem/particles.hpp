@@ -46,7 +46,8 @@ public:
   std::vector<dembreak::particle_state> state; // the breakage model's per-particle state
   std::vector<std::uint64_t> origin;           // uid of the particle it was broken from at first
   // m/s²; an inserted particle's force is its weight until the next force evaluation (the first
-  // kick of velocity Verlet uses it; contacts that begin overlapped start with no force).
+  // kick of velocity Verlet uses it; with the engine's overlap baseline, contacts that begin
+  // overlapped start with no force).
   vec3 gravity = vec3::Zero();
 
   /// Mass and momentum that entered and left through insert and remove (bookkeeping).

@@ -101,11 +101,19 @@ TEST_CASE("the overlaps of the initial configuration are real contacts from the 
   // Two spheres at rest, 1 µm into each other, no gravity (a bed read from a data file). One
   // step of velocity Verlet with the law of SPEC §13 by hand: F(0) = (4/3) E* √R* δ0^(3/2),
   // R* = R/2, m* = m/2; each sphere gets v½ = F(0)/m dt/2 apart, so δ1 = δ0 − 2 v½ dt; then
-  // F(dt) = (4/3) E* √R* δ1^(3/2) − 2 √(5/6) β √(S_n m*) 2 v½ (damping against the
+  // F(dt) = (4/3) E* √R* δ1^(3/2) + 2 √(5/6) β √(S_n m*) 2 v½ (β < 0: damping against the
   // separation), S_n = 2 E* √(R* δ1), and v(dt) = v½ + F(dt)/m dt/2. Without F(0) the first
-  // kick would give about half of that; with the placement baseline, nothing.
-  for (const int threads : {1, 2}) {
-    engine eng({test_material()}, options(0.5, 0.5, 0.05, threads));
+  // kick would give about half of that; with the placement baseline, nothing. With breakage the
+  // model is told of the contact once (at F(0), not again in the first step). Steps of an empty
+  // engine do not count: the first particles are the initial configuration.
+  for (const int variant : {0, 1, 2}) {
+    CAPTURE(variant);
+    const bool breakage = variant == 1;
+    engine eng({test_material()}, options(0.5, 0.5, 0.05));
+    if (breakage)
+      eng.enable_breakage({weak_ore(1e12)}, {.seed = 1}); // never breaks
+    if (variant == 2)
+      eng.step();
     const double overlap = 1e-6;
     const auto a = eng.add_particle({.position = {-radius + overlap / 2, 0, 0}, .radius = radius});
     const auto b = eng.add_particle({.position = {radius - overlap / 2, 0, 0}, .radius = radius});
@@ -124,7 +132,11 @@ TEST_CASE("the overlaps of the initial configuration are real contacts from the 
     const double v = v_half + f1 / m * dt / 2;
     CHECK(std::abs(eng.store().velocity[a].x() / -v - 1.0) < 1e-10); // relative: v is ~1e-5 m/s
     CHECK(std::abs(eng.store().velocity[b].x() / v - 1.0) < 1e-10);
+    eng.run(2);
     CHECK(eng.contacts() == 1);
+    if (breakage)
+      for (const auto id : {a, b})
+        CHECK(eng.store().state[id].contacts == 1);
   }
 }
 
@@ -282,9 +294,10 @@ TEST_CASE(
     "free particles follow the velocity-Verlet path from the first step on, 1 and 2 threads") {
   // Velocity Verlet is exact for a constant force: after n steps (t = n dt) v = v0 + g t and
   // x = x0 + v0 t + g t²/2, also for particles inserted between steps (their force is their
-  // weight until it is evaluated). Without F(0) the first kick would be missing (v off by
-  // g dt/2); a step that skipped the first kick and drift (as once happened when the blocks were
-  // not yet built) is off by v0 dt.
+  // weight until it is evaluated, which is also what F(0) gives these particles; the test above
+  // covers F(0) with contacts). Without a force for the first kick v is off by g dt/2; a step
+  // that skipped the first kick and drift (as once happened when the blocks were not yet built)
+  // is off by v0 dt.
   for (const int threads : {1, 2}) {
     auto o = options(0.5, 0.5, 0.05, threads);
     o.gravity = {0.0, 0.0, -9.81};
