@@ -84,8 +84,9 @@ foreach(np 1 2)
   add_test(NAME lammps.collision_energy.np${np} COMMAND "${RUN}" collision --np ${np} ${COMMON})
   add_test(NAME lammps.contact_count.np${np} COMMAND "${RUN}" contacts --np ${np} ${COMMON})
   add_test(NAME lammps.contact_count_breakage.np${np} COMMAND "${RUN}" cascade --np ${np} ${COMMON})
+  add_test(NAME lammps.initial_overlap.np${np} COMMAND "${RUN}" overlap --np ${np} ${COMMON})
   list(APPEND LAMMPS_TESTS lammps.collision_energy.np${np} lammps.contact_count.np${np}
-    lammps.contact_count_breakage.np${np})
+    lammps.contact_count_breakage.np${np} lammps.initial_overlap.np${np})
 endforeach()
 # The reference engine for the pellet drops: this build's, or the top-level build's
 # (scripts/test builds build/ before build-lammps).

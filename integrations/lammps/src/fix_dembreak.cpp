@@ -472,14 +472,19 @@ void FixDembreak::normals_of_deepest_contacts(const std::vector<int>& atoms,
 }
 
 void FixDembreak::setup_pre_exchange() {
-  pre_exchange();
+  inserted_at_setup_ = break_pending_anywhere();
 }
 
 void FixDembreak::pre_exchange() {
+  break_pending_anywhere();
+}
+
+bool FixDembreak::break_pending_anywhere() {
   int mine = model_->pending() > 0 ? 1 : 0, any = 0;
   MPI_Allreduce(&mine, &any, 1, MPI_INT, MPI_MAX, world);
   if (any != 0)
     break_pending();
+  return any != 0;
 }
 
 void FixDembreak::close_contacts_of_pending() {

@@ -109,6 +109,10 @@ public:
   [[nodiscard]] double wall_share(int t) const {
     return type_material[static_cast<std::size_t>(t)] >= 0 ? 1.0 : 0.0;
   }
+  /// Whether this run's setup inserted fragments (on any rank): then the contacts that begin in
+  /// the setup start from the placement baseline; else they are the run's initial configuration,
+  /// whose overlaps are real contacts.
+  [[nodiscard]] bool inserted_at_setup() const { return inserted_at_setup_; }
   /// Whether any sibling group exists (then sibling_scale needs a look-up); fixed within a step.
   [[nodiscard]] bool siblings_exist() const { return siblings_exist_; }
   [[nodiscard]] double sibling_scale(int i, int j) {
@@ -133,6 +137,7 @@ private:
   double sibling_scale_slow(int i, int j);
   void initialise_new_atoms();
   void break_pending();
+  bool break_pending_anywhere();
   void close_contacts_of_pending();
   void write_files();
   void add_compression();
@@ -145,6 +150,7 @@ private:
   std::vector<FixDembreakWall*> walls_;
   std::string prefix_;
   bool siblings_exist_ = false;
+  bool inserted_at_setup_ = false;
   std::vector<double> work_;       // per atom: this step's compression work (J), SPEC §10
   std::vector<char> compressible_; // per atom: ≥ 2 contacts at the start of this step
   std::vector<double> shares_;     // (ntypes + 1)²: δ_i/δ by type pair, row ti

@@ -123,9 +123,11 @@ void FixDembreakWall::post_force(int) {
   int atoms[law::batch::lanes];
   int loaded = 0;
   // A run's setup is no time step: contacts open and close, forces come from the stored
-  // state, but δ_t and the energies do not advance (dt = 0, nothing stored).
+  // state, but δ_t and the energies do not advance (dt = 0). Contacts that begin in the setup
+  // are real (their history is stored) unless the setup inserted fragments (as the pair style).
+  const bool baseline = !setup || (fix_ != nullptr && fix_->inserted_at_setup());
   const auto finish = [&] {
-    law::evaluate(lanes, setup ? 0.0 : dt, true);
+    law::evaluate(lanes, setup ? 0.0 : dt, baseline);
     for (int l = 0; l < loaded; l++) {
       const int i = atoms[l];
       double* s = &slots_[static_cast<std::size_t>(i) * slot_size];
@@ -144,7 +146,7 @@ void FixDembreakWall::post_force(int) {
       }
       if (!touching && fix_ != nullptr)
         fix_->begin({.first = fix_->body(i), .second = wall, .normal = n});
-      if (!setup)
+      if (!setup || !touching)
         dembreak_lammps::store_lane(lanes, l, s);
       s[slot_size - 1] = 1.0;
       if (work != nullptr) // SPEC §10: the full overlap against geometry

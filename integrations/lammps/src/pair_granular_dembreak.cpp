@@ -200,9 +200,12 @@ void PairGranularDembreak::compute(int eflag, int vflag) {
   } pairs[law::batch::lanes];
   int loaded = 0;
   // A run's setup is no time step: contacts open and close, forces come from the stored state,
-  // but δ_t and the energies do not advance (dt = 0, nothing stored).
+  // but δ_t and the energies do not advance (dt = 0). Contacts that begin in the setup are the
+  // run's initial configuration, real contacts whose history is stored (unless the setup
+  // inserted fragments: then they start from the placement baseline); the others keep theirs.
+  const bool baseline = !setup || (fix_ != nullptr && fix_->inserted_at_setup());
   const auto finish = [&] {
-    law::evaluate(lanes, setup ? 0.0 : dt, true);
+    law::evaluate(lanes, setup ? 0.0 : dt, baseline);
     for (int l = 0; l < loaded; l++) {
       const auto [i, j, jj] = pairs[l];
       int& touch = firsttouch[i][jj];
@@ -223,7 +226,7 @@ void PairGranularDembreak::compute(int eflag, int vflag) {
         fix_->begin({.first = fix_->body(i),
                      .second = fix_->body(j),
                      .normal = law::batch::at(lanes.normal, l)});
-      if (!setup)
+      if (!setup || touch == 0)
         dembreak_lammps::store_lane(lanes, l, slot);
       touch = 1;
       // SPEC §10: each owned side's work, summed per atom (fix dembreak hands the sums to the

@@ -15,6 +15,10 @@
   run.py pellets   --lmp LMP --plugin SO --np N --root REPO --embed EMBED
       80 pellets dropped 10 times from 8 m (SPEC §12, IV.2): cumulative broken per impact vs the
       library's analytic drop test with the dissipated energy LAMMPS measured.
+  run.py overlap   --lmp LMP --plugin SO --np N --root REPO
+      two spheres 1 µm into each other and one 1 µm into a wall, at rest, no gravity (a bed
+      read from a data file): the initial overlaps are real contacts from the first kick on;
+      v after one step against one velocity-Verlet step of SPEC §13 by hand.
   run.py restart   --lmp LMP --plugin SO --np N --root REPO
       the breakage scenario through write_restart / read_restart vs one run.
   run.py impactor  --lmp LMP --plugin SO --root REPO [--np-list 1 2]
@@ -119,6 +123,63 @@ def collision(args):
         raise SystemExit(f"FAIL: relative error {errors[0]:.3g} > 1e-3 at dt = 1e-6 s")
     if not errors[1] < errors[0]:
         raise SystemExit("FAIL: the error does not shrink with dt")
+    print("PASS")
+
+
+OVERLAP = HEADER + """boundary f f f
+region box block -0.1 0.1 -0.1 0.1 -0.1 0.1
+create_box 1 box
+create_atoms 1 single ${x1} 0 0
+create_atoms 1 single ${x2} 0 0
+create_atoms 1 single 0.08 0 ${z3}
+set atom * diameter ${d}
+set atom * density ${rho}
+plugin load ${plugin}
+pair_style granular/dembreak
+pair_coeff * * ${E} ${nu} ${e} 0.3
+fix B all dembreak ${material} seed 1
+fix W all dembreak/wall zplane lo ${wall} ${E} ${nu} ${e} 0.3
+fix I all nve/sphere
+timestep ${dt}
+run 1
+print "RESULT v1 $(vx[1]:%.17g) v2 $(vx[2]:%.17g) v3 $(vz[3]:%.17g) m $(mass[1]:%.17g)"
+"""
+
+
+def overlap(args):
+    """Expected: F(0) = (4/3) E* √R* δ0^(3/2) gives v½ = F(0)/m dt/2 (each sphere of the pair;
+    the wall does not move); δ1 = δ0 − (2 or 1) v½ dt; F(dt) = (4/3) E* √R* δ1^(3/2) +
+    2 √(5/6) β √(S_n m*) v_n, S_n = 2 E* √(R* δ1), v_n = (2 or 1) v½ (β < 0: damping against
+    the separation); v(dt) = v½ + F(dt)/m dt/2. Pair: R* = R/2, m* = m/2; wall: R* = R, m* = m.
+    Without F(0) the first kick would give about half of that; with the baseline, nothing."""
+    material = os.path.join(HERE, "materials", "unbreakable.json")
+    d, rho, E, nu, e, dt, delta, wall = 0.04, 4000.0, 5e9, 0.25, 0.5, 1e-6, 1e-6, -0.05
+    r = d / 2
+    with tempfile.TemporaryDirectory() as w:
+        out = run_lammps(args, args.np, OVERLAP, w, {
+            "plugin": args.plugin, "material": material, "d": d, "rho": rho, "E": E, "nu": nu,
+            "e": e, "dt": dt, "wall": wall, "x1": -r + delta / 2, "x2": r - delta / 2,
+            "z3": wall + r - delta})
+    got = results(out)[-1]
+    m = rho * 4.0 / 3.0 * math.pi * r ** 3
+    e_star = E / (2.0 * (1.0 - nu * nu))  # the wall has the particles' E and ν
+    beta = math.log(e) / math.sqrt(math.log(e) ** 2 + math.pi ** 2)
+
+    def velocity(r_star, m_star, movers):
+        hertz = lambda x: 4.0 / 3.0 * e_star * math.sqrt(r_star) * x ** 1.5
+        v_half = hertz(delta) / m * dt / 2
+        d1 = delta - movers * v_half * dt
+        s_n = 2 * e_star * math.sqrt(r_star * d1)
+        f1 = hertz(d1) + 2 * math.sqrt(5.0 / 6.0) * beta * math.sqrt(s_n * m_star) * movers * v_half
+        return v_half + f1 / m * dt / 2
+
+    pair, plane = velocity(r / 2, m / 2, 2), velocity(r, m, 1)
+    print(f"mass {got['m']:.12g} (expected {m:.12g}); v1 {got['v1']:.12g} v2 {got['v2']:.12g} "
+          f"(expected -/+{pair:.12g}); v3 {got['v3']:.12g} (expected {plane:.12g})")
+    for name, value, expected in (("v1", got["v1"], -pair), ("v2", got["v2"], pair),
+                                  ("v3", got["v3"], plane), ("mass", got["m"], m)):
+        if abs(value / expected - 1.0) > 1e-9:
+            raise SystemExit(f"FAIL: {name} = {value:.12g}, expected {expected:.12g}")
     print("PASS")
 
 
@@ -472,7 +533,7 @@ def breakage(args):
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("case", choices=["collision", "contacts", "breakage", "cascade", "pellets",
-                                     "restart", "impactor"])
+                                     "restart", "impactor", "overlap"])
     ap.add_argument("--lmp", required=True)
     ap.add_argument("--plugin", required=True)
     ap.add_argument("--root", required=True)
@@ -489,10 +550,10 @@ def main():
     if args.steps == 0:
         args.steps = {"collision": 0, "contacts": 20000, "breakage": 8000, "cascade": 4000,
                       "pellets": 0, "restart": 4000,
-                      "impactor": 0}[args.case]
+                      "impactor": 0, "overlap": 0}[args.case]
     {"collision": collision, "contacts": contacts, "breakage": breakage,
      "cascade": cascade, "pellets": pellets, "restart": restart,
-     "impactor": impactor}[args.case](args)
+     "impactor": impactor, "overlap": overlap}[args.case](args)
 
 
 if __name__ == "__main__":
