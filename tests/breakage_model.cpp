@@ -488,6 +488,20 @@ TEST_CASE("the event log writes CSV with a header and one row per event") {
   CHECK(std::count(breakages.begin(), breakages.end(), '\n') == 2);
   CHECK(breakages.find(",impact\n") != std::string::npos);
   CHECK(std::count(damages.begin(), damages.end(), '\n') == 2);
+
+  // take_log hands the records over and starts an empty log; later events go to the new one.
+  const auto taken = model.take_log();
+  CHECK(taken.breakages.size() == 1);
+  CHECK(taken.damages.size() == 1);
+  CHECK(taken.breakages[0].uid == 5);
+  CHECK(model.log().breakages.empty());
+  CHECK(model.log().damages.empty());
+  const auto other = s.add(20e-3, density);
+  model.on_particle_created(s, other, 6);
+  hit(model, s, other, 50.0);
+  model.apply_pending(s);
+  REQUIRE(model.log().breakages.size() == 1);
+  CHECK(model.log().breakages[0].uid == 6);
 }
 
 TEST_CASE("bad input from a host is rejected with a clear error and changes nothing") {

@@ -29,6 +29,7 @@
 #include <ostream>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "appearance.hpp"
@@ -325,6 +326,9 @@ public:
   [[nodiscard]] const mass_balance::ledger& ledger() const noexcept { return ledger_; }
   [[nodiscard]] const mass_balance::bank& fines() const noexcept { return fines_; }
   [[nodiscard]] const event_log& log() const noexcept { return log_; }
+  /// Moves the records out and leaves the log empty: a long run can write them out now and
+  /// then instead of keeping them all (or set model_options::log_events = false).
+  [[nodiscard]] event_log take_log() noexcept { return std::exchange(log_, {}); }
   [[nodiscard]] const model_options& options() const noexcept { return options_; }
   [[nodiscard]] const families::family_table& table(std::size_t m) const {
     return materials_.at(m).table;
