@@ -502,6 +502,7 @@ TEST_CASE("the event log writes CSV with a header and one row per event") {
   model.apply_pending(s);
   REQUIRE(model.log().breakages.size() == 1);
   CHECK(model.log().breakages[0].uid == 6);
+  CHECK(model.log().damages.empty());
 }
 
 TEST_CASE("bad input from a host is rejected with a clear error and changes nothing") {

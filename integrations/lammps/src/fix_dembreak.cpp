@@ -621,6 +621,7 @@ double FixDembreak::compute_vector(int n) {
 }
 
 void FixDembreak::post_run() {
+  inserted_at_setup_ = false; // setups without setup_pre_exchange (run every, minimize) follow
   if (!prefix_.empty())
     write_files();
 }

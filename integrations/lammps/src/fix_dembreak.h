@@ -109,9 +109,9 @@ public:
   [[nodiscard]] double wall_share(int t) const {
     return type_material[static_cast<std::size_t>(t)] >= 0 ? 1.0 : 0.0;
   }
-  /// Whether this run's setup inserted fragments (on any rank): then the contacts that begin in
-  /// the setup start from the placement baseline; else they are the run's initial configuration,
-  /// whose overlaps are real contacts.
+  /// Whether this run's setup broke particles (on any rank; only meaningful during the setup):
+  /// then every contact that begins in the setup starts from the placement baseline; else they
+  /// are the run's initial configuration, whose overlaps are real contacts.
   [[nodiscard]] bool inserted_at_setup() const { return inserted_at_setup_; }
   /// Whether any sibling group exists (then sibling_scale needs a look-up); fixed within a step.
   [[nodiscard]] bool siblings_exist() const { return siblings_exist_; }

@@ -16,9 +16,10 @@
       80 pellets dropped 10 times from 8 m (SPEC §12, IV.2): cumulative broken per impact vs the
       library's analytic drop test with the dissipated energy LAMMPS measured.
   run.py overlap   --lmp LMP --plugin SO --np N --root REPO
-      two spheres 1 µm into each other and one 1 µm into a wall, at rest, no gravity (a bed
-      read from a data file): the initial overlaps are real contacts from the first kick on;
-      v after one step against one velocity-Verlet step of SPEC §13 by hand.
+      two spheres 1 µm into each other and one 1 µm into a wall, at rest, no gravity (as a bed
+      read from a data file would be): the initial overlaps are real contacts from the first
+      kick on; v after one step against one velocity-Verlet step of SPEC §13 by hand. On 2
+      ranks the box is split at x = 0, between the two spheres (ghost atoms).
   run.py restart   --lmp LMP --plugin SO --np N --root REPO
       the breakage scenario through write_restart / read_restart vs one run.
   run.py impactor  --lmp LMP --plugin SO --root REPO [--np-list 1 2]
@@ -127,6 +128,7 @@ def collision(args):
 
 
 OVERLAP = HEADER + """boundary f f f
+processors * 1 1
 region box block -0.1 0.1 -0.1 0.1 -0.1 0.1
 create_box 1 box
 create_atoms 1 single ${x1} 0 0
@@ -178,7 +180,7 @@ def overlap(args):
           f"(expected -/+{pair:.12g}); v3 {got['v3']:.12g} (expected {plane:.12g})")
     for name, value, expected in (("v1", got["v1"], -pair), ("v2", got["v2"], pair),
                                   ("v3", got["v3"], plane), ("mass", got["m"], m)):
-        if abs(value / expected - 1.0) > 1e-9:
+        if not abs(value / expected - 1.0) <= 1e-9:  # NaN fails too
             raise SystemExit(f"FAIL: {name} = {value:.12g}, expected {expected:.12g}")
     print("PASS")
 
