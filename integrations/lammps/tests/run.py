@@ -18,8 +18,9 @@
   run.py overlap   --lmp LMP --plugin SO --np N --root REPO
       two spheres 1 µm into each other and one 1 µm into a wall, at rest, no gravity (as a bed
       read from a data file would be): the initial overlaps are real contacts from the first
-      kick on; v after one step against one velocity-Verlet step of SPEC §13 by hand. On 2
-      ranks the box is split at x = 0, between the two spheres (ghost atoms).
+      kick on; v after one step against one velocity-Verlet step of SPEC §13 by hand. Then the
+      pair approaching through a whole contact: initial kinetic + elastic energy = dissipated +
+      left, 1e-3. On 2 ranks the box is split at x = 0, between the two spheres (ghost atoms).
   run.py restart   --lmp LMP --plugin SO --np N --root REPO
       the breakage scenario through write_restart / read_restart vs one run.
   run.py impactor  --lmp LMP --plugin SO --root REPO [--np-list 1 2]
@@ -147,6 +148,32 @@ run 1
 print "RESULT v1 $(vx[1]:%.17g) v2 $(vx[2]:%.17g) v3 $(vz[3]:%.17g) m $(mass[1]:%.17g)"
 """
 
+# The same pair, approaching, through the whole contact (no wall, no third sphere).
+OVERLAP_ENERGY = HEADER + """boundary f f f
+processors * 1 1
+region box block -0.1 0.1 -0.1 0.1 -0.1 0.1
+create_box 1 box
+create_atoms 1 single ${x1} 0 0
+create_atoms 1 single ${x2} 0 0
+set atom * diameter ${d}
+set atom * density ${rho}
+set atom 1 vx ${v}
+set atom 2 vx -${v}
+plugin load ${plugin}
+pair_style granular/dembreak
+pair_coeff * * ${E} ${nu} ${e} 0.3
+fix B all dembreak ${material} seed 1
+fix I all nve/sphere
+timestep ${dt}
+compute ke all ke
+compute rot all erotate/sphere
+variable ek equal c_ke+c_rot
+thermo_style custom step v_ek f_B[10]
+thermo ${n}
+run ${n}
+print "RESULT ke $(v_ek:%.17g) dissipated $(f_B[10]:%.17g) ends $(f_B[7])"
+"""
+
 
 def overlap(args):
     """Expected: F(0) = (4/3) E* √R* δ0^(3/2) gives v½ = F(0)/m dt/2 (each sphere of the pair;
@@ -182,6 +209,28 @@ def overlap(args):
                                   ("v3", got["v3"], plane), ("mass", got["m"], m)):
         if not abs(value / expected - 1.0) <= 1e-9:  # NaN fails too
             raise SystemExit(f"FAIL: {name} = {value:.12g}, expected {expected:.12g}")
+
+    # Through the whole contact: the kinetic energy plus the elastic energy of the initial
+    # overlap, (8/15) E* √R* δ0^(5/2), is what is dissipated and what is left (to the
+    # integrator's O(dt²), 1e-3 as in `collision`). If the setup did not store F(0), the first
+    # trapezoid would miss ½ F_nd(0)·Δx (2.3e-3, measured with the store at setup removed);
+    # with the baseline the elastic energy (about half of the total) would never come back.
+    delta0, v = 4e-5, 0.1
+    with tempfile.TemporaryDirectory() as w:
+        out = run_lammps(args, args.np, OVERLAP_ENERGY, w, {
+            "plugin": args.plugin, "material": material, "d": d, "rho": rho, "E": E, "nu": nu,
+            "e": e, "dt": dt, "v": v, "x1": -r + delta0 / 2, "x2": r - delta0 / 2,
+            "n": 3000})
+    got = results(out)[-1]
+    elastic = 8.0 / 15.0 * e_star * math.sqrt(r / 2) * delta0 ** 2.5
+    start = 2 * 0.5 * m * v * v + elastic
+    err = abs(got["dissipated"] + got["ke"] - start) / got["dissipated"]
+    print(f"initial kinetic + elastic {start:.9g} J (elastic {elastic:.9g}); left {got['ke']:.9g} J, "
+          f"dissipated {got['dissipated']:.9g} J; relative error {err:.3g}; ends {got['ends']:g}")
+    if got["ends"] != 2:
+        raise SystemExit("FAIL: expected the contact to end (one end per side)")
+    if not err <= 1e-3:
+        raise SystemExit(f"FAIL: energy balance off by {err:.3g} > 1e-3")
     print("PASS")
 
 
