@@ -199,8 +199,7 @@ public:
     particles_.position[id] = position;
     particles_.velocity[id] = velocity;
     particles_.angular_velocity[id] = angular_velocity;
-    particles_.force[id] = particles_.mass[id] * options_.gravity; // as particles::insert
-    particles_.torque[id].setZero();
+    particles_.start_force(id);
     structure_changed_ = true;
   }
 

@@ -82,10 +82,9 @@ public:
     position[id] = p.position;
     velocity[id] = p.velocity;
     angular_velocity[id] = p.angular_velocity;
-    force[id] = m * gravity;
-    torque[id].setZero();
     radius[id] = p.radius;
     mass[id] = m;
+    start_force(id);
     inverse_mass[id] = 1.0 / m;
     inverse_inertia[id] = 2.5 / (m * p.radius * p.radius);
     material[id] = p.material;
@@ -95,6 +94,12 @@ public:
     inserted.mass += m;
     inserted.momentum += m * p.velocity;
     return id;
+  }
+
+  /// The force of a particle just inserted or moved: its weight, no torque (see gravity).
+  void start_force(std::size_t id) {
+    force[id] = mass[id] * gravity;
+    torque[id].setZero();
   }
 
   /// Frees the slot of particle `id`.
