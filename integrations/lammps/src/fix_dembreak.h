@@ -113,6 +113,11 @@ public:
   /// then every contact that begins in the setup starts from the placement baseline; else they
   /// are the run's initial configuration, whose overlaps are real contacts.
   [[nodiscard]] bool inserted_at_setup() const { return inserted_at_setup_; }
+  /// Whether the contacts that begin now start from the placement baseline (the contact law's
+  /// `baseline`): always in a step; in a setup only if it broke particles (inserted_at_setup).
+  [[nodiscard]] static bool placement_baseline(const FixDembreak* fix, bool setup) {
+    return !setup || (fix != nullptr && fix->inserted_at_setup());
+  }
   /// Whether any sibling group exists (then sibling_scale needs a look-up); fixed within a step.
   [[nodiscard]] bool siblings_exist() const { return siblings_exist_; }
   [[nodiscard]] double sibling_scale(int i, int j) {

@@ -125,7 +125,7 @@ void FixDembreakWall::post_force(int) {
   // A run's setup is no time step: contacts open and close, forces come from the stored
   // state, but δ_t and the energies do not advance (dt = 0). Contacts that begin in the setup
   // are real (their history is stored) unless the setup inserted fragments (as the pair style).
-  const bool baseline = !setup || (fix_ != nullptr && fix_->inserted_at_setup());
+  const bool baseline = FixDembreak::placement_baseline(fix_, setup);
   const auto finish = [&] {
     law::evaluate(lanes, setup ? 0.0 : dt, baseline);
     for (int l = 0; l < loaded; l++) {

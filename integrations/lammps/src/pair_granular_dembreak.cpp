@@ -203,7 +203,7 @@ void PairGranularDembreak::compute(int eflag, int vflag) {
   // but δ_t and the energies do not advance (dt = 0). Contacts that begin in the setup are the
   // run's initial configuration, real contacts whose history is stored (unless the setup
   // inserted fragments: then they start from the placement baseline); the others keep theirs.
-  const bool baseline = !setup || (fix_ != nullptr && fix_->inserted_at_setup());
+  const bool baseline = FixDembreak::placement_baseline(fix_, setup);
   const auto finish = [&] {
     law::evaluate(lanes, setup ? 0.0 : dt, baseline);
     for (int l = 0; l < loaded; l++) {

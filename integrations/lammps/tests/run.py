@@ -128,20 +128,25 @@ def collision(args):
     print("PASS")
 
 
-OVERLAP = HEADER + """boundary f f f
+# Two spheres at x1 and x2 in a closed box split at x = 0 on 2 ranks (then they are ghosts of
+# each other); what comes between the atoms and the law is the case's.
+OVERLAP_BOX = HEADER + """boundary f f f
 processors * 1 1
 region box block -0.1 0.1 -0.1 0.1 -0.1 0.1
 create_box 1 box
 create_atoms 1 single ${x1} 0 0
 create_atoms 1 single ${x2} 0 0
-create_atoms 1 single 0.08 0 ${z3}
-set atom * diameter ${d}
-set atom * density ${rho}
-plugin load ${plugin}
+"""
+OVERLAP_LAW = """plugin load ${plugin}
 pair_style granular/dembreak
 pair_coeff * * ${E} ${nu} ${e} 0.3
 fix B all dembreak ${material} seed 1
-fix W all dembreak/wall zplane lo ${wall} ${E} ${nu} ${e} 0.3
+"""
+
+OVERLAP = OVERLAP_BOX + """create_atoms 1 single 0.08 0 ${z3}
+set atom * diameter ${d}
+set atom * density ${rho}
+""" + OVERLAP_LAW + """fix W all dembreak/wall zplane lo ${wall} ${E} ${nu} ${e} 0.3
 fix I all nve/sphere
 timestep ${dt}
 run 1
@@ -149,21 +154,11 @@ print "RESULT v1 $(vx[1]:%.17g) v2 $(vx[2]:%.17g) v3 $(vz[3]:%.17g) m $(mass[1]:
 """
 
 # The same pair, approaching, through the whole contact (no wall, no third sphere).
-OVERLAP_ENERGY = HEADER + """boundary f f f
-processors * 1 1
-region box block -0.1 0.1 -0.1 0.1 -0.1 0.1
-create_box 1 box
-create_atoms 1 single ${x1} 0 0
-create_atoms 1 single ${x2} 0 0
-set atom * diameter ${d}
+OVERLAP_ENERGY = OVERLAP_BOX + """set atom * diameter ${d}
 set atom * density ${rho}
 set atom 1 vx ${v}
 set atom 2 vx -${v}
-plugin load ${plugin}
-pair_style granular/dembreak
-pair_coeff * * ${E} ${nu} ${e} 0.3
-fix B all dembreak ${material} seed 1
-fix I all nve/sphere
+""" + OVERLAP_LAW + """fix I all nve/sphere
 timestep ${dt}
 compute ke all ke
 compute rot all erotate/sphere
@@ -184,10 +179,11 @@ def overlap(args):
     material = os.path.join(HERE, "materials", "unbreakable.json")
     d, rho, E, nu, e, dt, delta, wall = 0.04, 4000.0, 5e9, 0.25, 0.5, 1e-6, 1e-6, -0.05
     r = d / 2
+    common = {"plugin": args.plugin, "material": material, "d": d, "rho": rho, "E": E, "nu": nu,
+              "e": e, "dt": dt}
     with tempfile.TemporaryDirectory() as w:
         out = run_lammps(args, args.np, OVERLAP, w, {
-            "plugin": args.plugin, "material": material, "d": d, "rho": rho, "E": E, "nu": nu,
-            "e": e, "dt": dt, "wall": wall, "x1": -r + delta / 2, "x2": r - delta / 2,
+            **common, "wall": wall, "x1": -r + delta / 2, "x2": r - delta / 2,
             "z3": wall + r - delta})
     got = results(out)[-1]
     m = rho * 4.0 / 3.0 * math.pi * r ** 3
@@ -218,9 +214,7 @@ def overlap(args):
     delta0, v = 4e-5, 0.1
     with tempfile.TemporaryDirectory() as w:
         out = run_lammps(args, args.np, OVERLAP_ENERGY, w, {
-            "plugin": args.plugin, "material": material, "d": d, "rho": rho, "E": E, "nu": nu,
-            "e": e, "dt": dt, "v": v, "x1": -r + delta0 / 2, "x2": r - delta0 / 2,
-            "n": 3000})
+            **common, "v": v, "x1": -r + delta0 / 2, "x2": r - delta0 / 2, "n": 3000})
     got = results(out)[-1]
     elastic = 8.0 / 15.0 * e_star * math.sqrt(r / 2) * delta0 ** 2.5
     start = 2 * 0.5 * m * v * v + elastic
