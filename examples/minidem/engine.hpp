@@ -644,12 +644,13 @@ private:
   void force_block(std::size_t b, double dt, bool baseline, thread_scratch& out) {
     const auto p = arrays_now();
     const std::size_t lo = block_start_[b], hi = block_start_[b + 1];
+    double* const work = model_ ? compression_work_.data() : nullptr; // SPEC §10, with breakage
     for (std::size_t k = lo; k < hi; ++k) {
       p.force[k] = p.alive[k] ? vec3(p.mass[k] * options_.gravity) : vec3::Zero();
       p.torque[k].setZero();
+      if (work)
+        work[k] = 0.0;
     }
-    if (model_)
-      std::fill(compression_work_.begin() + lo, compression_work_.begin() + hi, 0.0);
     // The pairs to evaluate (see evaluated), found without branches.
     auto& active = out.active;
     if (active.size() < block_pairs_[b + 1] - block_pairs_[b])
@@ -688,8 +689,8 @@ private:
           p.force[e.i][k] += x.force[k][l];
           p.torque[e.i][k] += x.lever[k][l];
         }
-        if (model_) // 0 unless loading: no branch on it, it is unpredictable
-          compression_work_[e.i] += x.work_i[l];
+        if (work) // 0 unless loading: no branch on it, it is unpredictable
+          work[e.i] += x.work_i[l];
         if (e.with_body) {
           body_force_[c] = x.at(x.force, l);
         } else if (e.j < hi) {
@@ -697,8 +698,8 @@ private:
             p.force[e.j][k] -= x.force[k][l];
             p.torque[e.j][k] += x.lever[k][l];
           }
-          if (model_)
-            compression_work_[e.j] += x.work_j[l];
+          if (work)
+            work[e.j] += x.work_j[l];
         } else {
           cross_[cross_slot_[c]] = {x.at(x.force, l), x.at(x.lever, l), x.work_j[l]};
         }
@@ -712,13 +713,14 @@ private:
   void finish_block(std::size_t b, double half, thread_scratch& out) {
     auto& p = particles_;
     const std::size_t lo = block_start_[b], hi = block_start_[b + 1];
+    model_type* const model = model_.get();
     for (std::size_t k = lo; k < hi; ++k) {
+      double work = 0.0; // J, of the pairs from earlier blocks (SPEC §10)
       for (std::uint32_t q = cross_start_[k]; q < cross_start_[k + 1]; ++q) {
         auto& r = cross_[q]; // zero unless touching: cleared here for the next step
         p.force[k] -= r.force;
         p.torque[k] += r.lever;
-        if (model_)
-          compression_work_[k] += r.work;
+        work += r.work;
         r = {};
       }
       p.torque[k] *= -p.radius[k];
@@ -726,7 +728,7 @@ private:
       // Also with no work: whether a particle loads this step is unpredictable, and adding
       // nothing changes nothing (with end_of_loading a particle past Ef·m_p is reported again,
       // which is harmless).
-      if (model_ && model_->add_compression(p, k, compression_work_[k]))
+      if (model && model->add_compression(p, k, compression_work_[k] + work))
         out.reached.push_back(k); // acted on after the loop
     }
   }
