@@ -89,14 +89,19 @@ struct pair_constants {
 /// What a contact remembers between steps.
 struct history {
   vec3 tangential_displacement = vec3::Zero(); // m, δ_t
-  vec3 normal_damping_force = vec3::Zero();    // N, F_nd·n of the last step (for the trapezoid)
-  vec3 tangential_force = vec3::Zero();        // N, F_t of the last step
   double e_norm = 0.0;                         // J, normal dissipated energy so far
   double e_tang = 0.0;                         // J, tangential dissipated energy so far
-  double overlap = 0.0;                        // m, δ of the last step
+  double overlap = 0.0;                        // m, δ of the last step; > 0 exactly when touching
   double baseline = 0.0;                       // m, δ0 of a contact that began overlapped
-  bool touching = false;
+  // F_nd·n and F_t of the last step, N. They enter only the trapezoid of the energies, as its
+  // first half-term, so single precision costs a relative 6e-8 of one step's work; it makes the
+  // history 80 bytes instead of 112, which a dense bed streams from memory every step.
+  Eigen::Vector3f normal_damping_force = Eigen::Vector3f::Zero();
+  Eigen::Vector3f tangential_force = Eigen::Vector3f::Zero();
+
+  [[nodiscard]] bool touching() const { return overlap > 0.0; }
 };
+static_assert(sizeof(history) == 80, "the history is what a dense bed streams: keep it small");
 
 /// Up to `lanes` contacts of one step side by side, as structure of arrays: the host gathers
 /// them (load_pair or load_body, the shares, load_history), evaluate() computes all lanes in one
@@ -150,14 +155,13 @@ struct batch {
     ftx[l] = h.tangential_force.x(), fty[l] = h.tangential_force.y();
     ftz[l] = h.tangential_force.z();
     e_norm[l] = h.e_norm, e_tang[l] = h.e_tang, overlap[l] = h.overlap, baseline[l] = h.baseline;
-    touching[l] = h.touching ? 1.0 : 0.0;
+    touching[l] = h.touching() ? 1.0 : 0.0;
   }
   void store_history(int l, history& h) const {
     h.tangential_displacement = {tx[l], ty[l], tz[l]};
-    h.normal_damping_force = {ndx[l], ndy[l], ndz[l]};
-    h.tangential_force = {ftx[l], fty[l], ftz[l]};
+    h.normal_damping_force = vec3(ndx[l], ndy[l], ndz[l]).cast<float>();
+    h.tangential_force = vec3(ftx[l], fty[l], ftz[l]).cast<float>();
     h.e_norm = e_norm[l], h.e_tang = e_tang[l], h.overlap = overlap[l], h.baseline = baseline[l];
-    h.touching = touching[l] != 0.0;
   }
   /// The part of load_pair and load_body they share: motion, normal-force scale, constants.
   void load_common(int l, const pair_constants& c, const vec3& v, const vec3& w, double scale_) {

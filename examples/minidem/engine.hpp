@@ -299,7 +299,7 @@ public:
     double e = 0.0;
     for (std::size_t c = 0; c < list_.pairs.size(); ++c) {
       const auto& h = list_.history[c];
-      if (!h.touching)
+      if (!h.touching())
         continue;
       const auto g = pair_geometry(c);
       const double delta = h.overlap - h.baseline;
@@ -313,7 +313,7 @@ public:
   [[nodiscard]] energy_split dissipated() const {
     energy_split e = dissipated_;
     for (const auto& h : list_.history)
-      if (h.touching) {
+      if (h.touching()) {
         e.normal += h.e_norm;
         e.tangential += h.e_tang;
       }
@@ -323,7 +323,7 @@ public:
   [[nodiscard]] std::size_t contacts() const {
     std::size_t k = 0;
     for (const auto& h : list_.history)
-      k += h.touching ? 1 : 0;
+      k += h.touching() ? 1 : 0;
     return k;
   }
 
@@ -773,10 +773,10 @@ private:
     auto& h = p.history[c];
     const bool was = p.open[c] != 0;
     x.store_history(l, h);
-    p.open[c] = h.touching ? 1 : 0;
-    if (was && !h.touching)
+    p.open[c] = h.touching() ? 1 : 0;
+    if (was && !h.touching())
       return ended;
-    if (!was && h.touching && model_) // a plain DEM only needs the ends
+    if (!was && h.touching() && model_) // a plain DEM only needs the ends
       return began;
     return none;
   }
@@ -814,7 +814,7 @@ private:
     for (std::uint32_t q = list_.start[k]; q < list_.start[k + 1]; ++q) {
       const std::uint32_t c = list_.incidence[q] >> 1;
       const auto& h = list_.history[c];
-      if (h.touching && h.overlap - h.baseline > deepest) {
+      if (h.touching() && h.overlap - h.baseline > deepest) {
         deepest = h.overlap - h.baseline;
         normal = contact_normal(list_.pairs[c]);
       }
@@ -858,7 +858,7 @@ private:
     for (std::uint32_t q = list_.start[id]; q < list_.start[id + 1]; ++q) {
       const std::uint32_t c = list_.incidence[q] >> 1;
       auto& h = list_.history[c];
-      if (h.touching)
+      if (h.touching())
         report_end(list_.pairs[c], h, contact_normal(list_.pairs[c]));
     }
     list_.forget(id);

@@ -36,7 +36,7 @@ class neighbour_list {
 public:
   std::vector<pair_entry> pairs;
   std::vector<contact_law::history> history; // one per pair
-  std::vector<std::uint8_t> open;            // history[c].touching, kept apart for the hot loop
+  std::vector<std::uint8_t> open;            // history[c].touching(), kept apart for the hot loop
   // Incidence (CSR): the pairs of particle p are incidence[start[p] .. start[p+1]); an entry is
   // 2·pair + (1 if p is the pair's j).
   std::vector<std::uint32_t> start;
@@ -125,19 +125,19 @@ public:
     for (std::size_t k = 0; k < fresh.size(); ++k) {
       const auto key = fresh[k].key();
       for (; o < pairs.size() && pairs[o].key() < key; ++o)
-        if (history[o].touching)
+        if (history[o].touching())
           dropped.emplace_back(pairs[o], history[o]);
       const bool kept = o < pairs.size() && pairs[o].key() == key;
       carried.push_back(kept ? history[o++] : contact_law::history{});
     }
     for (; o < pairs.size(); ++o)
-      if (history[o].touching)
+      if (history[o].touching())
         dropped.emplace_back(pairs[o], history[o]);
     pairs.swap(fresh);
     history.swap(carried);
     open.resize(history.size());
     for (std::size_t k = 0; k < history.size(); ++k)
-      open[k] = history[k].touching ? 1 : 0;
+      open[k] = history[k].touching() ? 1 : 0;
     build_incidence(n);
     return dropped;
   }

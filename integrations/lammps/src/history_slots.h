@@ -8,16 +8,17 @@ namespace dembreak_lammps {
 
 inline constexpr int history_doubles = 13;
 
+/// A slot's history; `touching` is LAMMPS's touch flag, set exactly when the slot holds a
+/// contact (its overlap > 0, history::touching).
 inline minidem::contact_law::history load_history(const double* h, bool touching) {
   minidem::contact_law::history out;
   out.tangential_displacement = {h[0], h[1], h[2]};
-  out.normal_damping_force = {h[3], h[4], h[5]};
-  out.tangential_force = {h[6], h[7], h[8]};
+  out.normal_damping_force = Eigen::Vector3d(h[3], h[4], h[5]).cast<float>();
+  out.tangential_force = Eigen::Vector3d(h[6], h[7], h[8]).cast<float>();
   out.e_norm = h[9];
   out.e_tang = h[10];
-  out.overlap = h[11];
+  out.overlap = touching ? h[11] : 0.0;
   out.baseline = h[12];
-  out.touching = touching;
   return out;
 }
 
