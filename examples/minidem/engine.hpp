@@ -734,7 +734,7 @@ private:
   }
 
   /// Puts pair c's contact into lane l; false for a body it neither touches nor touched.
-  bool load(std::uint32_t c, int l, const arrays& p, contact_law::batch& x) {
+  [[gnu::always_inline]] bool load(std::uint32_t c, int l, const arrays& p, contact_law::batch& x) {
     const auto& e = p.pairs[c];
     const std::size_t i = e.i;
     if (!e.with_body) {
