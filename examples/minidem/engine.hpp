@@ -669,8 +669,7 @@ private:
       if (a + 16 < count) {
         const char* h = reinterpret_cast<const char*>(p.history + active[a + 16]);
         __builtin_prefetch(h);
-        __builtin_prefetch(h + 64);
-        __builtin_prefetch(h + 111);
+        __builtin_prefetch(h + sizeof(contact_law::history) - 1);
       }
       if (load(active[a], loaded, p, x))
         out.lane_pairs[loaded++] = active[a];
