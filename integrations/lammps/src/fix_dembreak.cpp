@@ -525,14 +525,15 @@ void FixDembreak::close_contacts_of_pending() {
         const int j = list->firstneigh[i][jj] & NEIGHMASK;
         if (!goes(i) && !goes(j))
           continue;
-        const double* slot = &values[PairGranularDembreak::history_size * jj];
+        double* slot = &values[PairGranularDembreak::history_size * jj];
         Eigen::Vector3d n(x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]);
         event e{.first = body(i), .second = body(j)};
         e.e_norm = std::max(slot[9], 0.0);
         e.e_tang = std::max(slot[10], 0.0);
         e.normal = n.norm() > 0.0 ? Eigen::Vector3d(n.normalized()) : Eigen::Vector3d(0, 0, 1);
         end(e, j < nlocal || tag[i] < tag[j]);
-        touch[jj] = 0;
+        touch[jj] = 0; // and the slot cleared, as the pair style does at a contact's end
+        std::fill_n(slot, PairGranularDembreak::history_size, 0.0);
       }
     }
   }
