@@ -109,14 +109,11 @@ public:
   [[nodiscard]] double wall_share(int t) const {
     return type_material[static_cast<std::size_t>(t)] >= 0 ? 1.0 : 0.0;
   }
-  /// Whether this run's setup broke particles (on any rank; only meaningful during the setup):
-  /// then every contact that begins in the setup starts from the placement baseline; else they
-  /// are the run's initial configuration, whose overlaps are real contacts.
-  [[nodiscard]] bool inserted_at_setup() const { return inserted_at_setup_; }
   /// Whether the contacts that begin now start from the placement baseline (the contact law's
-  /// `baseline`): always in a step; in a setup only if it broke particles (inserted_at_setup).
+  /// `baseline`): always in a step; in a setup only if it broke particles (on any rank), else
+  /// they are the run's initial configuration, whose overlaps are real contacts.
   [[nodiscard]] static bool placement_baseline(const FixDembreak* fix, bool setup) {
-    return !setup || (fix != nullptr && fix->inserted_at_setup());
+    return !setup || (fix != nullptr && fix->inserted_at_setup_);
   }
   /// Whether any sibling group exists (then sibling_scale needs a look-up); fixed within a step.
   [[nodiscard]] bool siblings_exist() const { return siblings_exist_; }
@@ -155,7 +152,7 @@ private:
   std::vector<FixDembreakWall*> walls_;
   std::string prefix_;
   bool siblings_exist_ = false;
-  bool inserted_at_setup_ = false;
+  bool inserted_at_setup_ = false; // this run's setup broke particles (placement_baseline)
   std::vector<double> work_;       // per atom: this step's compression work (J), SPEC §10
   std::vector<char> compressible_; // per atom: ≥ 2 contacts at the start of this step
   std::vector<double> shares_;     // (ntypes + 1)²: δ_i/δ by type pair, row ti
