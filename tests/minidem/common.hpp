@@ -12,6 +12,9 @@ inline constexpr double density = 2700.0;     // kg/m³
 inline constexpr double youngs_modulus = 1e8; // Pa
 inline constexpr double poisson_ratio = 0.3;  // -
 inline constexpr double radius = 0.005;       // m
+// Pa, E* of two bodies of the test material (SPEC §13: 1/E* = Σ (1 − ν²)/E), by hand.
+inline constexpr double e_star =
+    1.0 / (2.0 * (1.0 - poisson_ratio * poisson_ratio) / youngs_modulus);
 
 inline material test_material() {
   return {"test", density, {youngs_modulus, poisson_ratio}};

@@ -55,8 +55,6 @@ TEST_CASE("Hertz contact duration is 2.868 (m*² / (R* E*² v))^(1/5) within 2 %
     const double dt = eng.time_step();
     const auto steps = run_through_contact(eng);
     const double m_star = 0.5 * eng.store().mass[0], r_star = 0.5 * radius;
-    const double e_star =
-        1.0 / (2.0 * (1.0 - poisson_ratio * poisson_ratio) / youngs_modulus); // SPEC §13
     const double expected = 2.868 * std::pow(m_star * m_star / (r_star * e_star * e_star * v), 0.2);
     CHECK(double(steps) * dt == doctest::Approx(expected).epsilon(0.02));
   }

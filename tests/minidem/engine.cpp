@@ -92,7 +92,6 @@ TEST_CASE("a contact that begins overlapped starts from its overlap (placement, 
   eng.run(1);
   eng.store().position[id].z() -= 1e-3; // 1 mm deeper, at rest
   eng.step();
-  const double e_star = 1.0 / (2.0 * (1.0 - poisson_ratio * poisson_ratio) / youngs_modulus);
   const double hertz = 4.0 / 3.0 * e_star * std::sqrt(radius) * std::pow(1e-3, 1.5);
   CHECK(eng.store().force[id].z() == doctest::Approx(hertz).epsilon(0.02)); // moved during a step
 }
@@ -119,7 +118,6 @@ TEST_CASE("the overlaps of the initial configuration are real contacts from the 
     const auto b = eng.add_particle({.position = {radius - overlap / 2, 0, 0}, .radius = radius});
     const double dt = eng.time_step(), m = eng.store().mass[a];
     eng.step();
-    const double e_star = 1.0 / (2.0 * (1.0 - poisson_ratio * poisson_ratio) / youngs_modulus);
     const double r_star = radius / 2, log_e = std::log(0.5);
     const double beta = log_e / std::sqrt(log_e * log_e + std::numbers::pi * std::numbers::pi);
     const auto hertz = [&](double d) {
@@ -164,7 +162,6 @@ TEST_CASE("two spheres squeezed by a piston gather E_comp = ∫F dδ_i (SPEC §1
   REQUIRE(b == 600);
   while (eng.time() < travel / speed)
     eng.step();
-  const double e_star = 1.0 / (2.0 * (1.0 - poisson_ratio * poisson_ratio) / youngs_modulus);
   const auto compliance = [&](double r_star) {
     return std::pow(3.0 / (4.0 * e_star * std::sqrt(r_star)), 2.0 / 3.0);
   };
