@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""minidem against LAMMPS on a settled bed (issue 5, bench/README.md "minidem vs LAMMPS").
+"""minidem against LAMMPS and LIGGGHTS on a settled bed (issue 5, bench/README.md "minidem vs LAMMPS").
 
     bench/minidem_vs_lammps.py [--build build] [--repeats 3] [--sizes 20 40] [--out DIR]
 
@@ -8,7 +8,8 @@ with a floor and four side walls, dt = 1e-5 s, skin 1 mm. The bed is built once 
 settling a jittered simple-cubic lattice (n×n×25) with minidem and written as a LAMMPS data file
 (atom_style sphere); both engines start from that file, run 500 warm-up steps and 2000 timed
 ones. The engines and the bed sizes are run interleaved, each case repeated and the best kept; the table gives
-particle-steps per second and the ratios. Installs the Debian package lammps if it is missing.
+particle-steps per second and the ratios. Installs the Debian packages lammps and liggghts if they
+are missing; LIGGGHTS is left out of the table if it does not install.
 """
 import argparse
 import json
@@ -25,13 +26,18 @@ RADIUS, SPACING, LAYERS = 0.005, 0.0105, 25
 WARMUP, TIMED = 500, 2000
 
 
-def ensure_lammps():
-    if shutil.which("lmp"):
-        return
-    print("installing the Debian package lammps", file=sys.stderr)
+def ensure(program, package, required=True):
+    """Whether `program` is on the PATH, after installing the Debian `package` if it was not."""
+    if shutil.which(program):
+        return True
+    print(f"installing the Debian package {package}", file=sys.stderr)
     sudo = [] if os.geteuid() == 0 else ["sudo"]
-    subprocess.run(sudo + ["apt-get", "install", "-y", "--no-install-recommends", "lammps"],
-                   check=True, env=dict(os.environ, DEBIAN_FRONTEND="noninteractive"))
+    done = subprocess.run(sudo + ["apt-get", "install", "-y", "--no-install-recommends", package],
+                          check=required, env=dict(os.environ, DEBIAN_FRONTEND="noninteractive"))
+    if done.returncode != 0 or not shutil.which(program):
+        print(f"{package} did not install: left out", file=sys.stderr)
+        return False
+    return True
 
 
 def walls(side):
@@ -98,11 +104,12 @@ def settled_bed(build, n, work):
     return data, side
 
 
-def lammps(data, side, ranks, work):
-    cmd = ["lmp", "-in", os.path.join(PEERS, "lammps_bed.in"), "-var", "data", data,
-           "-var", "side", str(side), "-log", "none", "-screen", "none"]
-    log = os.path.join(work, f"lammps_{ranks}.log")
-    cmd[-4:-2] = ["-log", log]
+def peer(program, data, side, ranks, work):
+    """LAMMPS ("lmp") or LIGGGHTS ("liggghts") on the bed; both print LAMMPS's "Loop time"."""
+    name = "lammps" if program == "lmp" else program
+    log = os.path.join(work, f"{name}_{ranks}.log")
+    cmd = [program, "-in", os.path.join(PEERS, f"{name}_bed.in"), "-var", "data", data,
+           "-var", "side", str(side), "-log", log, "-screen", "none"]
     if ranks > 1:
         cmd = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", str(ranks)] + cmd
     subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
@@ -122,7 +129,8 @@ def main():
     ap.add_argument("--out", default=os.path.join(ROOT, "build", "bench-minidem"))
     args = ap.parse_args()
     args.out, args.build = os.path.abspath(args.out), os.path.abspath(args.build)
-    ensure_lammps()
+    ensure("lmp", "lammps")
+    with_liggghts = ensure("liggghts", "liggghts", required=False)
     os.makedirs(args.out, exist_ok=True)
     results, all_cases = {}, {}
     for n in args.sizes:
@@ -133,16 +141,19 @@ def main():
                                      scenario(side, source, TIMED, WARMUP, breakage=breakage),
                                      os.path.join(args.out, "run"), threads)
 
-        def with_lammps(ranks, data=data, side=side):
-            return lambda t: lammps(data, side, ranks, args.out)
+        def with_peer(program, ranks, data=data, side=side):
+            return lambda t: peer(program, data, side, ranks, args.out)
 
         all_cases[n] = {
             "minidem 1 thread": with_minidem(1),
-            "lammps 1 rank": with_lammps(1),
+            "lammps 1 rank": with_peer("lmp", 1),
             "minidem 2 threads": with_minidem(2),
-            "lammps 2 ranks": with_lammps(2),
+            "lammps 2 ranks": with_peer("lmp", 2),
             "minidem 1 thread, breakage hooks": with_minidem(1, breakage=True),
         }
+        if with_liggghts:
+            all_cases[n]["liggghts 1 rank"] = with_peer("liggghts", 1)
+            all_cases[n]["liggghts 2 ranks"] = with_peer("liggghts", 2)
         results[n] = {"particles": 0, "best": {k: 0.0 for k in all_cases[n]}}
     # Interleaved: one of each case of each size per repeat, so that a change of the machine's
     # load between sizes does not show as a size effect.
@@ -167,20 +178,26 @@ def main():
         for name, rate in r["best"].items():
             print(f"| {r['particles']} | {name} | {rate / 1e6:.2f} |")
     print("\n| bed | minidem/LAMMPS 1 core (goal ≥ 2, done ≥ 1.5) | minidem 1→2 threads (goal ≥ 1.7) "
-          "| LAMMPS 1→2 ranks | hooks cost (goal ≤ 3 %) |")
-    print("|---|---|---|---|---|")
+          "| LAMMPS 1→2 ranks | hooks cost (goal ≤ 3 %) | minidem/LIGGGHTS 1 core "
+          "| LIGGGHTS 1→2 ranks |")
+    print("|---|---|---|---|---|---|---|")
     for n, r in results.items():
         b = r["best"]
+        liggghts = (f"| {b['minidem 1 thread'] / b['liggghts 1 rank']:.2f} "
+                    f"| {b['liggghts 2 ranks'] / b['liggghts 1 rank']:.2f} |"
+                    if "liggghts 1 rank" in b else "| – | – |")
         print(f"| {r['particles']} | {b['minidem 1 thread'] / b['lammps 1 rank']:.2f} "
               f"| {b['minidem 2 threads'] / b['minidem 1 thread']:.2f} "
               f"| {b['lammps 2 ranks'] / b['lammps 1 rank']:.2f} "
-              f"| {100 * (1 - b['minidem 1 thread, breakage hooks'] / b['minidem 1 thread']):.1f} % |")
+              f"| {100 * (1 - b['minidem 1 thread, breakage hooks'] / b['minidem 1 thread']):.1f} % "
+              + liggghts)
     if len(results) >= 2:
         ns = sorted(results)
         small, large = results[ns[0]]["best"], results[ns[-1]]["best"]
+        ratio = {k: small[k] / large[k] for k in small}
+        peers = ", ".join(f"{k.split()[0]}: {ratio[k]:.2f}x" for k in ratio if k.endswith("1 rank"))
         print(f"\nper-particle cost, {results[ns[-1]]['particles']} vs {results[ns[0]]['particles']} "
-              f"(goal within 15 %): {small['minidem 1 thread'] / large['minidem 1 thread']:.2f}x "
-              f"(LAMMPS: {small['lammps 1 rank'] / large['lammps 1 rank']:.2f}x)")
+              f"(goal within 15 %): {ratio['minidem 1 thread']:.2f}x ({peers})")
     with open(os.path.join(args.out, "results.json"), "w") as f:
         json.dump(results, f, indent=1)
 
