@@ -2,14 +2,16 @@
 """minidem against LAMMPS and LIGGGHTS on a settled bed (issue 5, bench/README.md "minidem vs LAMMPS").
 
     bench/minidem_vs_lammps.py [--build build] [--repeats 3] [--sizes 20 40] [--out DIR]
+    bench/minidem_vs_lammps.py --from-log LOG      # the tables again, from a run's output
 
 Monodisperse spheres d = 10 mm, 2700 kg/m³, E = 1e8 Pa, ν = 0.3, e = 0.5, μ = 0.5, gravity, a box
 with a floor and four side walls, dt = 1e-5 s, skin 1 mm. The bed is built once per size by
 settling a jittered simple-cubic lattice (n×n×25) with minidem and written as a LAMMPS data file
-(atom_style sphere); both engines start from that file, run 500 warm-up steps and 2000 timed
-ones. The engines and the bed sizes are run interleaved, each case repeated and the best kept; the table gives
-particle-steps per second and the ratios. Installs the Debian packages lammps and liggghts if they
-are missing; LIGGGHTS is left out of the table if it does not install.
+(atom_style sphere); every engine starts from that file, runs 500 warm-up steps and 2000 timed
+ones. The engines and the bed sizes are run interleaved, each case repeated. The tables give
+particle-steps per second, and each ratio twice: best over best, and the median over the repeats
+of the ratio within a repeat. Installs the Debian packages lammps and liggghts if they are
+missing; LIGGGHTS is left out if it does not install.
 """
 import argparse
 import json
@@ -121,85 +123,128 @@ def peer(program, data, side, ranks, work):
     return int(steps) * int(atoms) / float(seconds), int(atoms)
 
 
+# The figures of the tables: name, numerator case, denominator case. Per size, and the 40k/10k
+# per-particle cost (the small bed's rate over the large bed's).
+RATIOS = [
+    ("minidem/LAMMPS 1 core (goal ≥ 2, done ≥ 1.5)", "minidem 1 thread", "lammps 1 rank"),
+    ("minidem 1→2 threads (goal ≥ 1.7)", "minidem 2 threads", "minidem 1 thread"),
+    ("LAMMPS 1→2 ranks", "lammps 2 ranks", "lammps 1 rank"),
+    ("hooks' rate over plain (goal ≥ 0.97: cost ≤ 3 %)", "minidem 1 thread, breakage hooks",
+     "minidem 1 thread"),
+    ("minidem/LIGGGHTS 1 core", "minidem 1 thread", "liggghts 1 rank"),
+    ("LIGGGHTS 1→2 ranks", "liggghts 2 ranks", "liggghts 1 rank"),
+]
+LOG_LINE = re.compile(r"^(\d+)x\1x\d+ repeat (\d+) (.+): ([0-9.]+) M particle-steps/s$")
+
+
+def report(rates):
+    """The tables, from rates[n][case] = [particle-steps/s of repeat 1, 2, ...].
+
+    "best" is each case's best repeat (the issue's figure); "paired" is the median, over the
+    repeats, of the ratio of the two cases' runs in the same repeat (a minute or so apart), which
+    a slow phase of the machine that lasts minutes moves less than it moves a best."""
+    def median(v):
+        v = sorted(v)
+        return 0.5 * (v[(len(v) - 1) // 2] + v[len(v) // 2])
+
+    print("\n| bed | engine | best M particle-steps/s | repeats |")
+    print("|---|---|---|---|")
+    for n, cases in rates.items():
+        for name, v in cases.items():
+            print(f"| {n * n * LAYERS} | {name} | {max(v) / 1e6:.2f} | "
+                  + " ".join(f"{x / 1e6:.2f}" for x in v) + " |")
+    print("\n| bed | figure | best / best | paired: median (min–max) |")
+    print("|---|---|---|---|")
+    for n, cases in rates.items():
+        for label, a, b in RATIOS:
+            if a in cases and b in cases:
+                paired = [x / y for x, y in zip(cases[a], cases[b])]
+                print(f"| {n * n * LAYERS} | {label} | {max(cases[a]) / max(cases[b]):.2f} | "
+                      f"{median(paired):.2f} ({min(paired):.2f}–{max(paired):.2f}) |")
+    if len(rates) >= 2:
+        small, large = rates[min(rates)], rates[max(rates)]
+        for name in ("minidem 1 thread", "lammps 1 rank", "liggghts 1 rank"):
+            if name in small and name in large:
+                paired = [x / y for x, y in zip(small[name], large[name])]
+                print(f"| {max(rates) ** 2 * LAYERS} vs {min(rates) ** 2 * LAYERS} | per-particle "
+                      f"cost, {name}{' (goal ≤ 1.15)' if name.startswith('minidem') else ''} | "
+                      f"{max(small[name]) / max(large[name]):.2f} | {median(paired):.2f} "
+                      f"({min(paired):.2f}–{max(paired):.2f}) |")
+
+
+def from_log(path):
+    """rates as report() takes them, from the per-repeat lines of an earlier run's output."""
+    rates = {}
+    with open(path) as f:
+        for line in f:
+            m = LOG_LINE.match(line.strip())
+            if m:
+                rates.setdefault(int(m[1]), {}).setdefault(m[3], []).append(float(m[4]) * 1e6)
+    if not rates:
+        sys.exit(f"{path}: no lines of the form '20x20x25 repeat 1 minidem 1 thread: 9.5 M "
+                 "particle-steps/s'")
+    return rates
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--build", default=os.path.join(ROOT, "build"))
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--sizes", type=int, nargs="+", default=[20, 40])
     ap.add_argument("--out", default=os.path.join(ROOT, "build", "bench-minidem"))
+    ap.add_argument("--from-log", metavar="LOG",
+                    help="only print the tables of an earlier run, from its output")
     args = ap.parse_args()
+    if args.from_log:
+        report(from_log(args.from_log))
+        return
     args.out, args.build = os.path.abspath(args.out), os.path.abspath(args.build)
     ensure("lmp", "lammps")
     with_liggghts = ensure("liggghts", "liggghts", required=False)
     os.makedirs(args.out, exist_ok=True)
-    results, all_cases = {}, {}
+    rates, all_cases = {}, {}
     for n in args.sizes:
         data, side = settled_bed(args.build, n, args.out)
         source = {"type": "lammps_data", "file": data, "material": 0}
         def with_minidem(threads, breakage=False, side=side, source=source):
-            return lambda t: minidem(args.build,
-                                     scenario(side, source, TIMED, WARMUP, breakage=breakage),
-                                     os.path.join(args.out, "run"), threads)
+            return lambda: minidem(args.build,
+                                   scenario(side, source, TIMED, WARMUP, breakage=breakage),
+                                   os.path.join(args.out, "run"), threads)
 
         def with_peer(program, ranks, data=data, side=side):
-            return lambda t: peer(program, data, side, ranks, args.out)
+            return lambda: peer(program, data, side, ranks, args.out)
 
-        all_cases[n] = {
-            "minidem 1 thread": with_minidem(1),
-            "lammps 1 rank": with_peer("lmp", 1),
-            "minidem 2 threads": with_minidem(2),
-            "lammps 2 ranks": with_peer("lmp", 2),
-            "minidem 1 thread, breakage hooks": with_minidem(1, breakage=True),
-        }
-        if with_liggghts:
-            all_cases[n]["liggghts 1 rank"] = with_peer("liggghts", 1)
-            all_cases[n]["liggghts 2 ranks"] = with_peer("liggghts", 2)
-        results[n] = {"particles": 0, "best": {k: 0.0 for k in all_cases[n]}}
+        # In this order, so that the runs of each paired figure are next to each other (the
+        # hooks, a 3 % effect, right after their plain run), or one apart.
+        cases = [("lammps 1 rank", with_peer("lmp", 1)),
+                 ("minidem 1 thread", with_minidem(1)),
+                 ("minidem 1 thread, breakage hooks", with_minidem(1, breakage=True)),
+                 ("minidem 2 threads", with_minidem(2)),
+                 ("liggghts 1 rank", with_peer("liggghts", 1)),
+                 ("lammps 2 ranks", with_peer("lmp", 2)),
+                 ("liggghts 2 ranks", with_peer("liggghts", 2))]
+        all_cases[n] = {k: f for k, f in cases if with_liggghts or not k.startswith("liggghts")}
+        rates[n] = {k: [] for k in all_cases[n]}
     # Interleaved: one of each case of each size per repeat, so that a change of the machine's
     # load between sizes does not show as a size effect.
     for r in range(args.repeats):
         for n, cases in all_cases.items():
-            best = results[n]["best"]
             for name, run in cases.items():
-                res = run(r)
+                res = run()
                 if isinstance(res, tuple):
-                    rate, results[n]["particles"] = res
+                    rate, atoms = res
+                    if atoms != n * n * LAYERS:
+                        sys.exit(f"{name} ran {atoms} particles, not {n * n * LAYERS}")
                 else:
                     rate = res["particle_steps_per_second"]
                     if name.endswith("hooks") and res["broken"] != 0:
                         print(f"warning: {res['broken']} particles broke", file=sys.stderr)
-                best[name] = max(best[name], rate)
+                rates[n][name].append(rate)
                 print(f"{n}x{n}x{LAYERS} repeat {r + 1} {name}: {rate / 1e6:.2f} M particle-steps/s",
                       file=sys.stderr)
-
-    print("\n| bed | engine | best M particle-steps/s |")
-    print("|---|---|---|")
-    for n, r in results.items():
-        for name, rate in r["best"].items():
-            print(f"| {r['particles']} | {name} | {rate / 1e6:.2f} |")
-    print("\n| bed | minidem/LAMMPS 1 core (goal ≥ 2, done ≥ 1.5) | minidem 1→2 threads (goal ≥ 1.7) "
-          "| LAMMPS 1→2 ranks | hooks cost (goal ≤ 3 %) | minidem/LIGGGHTS 1 core "
-          "| LIGGGHTS 1→2 ranks |")
-    print("|---|---|---|---|---|---|---|")
-    for n, r in results.items():
-        b = r["best"]
-        liggghts = (f"| {b['minidem 1 thread'] / b['liggghts 1 rank']:.2f} "
-                    f"| {b['liggghts 2 ranks'] / b['liggghts 1 rank']:.2f} |"
-                    if "liggghts 1 rank" in b else "| – | – |")
-        print(f"| {r['particles']} | {b['minidem 1 thread'] / b['lammps 1 rank']:.2f} "
-              f"| {b['minidem 2 threads'] / b['minidem 1 thread']:.2f} "
-              f"| {b['lammps 2 ranks'] / b['lammps 1 rank']:.2f} "
-              f"| {100 * (1 - b['minidem 1 thread, breakage hooks'] / b['minidem 1 thread']):.1f} % "
-              + liggghts)
-    if len(results) >= 2:
-        ns = sorted(results)
-        small, large = results[ns[0]]["best"], results[ns[-1]]["best"]
-        ratio = {k: small[k] / large[k] for k in small}
-        peers = ", ".join(f"{k.split()[0]}: {ratio[k]:.2f}x" for k in ratio if k.endswith("1 rank"))
-        print(f"\nper-particle cost, {results[ns[-1]]['particles']} vs {results[ns[0]]['particles']} "
-              f"(goal within 15 %): {ratio['minidem 1 thread']:.2f}x ({peers})")
+    report(rates)
     with open(os.path.join(args.out, "results.json"), "w") as f:
-        json.dump(results, f, indent=1)
+        json.dump(rates, f, indent=1)
 
 
 if __name__ == "__main__":
