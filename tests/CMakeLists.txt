@@ -71,11 +71,17 @@ if(DEMBREAK_BUILD_TOOLS OR TARGET dembreak-calc)
   set_tests_properties(tools.dembreak_calc PROPERTIES LABELS tools)
 endif()
 
+# --- the benchmark script's tables (bench/minidem_vs_lammps.py --from-log), label "tools" ------
+find_program(DEMBREAK_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+add_test(NAME tools.bench_tables
+  COMMAND "${DEMBREAK_PYTHON3}" "${CMAKE_CURRENT_SOURCE_DIR}/bench_tables.py")
+set_tests_properties(tools.bench_tables PROPERTIES LABELS tools)
+
 # --- minidem physics tests: tests/minidem/<name>.cpp, label "minidem" (Release ctest only) ----
 # minidem_engine (examples/CMakeLists.txt, added after tests/) gives the engine's include path,
 # OpenMP and compiler options.
 if(DEMBREAK_BUILD_EXAMPLES)
-  foreach(name IN ITEMS contact_law engine scenario)
+  foreach(name IN ITEMS balance contact_law engine scenario)
     add_executable(test_minidem_${name} minidem/${name}.cpp)
     target_compile_definitions(test_minidem_${name} PRIVATE
       MINIDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
