@@ -2,8 +2,8 @@
 // and the host side of dembreak (SPEC §9–11, DESIGN "The reference mini-DEM").
 //
 // One step (velocity Verlet, integrator.hpp), in one parallel region with barriers between the
-// parts (each thread takes the particles of its blocks throughout; kick and drift those of the
-// last rebuild):
+// parts (each thread takes the particles of its blocks throughout, a contiguous range sized to
+// the threads' measured speeds, balance.hpp; kick and drift those of the last rebuild):
 //   1. kick + drift of particles; then on one thread: free bodies kick and drift, a piston moves
 //      by its prescribed velocity, and the neighbour list is rebuilt if stale (or after
 //      insertion / deletion);
@@ -37,6 +37,7 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <exception>
 #include <limits>
@@ -48,6 +49,7 @@
 #include <vector>
 
 #include "adapter.hpp"
+#include "balance.hpp"
 #include "contact_law.hpp"
 #include "integrator.hpp"
 #include "neighbours.hpp"
@@ -87,6 +89,11 @@ struct engine_options {
   // automatic size gives at most 8 blocks above 8192 particles: with more than 8 threads, set a
   // size.
   std::size_t block_size = 0;
+  // The threads' relative speeds (one per thread, > 0): each thread runs a contiguous range of
+  // blocks sized to its speed, fixed. Empty: the speeds are measured every step and the ranges
+  // follow them (balance.hpp), so that a slower core gets fewer blocks. Results do not depend on
+  // it.
+  std::vector<double> thread_weights;
 };
 
 /// Dissipated energy (J), normal and tangential parts (SPEC §13).
@@ -117,6 +124,16 @@ public:
       throw std::invalid_argument("minidem: time_step >= 0 and rayleigh_fraction in (0, 1]");
     if (options_.threads < 1)
       throw std::invalid_argument("minidem: threads must be >= 1");
+    if (!options_.thread_weights.empty() &&
+        options_.thread_weights.size() != std::size_t(options_.threads))
+      throw std::invalid_argument(
+          "minidem: thread_weights has " + std::to_string(options_.thread_weights.size()) +
+          " values for " + std::to_string(options_.threads) + " threads (one per thread, or none)");
+    for (const double w : options_.thread_weights)
+      if (!(w > 0.0) || !std::isfinite(w))
+        throw std::invalid_argument("minidem: thread_weights must be finite and > 0, not " +
+                                    std::to_string(w));
+    balance_ = balance::tracker(options_.thread_weights);
     const std::size_t nm = materials_.size();
     pair_constants_.resize(nm * nm);
     for (std::size_t a = 0; a < nm; ++a)
@@ -345,6 +362,7 @@ private:
             harmonic(p.radius[e.i], p.radius[e.j]), harmonic(p.mass[e.i], p.mass[e.j])};
   }
 
+  using clock = std::chrono::steady_clock;
   enum status : std::uint8_t { none = 0, began = 1, ended = 2 };
   enum part : int { serial = 0, phase_1 = 1, phase_2 = 2 }; // of a step, for its errors
 
@@ -375,6 +393,7 @@ private:
     contact_law::batch lanes{};        // force_block's contacts being evaluated
     std::uint32_t lane_pairs[contact_law::batch::lanes];
     double displacement2 = 0.0;  // m², largest squared move since the rebuild
+    clock::duration busy{};      // in phases 1 and 2 (balance.hpp)
     std::exception_ptr error[3]; // of the step's parts: serial, phase_1, phase_2
     void clear() {
       changes.clear();
@@ -422,13 +441,26 @@ private:
     scratch_.resize(std::size_t(threads));
     for (auto& s : scratch_)
       s.clear();
+    // Each thread's blocks (balance.hpp), for the threads asked; OpenMP may give fewer, which
+    // then split the blocks equally and measure nothing.
+    if (threads > 1)
+      balance_.split_for(std::size_t(threads), before);
+    const auto& cut = balance_.cut();
+    std::size_t ran = 1; // threads OpenMP gave the step
     // One parallel region per step (a barrier costs less than a region, and each thread keeps
     // its particles in its core's cache from the first kick to the second). Each part keeps its
     // own errors, so that a check after a barrier reads nothing the next part writes.
     auto phases = [&](std::size_t t, std::size_t nt) {
       auto& s = scratch_[t];
+      if (t == 0)
+        ran = nt;
+      const auto share = [&](std::size_t blocks) {
+        return nt > 1 && cut.size() == nt + 1 ? std::pair{cut[t], cut[t + 1]}
+                                              : std::pair{blocks * t / nt, blocks * (t + 1) / nt};
+      };
       const auto edge = [&](std::size_t k) { return k == before ? n : block_start_[k]; };
-      const std::size_t b = edge(before * t / nt), e = edge(before * (t + 1) / nt);
+      const auto [kick_first, kick_last] = share(before);
+      const std::size_t b = edge(kick_first), e = edge(kick_last);
       integrator::kick(particles_, half, b, e);
       integrator::drift(particles_, dt, b, e);
       s.displacement2 = structure_changed_ ? 0.0 : list_.displacement2(particles_, b, e);
@@ -443,24 +475,29 @@ private:
           structure_changed_ = true; // until done: after an exception the next step rebuilds
           if (stale)
             rebuild();
+          if (nt == std::size_t(threads) && nt > 1) // the rebuild may change the blocks
+            balance_.split_for(nt, block_pairs_.size() - 1);
         });
       barrier(nt);
       if (scratch_[0].error[serial])
         return;
-      const std::size_t blocks = block_pairs_.size() - 1, first = blocks * t / nt,
-                        last = blocks * (t + 1) / nt;
+      const auto [first, last] = share(block_pairs_.size() - 1);
+      const auto start = clock::now();
       s.guard(phase_1, [&] {
         for (std::size_t k = first; k < last; ++k)
           force_block(k, dt, baseline, s);
       });
+      s.busy = clock::now() - start;
       barrier(nt);
       if (std::any_of(scratch_.begin(), scratch_.end(),
                       [](const auto& o) { return o.error[phase_1]; }))
         return;
+      const auto second = clock::now();
       s.guard(phase_2, [&] {
         for (std::size_t k = first; k < last; ++k)
           finish_block(k, half, s);
       });
+      s.busy += clock::now() - second;
     };
     if (threads == 1)
       phases(0, 1);
@@ -470,6 +507,12 @@ private:
       for (const auto& error : s.error)
         if (error)
           std::rethrow_exception(error);
+    if (threads > 1 && ran == std::size_t(threads)) {
+      busy_.resize(scratch_.size());
+      for (std::size_t t = 0; t < scratch_.size(); ++t)
+        busy_[t] = std::chrono::duration<double>(scratch_[t].busy).count();
+      balance_.measured(busy_);
+    }
     structure_changed_ = false;
     for (auto& b : bodies_)
       b.ball.force.setZero();
@@ -923,6 +966,8 @@ private:
   std::vector<cross_result> cross_;
   std::vector<vec3> body_force_;         // N, per body pair: the force on the particle
   std::vector<thread_scratch> scratch_;  // per thread
+  balance::tracker balance_;             // which blocks each thread runs
+  std::vector<double> busy_;             // s, per thread: its time in phases 1 and 2
   std::vector<double> compression_work_; // J, per particle this step (SPEC §10), with breakage
   std::vector<std::uint32_t> body_pairs_;
   std::vector<double> body_stiffness_; // Pa, per body

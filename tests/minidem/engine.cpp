@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <limits>
 
 using namespace minidem;
 using namespace minidem::test;
@@ -229,7 +230,8 @@ namespace {
 
 /// A 10×10×10 jittered lattice of weak ore falling into a box, breaking on the floor; with
 /// block_size 0, 10×10×15 particles in the engine's automatic blocks (two, cut at equal work).
-std::vector<vec3> falling_bed(int threads, std::size_t block_size) {
+std::vector<vec3> falling_bed(int threads, std::size_t block_size,
+                              std::vector<double> thread_weights = {}) {
   const auto ore = weak_ore(30.0);
   engine_options o;
   o.restitution = 0.5;
@@ -237,6 +239,7 @@ std::vector<vec3> falling_bed(int threads, std::size_t block_size) {
   o.rayleigh_fraction = 0.1;
   o.threads = threads;
   o.block_size = block_size;
+  o.thread_weights = std::move(thread_weights);
   engine eng({engine_material(ore)}, o);
   eng.enable_breakage({ore}, {.seed = 3, .min_size = 0.004});
   const double r = 0.005, side = 0.12;
@@ -274,17 +277,38 @@ std::vector<vec3> falling_bed(int threads, std::size_t block_size) {
 } // namespace
 
 TEST_CASE("1, 2 and 3 threads give bit-identical results (with breakage)") {
-  // Blocks of 256 ids (four: pairs within and across blocks) and the automatic ones.
+  // Blocks of 256 ids (four: pairs within and across blocks) and the automatic ones (two); the
+  // threads' blocks split by their measured speeds (balance.hpp) and by fixed weights, which
+  // give thread 0 three of the four blocks, or thread 1 three, or thread 2 two.
+  const std::vector<std::pair<int, std::vector<double>>> runs = {
+      {2, {}}, {3, {}}, {2, {3.0, 1.0}}, {2, {1.0, 3.0}}, {3, {1.0, 1.0, 4.0}}};
   for (const std::size_t block_size : {std::size_t{256}, std::size_t{0}}) {
     CAPTURE(block_size);
     const auto one = falling_bed(1, block_size);
-    for (const int threads : {2, 3}) {
+    for (const auto& [threads, weights] : runs) {
       CAPTURE(threads);
-      const auto other = falling_bed(threads, block_size);
+      CAPTURE(weights.size());
+      const auto other = falling_bed(threads, block_size, weights);
       REQUIRE(one.size() == other.size());
       CHECK(std::memcmp(one.data(), other.data(), one.size() * sizeof(vec3)) == 0);
     }
   }
+}
+
+TEST_CASE("thread_weights: one per thread, finite and > 0") {
+  engine_options o;
+  o.threads = 2;
+  o.thread_weights = {1.0};
+  CHECK_THROWS_WITH_AS(
+      engine({test_material()}, o),
+      "minidem: thread_weights has 1 values for 2 threads (one per thread, or none)",
+      std::invalid_argument);
+  for (const double bad : {0.0, -1.0, std::numeric_limits<double>::quiet_NaN()}) {
+    o.thread_weights = {1.0, bad};
+    CHECK_THROWS_AS(engine({test_material()}, o), std::invalid_argument);
+  }
+  o.thread_weights = {2.0, 1.0};
+  CHECK_NOTHROW(engine({test_material()}, o));
 }
 
 TEST_CASE(
