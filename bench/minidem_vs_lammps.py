@@ -37,6 +37,8 @@ def ensure(program, package, required=True):
     done = subprocess.run(sudo + ["apt-get", "install", "-y", "--no-install-recommends", package],
                           check=required, env=dict(os.environ, DEBIAN_FRONTEND="noninteractive"))
     if done.returncode != 0 or not shutil.which(program):
+        if required:
+            sys.exit(f"{package} installed no {program}")
         print(f"{package} did not install: left out", file=sys.stderr)
         return False
     return True
@@ -138,38 +140,41 @@ LOG_LINE = re.compile(r"^(\d+)x\1x\d+ repeat (\d+) (.+): ([0-9.]+) M particle-st
 
 
 def report(rates):
-    """The tables, from rates[n][case] = [particle-steps/s of repeat 1, 2, ...].
+    """The tables, from rates[n][case] = {repeat: particle-steps/s}.
 
     "best" is each case's best repeat (the issue's figure); "paired" is the median, over the
-    repeats, of the ratio of the two cases' runs in the same repeat (a minute or so apart), which
-    a slow phase of the machine that lasts minutes moves less than it moves a best."""
+    repeats both cases have, of the ratio of their runs in the same repeat (a minute or so apart),
+    which a slow phase of the machine that lasts minutes moves less than it moves a best."""
     def median(v):
         v = sorted(v)
         return 0.5 * (v[(len(v) - 1) // 2] + v[len(v) // 2])
+
+    def row(bed, label, a, b):
+        paired = [a[r] / b[r] for r in sorted(a.keys() & b.keys())]
+        print(f"| {bed} | {label} | {max(a.values()) / max(b.values()):.2f} | "
+              + (f"{median(paired):.2f} ({min(paired):.2f}–{max(paired):.2f}) |" if paired
+                 else "– |"))
 
     print("\n| bed | engine | best M particle-steps/s | repeats |")
     print("|---|---|---|---|")
     for n, cases in rates.items():
         for name, v in cases.items():
-            print(f"| {n * n * LAYERS} | {name} | {max(v) / 1e6:.2f} | "
-                  + " ".join(f"{x / 1e6:.2f}" for x in v) + " |")
+            print(f"| {n * n * LAYERS} | {name} | {max(v.values()) / 1e6:.2f} | "
+                  + " ".join(f"{v[r] / 1e6:.2f}" for r in sorted(v)) + " |")
     print("\n| bed | figure | best / best | paired: median (min–max) |")
     print("|---|---|---|---|")
     for n, cases in rates.items():
         for label, a, b in RATIOS:
             if a in cases and b in cases:
-                paired = [x / y for x, y in zip(cases[a], cases[b])]
-                print(f"| {n * n * LAYERS} | {label} | {max(cases[a]) / max(cases[b]):.2f} | "
-                      f"{median(paired):.2f} ({min(paired):.2f}–{max(paired):.2f}) |")
+                row(n * n * LAYERS, label, cases[a], cases[b])
     if len(rates) >= 2:
         small, large = rates[min(rates)], rates[max(rates)]
         for name in ("minidem 1 thread", "lammps 1 rank", "liggghts 1 rank"):
             if name in small and name in large:
-                paired = [x / y for x, y in zip(small[name], large[name])]
-                print(f"| {max(rates) ** 2 * LAYERS} vs {min(rates) ** 2 * LAYERS} | per-particle "
-                      f"cost, {name}{' (goal ≤ 1.15)' if name.startswith('minidem') else ''} | "
-                      f"{max(small[name]) / max(large[name]):.2f} | {median(paired):.2f} "
-                      f"({min(paired):.2f}–{max(paired):.2f}) |")
+                row(f"{max(rates) ** 2 * LAYERS} vs {min(rates) ** 2 * LAYERS}",
+                    f"per-particle cost, {name}"
+                    + (" (goal ≤ 1.15)" if name.startswith("minidem") else ""),
+                    small[name], large[name])
 
 
 def from_log(path):
@@ -179,7 +184,7 @@ def from_log(path):
         for line in f:
             m = LOG_LINE.match(line.strip())
             if m:
-                rates.setdefault(int(m[1]), {}).setdefault(m[3], []).append(float(m[4]) * 1e6)
+                rates.setdefault(int(m[1]), {}).setdefault(m[3], {})[int(m[2])] = float(m[4]) * 1e6
     if not rates:
         sys.exit(f"{path}: no lines of the form '20x20x25 repeat 1 minidem 1 thread: 9.5 M "
                  "particle-steps/s'")
@@ -195,6 +200,8 @@ def main():
     ap.add_argument("--from-log", metavar="LOG",
                     help="only print the tables of an earlier run, from its output")
     args = ap.parse_args()
+    if args.repeats < 1:
+        ap.error("--repeats must be at least 1")
     if args.from_log:
         report(from_log(args.from_log))
         return
@@ -224,7 +231,7 @@ def main():
                  ("lammps 2 ranks", with_peer("lmp", 2)),
                  ("liggghts 2 ranks", with_peer("liggghts", 2))]
         all_cases[n] = {k: f for k, f in cases if with_liggghts or not k.startswith("liggghts")}
-        rates[n] = {k: [] for k in all_cases[n]}
+        rates[n] = {k: {} for k in all_cases[n]}
     # Interleaved: one of each case of each size per repeat, so that a change of the machine's
     # load between sizes does not show as a size effect.
     for r in range(args.repeats):
@@ -239,7 +246,7 @@ def main():
                     rate = res["particle_steps_per_second"]
                     if name.endswith("hooks") and res["broken"] != 0:
                         print(f"warning: {res['broken']} particles broke", file=sys.stderr)
-                rates[n][name].append(rate)
+                rates[n][name][r + 1] = rate
                 print(f"{n}x{n}x{LAYERS} repeat {r + 1} {name}: {rate / 1e6:.2f} M particle-steps/s",
                       file=sys.stderr)
     report(rates)

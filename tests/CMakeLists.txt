@@ -73,9 +73,11 @@ endif()
 
 # --- the benchmark script's tables (bench/minidem_vs_lammps.py --from-log), label "tools" ------
 find_program(DEMBREAK_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
-add_test(NAME tools.bench_tables
-  COMMAND "${DEMBREAK_PYTHON3}" "${CMAKE_CURRENT_SOURCE_DIR}/bench_tables.py")
-set_tests_properties(tools.bench_tables PROPERTIES LABELS tools)
+if(DEMBREAK_PYTHON3)
+  add_test(NAME tools.bench_tables
+    COMMAND "${DEMBREAK_PYTHON3}" "${CMAKE_CURRENT_SOURCE_DIR}/bench_tables.py")
+  set_tests_properties(tools.bench_tables PROPERTIES LABELS tools)
+endif()
 
 # --- minidem physics tests: tests/minidem/<name>.cpp, label "minidem" (Release ctest only) ----
 # minidem_engine (examples/CMakeLists.txt, added after tests/) gives the engine's include path,

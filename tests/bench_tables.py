@@ -19,7 +19,7 @@ RATES = {
          "minidem 1 thread": [10.0, 9.0, 9.6],
          "minidem 1 thread, breakage hooks": [9.8, 9.0, 9.12],
          "minidem 2 threads": [18.0, 15.3, 19.2],
-         "lammps 2 ranks": [7.0, 6.0, 6.6]},
+         "lammps 2 ranks": [7.0, None, 6.6]},
     40: {"lammps 1 rank": [4.0, 4.0, 5.0],
          "minidem 1 thread": [8.0, 7.5, 8.4]},
 }
@@ -30,8 +30,9 @@ EXPECTED = [
     ("10000", "minidem/LAMMPS 1 core", "1.67", "2.00", "1.60", "2.25"),
     # 19.2/10; 18/10 = 1.8, 15.3/9 = 1.7, 19.2/9.6 = 2
     ("10000", "minidem 1→2 threads", "1.92", "1.80", "1.70", "2.00"),
-    # 7/6; 7/5 = 1.4, 6/4 = 1.5, 6.6/6 = 1.1
-    ("10000", "LAMMPS 1→2 ranks", "1.17", "1.40", "1.10", "1.50"),
+    # 7/6; repeat 2 of "lammps 2 ranks" is missing (MISSING), so only repeats 1 and 3 pair:
+    # 7/5 = 1.4, 6.6/6 = 1.1, median 1.25 (paired in file order it would take 6.6/4)
+    ("10000", "LAMMPS 1→2 ranks", "1.17", "1.25", "1.10", "1.40"),
     # 9.8/10; 0.98, 1, 9.12/9.6 = 0.95
     ("10000", "hooks' rate over plain", "0.98", "0.98", "0.95", "1.00"),
     # 8.4/5; 8/4 = 2, 7.5/4 = 1.875, 8.4/5 = 1.68
@@ -51,6 +52,8 @@ def main():
             for r in range(3):
                 for n, cases in RATES.items():
                     for name, rates in cases.items():
+                        if rates[r] is None:  # MISSING: a run that wrote no line
+                            continue
                         f.write(f"{n}x{n}x25 repeat {r + 1} {name}: {rates[r]:.2f} M "
                                 "particle-steps/s\n")
         out = subprocess.run([sys.executable, SCRIPT, "--from-log", log], check=True,

@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <span>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 namespace minidem::balance {
@@ -48,8 +49,14 @@ inline double makespan(std::span<const double> rate, std::span<const std::size_t
 }
 
 /// The threads' speeds, measured each step (or fixed), and the split they give. Equal until
-/// measured; a measured split changes only when the new one would be at least `gain` faster at
-/// the speeds measured (moving a block moves its particles' data to another core's cache).
+/// measured, then all at the first step's mean (one slow step moves nothing) and smoothed from
+/// there; a measured split changes only when the new one would be at least `gain` faster at the
+/// speeds measured (moving a block moves its particles' data to another core's cache). A speed
+/// is the blocks a thread ran over its time on them: it assumes blocks of equal work, as the
+/// engine's automatic blocks are cut; with unequal blocks it follows what the blocks cost on
+/// each core, which also evens out the threads' times. The split is as fine as the blocks: 8
+/// blocks on 2 threads go 5 + 3 only once one thread is below about 0.76 of the other's speed
+/// (below 0.8, 5 + 3 is the faster split, but by less than `gain` above 0.76).
 class tracker {
 public:
   static constexpr double smoothing = 0.1; // weight of the newest step in a measured speed
@@ -76,13 +83,22 @@ public:
   void measured(std::span<const double> seconds) {
     if (fixed_ || seconds.size() != rate_.size())
       return;
+    const bool first = !known();
+    double sum = 0.0;
+    std::size_t timed = 0;
     for (std::size_t t = 0; t < rate_.size(); ++t)
       if (const std::size_t n = cut_[t + 1] - cut_[t]; n > 0 && seconds[t] > 0.0) {
         const double now = double(n) / seconds[t];
-        rate_[t] = rate_[t] > 0.0 ? rate_[t] + smoothing * (now - rate_[t]) : now;
+        if (first)
+          sum += now, ++timed;
+        else
+          rate_[t] += smoothing * (now - rate_[t]);
       }
-    if (!known())
+    if (first) {
+      if (timed > 0)
+        rate_.assign(rate_.size(), sum / double(timed));
       return;
+    }
     auto next = split(rate_, cut_.back());
     if (makespan(rate_, next) < (1.0 - gain) * makespan(rate_, cut_))
       cut_ = std::move(next);

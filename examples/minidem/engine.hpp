@@ -866,6 +866,8 @@ private:
 
   /// Contact begins and ends in pair order, then the particles whose E_comp reached Ef·m_p.
   void process_events() {
+    // In thread order, which is block order: the threads' ranges of blocks are contiguous and
+    // ascending (balance.hpp), so the events' order does not depend on the split.
     for (const auto& s : scratch_)
       for (const auto& ch : s.changes) {
         const auto& e = list_.pairs[ch.pair];

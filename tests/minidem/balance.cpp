@@ -65,21 +65,29 @@ void run_step(tracker& t, const std::vector<double>& rate) {
 } // namespace
 
 TEST_CASE("a measured tracker follows the threads' speeds, smoothed, with hysteresis") {
-  tracker t;
-  CHECK(t.split_for(2, 20) == cuts{0, 10, 20}); // equal until measured
+  // The first step sets every speed to its mean: a first step with one thread at a tenth of
+  // the other's speed moves no block.
+  tracker v;
+  CHECK(v.split_for(2, 8) == cuts{0, 4, 8}); // equal until measured
+  run_step(v, {1000.0, 100.0});
+  CHECK(v.cut() == cuts{0, 4, 8});
   // 1000 and 900 blocks/s: 10 + 10 takes max(0.01, 0.0111) s, 11 + 9 max(0.011, 0.01): 1 %
   // faster, under the 5 % it takes to move a block.
-  run_step(t, {1000.0, 900.0});
+  tracker t;
+  t.split_for(2, 20);
+  for (int k = 0; k < 30; ++k)
+    run_step(t, {1000.0, 900.0});
   CHECK(t.cut() == cuts{0, 10, 20});
-  // 1000 and 700 (the first measurement replaces the guess; smoothed from then on): 12 + 8
-  // takes max(0.012, 0.01143), 16 % faster than 10 + 10's 0.01429 (11 + 9: 0.01286).
+  // 1000 and 700: 12 + 8 takes max(0.012, 0.01143), 16 % faster than 10 + 10's 0.01429 and
+  // 7 % faster than 11 + 9's 0.01286. After 30 steps the speeds are within 1 % of these.
   tracker u;
   u.split_for(2, 20);
-  run_step(u, {1000.0, 700.0});
+  for (int k = 0; k < 30; ++k)
+    run_step(u, {1000.0, 700.0});
   CHECK(u.cut() == cuts{0, 12, 20});
-  // Thread 1 slows to 350 blocks/s. One step moves its speed a tenth of the way, 700 → 665,
-  // where 12 + 8 (max(0.012, 0.01203)) is still best; at 350, 15 + 5 is (max(0.015, 0.01429);
-  // 14 + 6: 0.01714).
+  // Thread 1 slows to 350 blocks/s. One step moves its speed a tenth of the way (~706 → ~670),
+  // where 12 + 8 (max(0.012, 0.01194)) is still best; at 350, 15 + 5 is (max(0.015, 0.01429);
+  // 14 + 6: 0.01714; 16 + 4: 0.016).
   run_step(u, {1000.0, 350.0});
   CHECK(u.cut() == cuts{0, 12, 20});
   for (int k = 0; k < 60; ++k)

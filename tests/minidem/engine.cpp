@@ -278,8 +278,9 @@ std::vector<vec3> falling_bed(int threads, std::size_t block_size,
 
 TEST_CASE("1, 2 and 3 threads give bit-identical results (with breakage)") {
   // Blocks of 256 ids (four: pairs within and across blocks) and the automatic ones (two); the
-  // threads' blocks split by their measured speeds (balance.hpp) and by fixed weights, which
-  // give thread 0 three of the four blocks, or thread 1 three, or thread 2 two.
+  // threads' blocks split by their measured speeds (balance.hpp) and by fixed weights: of four
+  // blocks, thread 0 gets three, or thread 1 three, or thread 2 two; of two blocks, 1 + 1 and,
+  // with {1, 1, 4}, both to thread 2 (threads without blocks).
   const std::vector<std::pair<int, std::vector<double>>> runs = {
       {2, {}}, {3, {}}, {2, {3.0, 1.0}}, {2, {1.0, 3.0}}, {3, {1.0, 1.0, 4.0}}};
   for (const std::size_t block_size : {std::size_t{256}, std::size_t{0}}) {
