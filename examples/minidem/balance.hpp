@@ -50,7 +50,7 @@ inline double makespan(std::span<const double> rate, std::span<const std::size_t
 
 /// The threads' speeds, measured each step (or fixed), and the split they give. Equal until
 /// measured, then all at the first step's mean (one slow step moves nothing) and smoothed from
-/// there; a measured split changes only when the new one would be at least `gain` faster at the
+/// there; a measured split changes only when the new one would be more than `gain` faster at the
 /// speeds measured (moving a block moves its particles' data to another core's cache). A speed
 /// is the blocks a thread ran over its time on them: it assumes blocks of equal work, as the
 /// engine's automatic blocks are cut; with unequal blocks it follows what the blocks cost on
