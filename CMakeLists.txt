@@ -70,6 +70,8 @@ target_link_libraries(dembreak_warnings INTERFACE dembreak_sanitizers)
 
 if(DEMBREAK_BUILD_TESTS)
   enable_testing()
+  # The interpreter of the Python checks (tests/, examples/validation), Debian's own with numpy.
+  find_program(DEMBREAK_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
   add_subdirectory(tests)
 endif()
 if(DEMBREAK_BUILD_BENCHMARKS)

@@ -221,8 +221,8 @@ def main():
         def with_peer(program, ranks, data=data, side=side):
             return lambda: peer(program, data, side, ranks, args.out)
 
-        # In this order, so that the runs of each paired figure are next to each other (the
-        # hooks, a 3 % effect, right after their plain run), or one apart.
+        # In this order, so that minidem/LAMMPS and hooks/plain (a 3 % effect) run back to back,
+        # 1 → 2 threads and LIGGGHTS 1 → 2 ranks one run apart.
         cases = [("lammps 1 rank", with_peer("lmp", 1)),
                  ("minidem 1 thread", with_minidem(1)),
                  ("minidem 1 thread, breakage hooks", with_minidem(1, breakage=True)),

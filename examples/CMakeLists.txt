@@ -49,7 +49,6 @@ endif()
 # over the dissertation's for statistical power (IV.1: 1000 per set; IV.2: 2000 pellets per height;
 # IV.3.2: 600 particles per energy).
 if(DEMBREAK_BUILD_TESTS)
-  find_program(DEMBREAK_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
   set(validation_dir "${CMAKE_CURRENT_BINARY_DIR}/validation")
   set(validate "${CMAKE_CURRENT_SOURCE_DIR}/validation/validate.py")
   function(dembreak_validation_run name scenario)

@@ -72,7 +72,6 @@ if(DEMBREAK_BUILD_TOOLS OR TARGET dembreak-calc)
 endif()
 
 # --- the benchmark script's tables (bench/minidem_vs_lammps.py --from-log), label "tools" ------
-find_program(DEMBREAK_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(DEMBREAK_PYTHON3)
   add_test(NAME tools.bench_tables
     COMMAND "${DEMBREAK_PYTHON3}" "${CMAKE_CURRENT_SOURCE_DIR}/bench_tables.py")

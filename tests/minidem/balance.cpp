@@ -3,7 +3,6 @@
 // of the equal blocks at speed r_t finishes at n_t / r_t, and the split's time is the largest.
 #include <doctest/doctest.h>
 
-#include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <vector>
