@@ -35,6 +35,17 @@ event against_steel(std::size_t id, double e_norm, double e_tang = 0.0,
           .normal = normal};
 }
 
+/// A host's closer for particles whose open contacts are `n` contacts with steel plates.
+struct plates_closer {
+  std::size_t n = 2;
+  bool close(std::span<const std::size_t> ids, contact_sink<std::size_t> sink) const {
+    for (const auto i : ids)
+      for (std::size_t k = 0; k < n; ++k)
+        sink(against_steel(i, 0.0));
+    return !ids.empty();
+  }
+};
+
 /// A contact end against steel dissipating `ratio` times particle id's capacity Ef·m_p.
 void hit(model_type& model, vector_store& s, std::size_t id, double ratio) {
   const auto& p = s.particles[id];
@@ -171,13 +182,11 @@ TEST_CASE("compression: breaks when ∫F dδ_i reaches Ef·m_p and not before; n
   model.on_particle_created(s, id, 77);
   const double ef = s.particles[id].state.fracture_energy;
   const double capacity = ef * s.particles[id].mass;
-  const event top{.first = contact_body<std::size_t>::particle(id),
-                  .second = contact_body<std::size_t>::geometry(k_steel),
-                  .normal = {0, 0, 1}};
-  event bottom = top;
-  bottom.normal = {0, 0, -1};
+  const auto plate = contact_body<std::size_t>::geometry(k_steel);
+  const event top{.first = contact_body<std::size_t>::particle(id), .second = plate};
   model.on_contact_begin(s, top);
-  model.on_contact_begin(s, bottom);
+  model.on_contact_begin(s, top);
+  REQUIRE(model.compression_share(s, id, plate) == 1.0); // the whole overlap against geometry
   // Both plates close in by dδ per step on a Hertz sphere: F = (4/3)·E*·√R·δ^(3/2).
   const double e_star = 1.0 / (1.0 / copper_ore().elastic->stiffness() + 1.0 / k_steel);
   const double radius = 10e-3;
@@ -189,31 +198,60 @@ TEST_CASE("compression: breaks when ∫F dδ_i reaches Ef·m_p and not before; n
     REQUIRE(steps < 1000000);
     delta += step;
     const double force = 4.0 / 3.0 * e_star * std::sqrt(radius) * std::pow(delta, 1.5);
-    for (event e : {top, bottom}) {
-      e.normal_force = force;
-      e.overlap_change = step;
-      if (model.pending() == 0) {
-        const bool crossed = work + force * step >= capacity;
-        model.on_contact_step(s, e);
-        CHECK(model.pending() == (crossed ? 1u : 0u));
-        work += force * step;
-      }
-    }
+    const double w = 2.0 * compression::work(force, step);
+    const bool crossed = work + w >= capacity;
+    model.on_compression(s, id, w);
+    CHECK(model.pending() == (crossed ? 1u : 0u));
+    work += w;
     CHECK(s.particles[id].state.fracture_energy == ef); // no damage while the contacts last
     ++steps;
   }
   CHECK(s.particles[id].state.compression_energy == doctest::Approx(work).epsilon(1e-12));
-  model.apply_pending(s);
+  model.on_compression(s, id, 1.0); // queued: nothing more is added
+  CHECK(s.particles[id].state.compression_energy == doctest::Approx(work).epsilon(1e-12));
+  // The host's closer ends the two plate contacts; the deeper one gives the fragments' plane.
+  struct closer {
+    std::size_t id;
+    int rounds = 0;
+    bool close(std::span<const std::size_t> ids, contact_sink<std::size_t> sink) {
+      ++rounds;
+      for (const auto i : ids) {
+        CHECK(i == id);
+        sink({.first = contact_body<std::size_t>::particle(i),
+              .second = contact_body<std::size_t>::geometry(k_steel),
+              .normal = {1, 0, 0},
+              .overlap = 1e-6});
+        sink({.first = contact_body<std::size_t>::particle(i),
+              .second = contact_body<std::size_t>::geometry(k_steel),
+              .normal = {0, 1, 0},
+              .overlap = 2e-6});
+      }
+      return !ids.empty();
+    }
+  } c{id};
+  const auto& plan = model.break_pending(s, c);
+  CHECK(c.rounds == 2); // the parent's contacts, then an empty round
+  REQUIRE(plan.removals.size() == 1);
+  CHECK(plan.removals[0] == id);
+  REQUIRE_FALSE(plan.fragments.empty());
+  Eigen::Vector3d spread = Eigen::Vector3d::Zero(); // of the fragments about the parent's centre
+  for (const auto& f : plan.fragments) {
+    CHECK(f.parent == id);
+    CHECK(f.parent_uid == 77u);
+    spread += (f.position - s.particles[id].position).cwiseAbs();
+  }
+  if (plan.fragments.size() <= 3) // the largest lie in the plane ⟂ the deepest contact's normal
+    CHECK(spread.y() == doctest::Approx(0.0).epsilon(1e-12));
+  apply_plan(s, plan);
   REQUIRE(model.log().breakages.size() == 1);
   CHECK(model.log().breakages[0].rule == breakage_rule::compression);
   CHECK(model.log().breakages[0].e_ef == doctest::Approx(work).epsilon(1e-12));
   CHECK_FALSE(s.particles[id].alive);
 }
 
-TEST_CASE("compression one side at a time: add_compression, then compression_reached") {
+TEST_CASE("compression: on_compression writes one particle's state; nothing below 2 contacts") {
   // Two particles in contact, each also on a plate: the work given to one changes only its E_comp;
-  // it reports reaching Ef·m_p exactly when the sum does, adds nothing after (threshold), and
-  // compression_reached queues it once, with E_ef the E_comp at that step.
+  // it is queued exactly when the sum reaches Ef·m_p, with E_ef the E_comp at that step.
   model_type model({copper_ore()}, {.seed = 3, .family_table = {.families = 10}});
   vector_store s;
   const auto a = s.add(20e-3, density), b = s.add(20e-3, density);
@@ -222,26 +260,43 @@ TEST_CASE("compression one side at a time: add_compression, then compression_rea
   const auto particle = contact_body<std::size_t>::particle;
   const auto plate = contact_body<std::size_t>::geometry(k_steel);
   CHECK(model.overlap_share(s, a, particle(b)) == 0.5); // equal materials (SPEC §10)
-  CHECK(model.overlap_share(s, a, plate) == 1.0);       // against geometry: the whole overlap
-  CHECK_FALSE(model.add_compression(s, a, 1.0));        // no contact yet: nothing is added
+  CHECK(model.compression_share(s, a, particle(b)) == 0.5);
+  CHECK(model.overlap_share(s, a, plate) == 1.0); // against geometry: the whole overlap
+  model.on_compression(s, a, 1.0);                // no contact yet: nothing is added
   CHECK(s.particles[a].state.compression_energy == 0.0);
   model.on_contact_begin(s, {.first = particle(a), .second = particle(b)});
   model.on_contact_begin(s, {.first = particle(a), .second = plate});
   model.on_contact_begin(s, {.first = particle(b), .second = plate});
   const double capacity = s.particles[a].state.fracture_energy * s.particles[a].mass;
-  CHECK_FALSE(model.add_compression(s, a, 0.75 * capacity));
+  model.on_compression(s, a, 0.75 * capacity);
   CHECK(s.particles[a].state.compression_energy == 0.75 * capacity);
   CHECK(s.particles[b].state.compression_energy == 0.0);
-  CHECK(model.add_compression(s, a, 0.5 * capacity));
-  CHECK_FALSE(model.add_compression(s, a, 0.5 * capacity)); // reached: nothing more is added
-  CHECK(s.particles[a].state.compression_energy == doctest::Approx(1.25 * capacity));
-  model.compression_reached(s, a, {0, 0, 1});
-  model.compression_reached(s, a, {0, 0, 1});
+  CHECK(model.pending() == 0u);
+  model.on_compression(s, a, 0.5 * capacity);
   CHECK(model.pending() == 1u);
-  model.apply_pending(s);
+  model.on_compression(s, a, 0.5 * capacity); // queued: nothing more is added, queued once
+  CHECK(model.pending() == 1u);
+  CHECK(s.particles[a].state.compression_energy == doctest::Approx(1.25 * capacity));
+  // b loses its partner a and keeps one contact: its E_comp resets (§10).
+  model.on_compression(s, b, 0.25 * s.particles[b].state.fracture_energy * s.particles[b].mass);
+  CHECK(s.particles[b].state.compression_energy > 0.0);
+  struct closer {
+    bool close(std::span<const std::size_t> ids, contact_sink<std::size_t> sink) {
+      for (const auto i : ids) {
+        sink({.first = contact_body<std::size_t>::particle(i),
+              .second = contact_body<std::size_t>::particle(i == 0 ? 1 : 0)});
+        sink({.first = contact_body<std::size_t>::particle(i), .second = plate});
+      }
+      return !ids.empty();
+    }
+    contact_body<std::size_t> plate;
+  } c{plate};
+  model.apply_pending(s, c);
   REQUIRE(model.log().breakages.size() == 1);
   CHECK(model.log().breakages[0].rule == breakage_rule::compression);
   CHECK(model.log().breakages[0].e_ef == doctest::Approx(1.25 * capacity));
+  CHECK(s.particles[b].state.contacts == 1u);
+  CHECK(s.particles[b].state.compression_energy == 0.0);
 }
 
 TEST_CASE("compression, end_of_loading: breaks after the stroke with all its energy") {
@@ -257,22 +312,43 @@ TEST_CASE("compression, end_of_loading: breaks after the stroke with all its ene
           .normal = {0, 0, 1}};
   model.on_contact_begin(s, e);
   model.on_contact_begin(s, e);
-  // Two contacts, each step F = capacity/4 over dδ = 1 (work capacity/2 a step): the threshold is
-  // reached in step 2; the stroke goes on to step 5 (2.5 capacities), then a step without loading.
-  e.normal_force = capacity / 4;
-  e.overlap_change = 1.0;
+  // Two contacts, each step a work of capacity/2: the threshold is reached in step 2; the stroke
+  // goes on to step 5 (2.5 capacities), then a step without loading.
   for (int step = 1; step <= 5; ++step) {
-    model.on_contact_step(s, e);
-    model.on_contact_step(s, e);
-    model.settle_loading(s);
+    model.on_compression(s, id, capacity / 2);
     CHECK(model.pending() == 0); // still loading
   }
-  model.settle_loading(s); // a step in which E_comp did not grow
+  model.on_compression(s, id, 0.0); // a step in which E_comp did not grow
   REQUIRE(model.pending() == 1);
-  model.apply_pending(s);
+  plates_closer plates{2};
+  model.apply_pending(s, plates);
   REQUIRE(model.log().breakages.size() == 1);
   CHECK(model.log().breakages[0].rule == breakage_rule::compression);
   CHECK(model.log().breakages[0].e_ef == doctest::Approx(2.5 * capacity).epsilon(1e-14));
+}
+
+TEST_CASE("compression, end_of_loading: a stroke that ends by unloading breaks with its energy") {
+  model_type model({copper_ore()}, {.seed = 3,
+                                    .family_table = {.families = 10},
+                                    .compression_trigger = compression::trigger::end_of_loading});
+  vector_store s;
+  const auto id = s.add(20e-3, density);
+  model.on_particle_created(s, id, 79);
+  const double capacity = s.particles[id].state.fracture_energy * s.particles[id].mass;
+  const auto e = against_steel(id, 0.0);
+  model.on_contact_begin(s, e);
+  model.on_contact_begin(s, e);
+  model.on_compression(s, id, 0.6 * capacity);
+  model.on_compression(s, id, 0.9 * capacity); // past Ef·m_p, still loading
+  CHECK(model.pending() == 0);
+  model.on_contact_end(s, e); // back to one contact: the stroke is over
+  REQUIRE(model.pending() == 1);
+  CHECK(s.particles[id].state.compression_energy == 0.0);
+  CHECK(s.particles[id].state.fracture_energy * s.particles[id].mass == capacity); // no damage
+  plates_closer plate{1};
+  model.apply_pending(s, plate);
+  REQUIRE(model.log().breakages.size() == 1);
+  CHECK(model.log().breakages[0].e_ef == doctest::Approx(1.5 * capacity).epsilon(1e-14));
 }
 
 TEST_CASE("compression energy resets at one contact; damage comes at the contact's end") {
@@ -283,15 +359,12 @@ TEST_CASE("compression energy resets at one contact; damage comes at the contact
   const double ef = s.particles[id].state.fracture_energy;
   event e = against_steel(id, 0.0);
   model.on_contact_begin(s, e);
-  e.normal_force = 10.0;
-  e.overlap_change = 1e-6;
-  model.on_contact_step(s, e); // one contact: no compression energy
+  model.on_compression(s, id, compression::work(10.0, 1e-6)); // one contact: no E_comp
   CHECK(s.particles[id].state.compression_energy == 0.0);
   model.on_contact_begin(s, e);
-  model.on_contact_step(s, e);
+  model.on_compression(s, id, compression::work(10.0, 1e-6));
   CHECK(s.particles[id].state.compression_energy == doctest::Approx(1e-5));
-  e.overlap_change = -1e-6; // unloading adds nothing
-  model.on_contact_step(s, e);
+  model.on_compression(s, id, compression::work(10.0, -1e-6)); // unloading adds nothing
   CHECK(s.particles[id].state.compression_energy == doctest::Approx(1e-5));
   e.e_norm = 0.3 * ef * s.particles[id].mass;
   model.on_contact_end(s, e);
@@ -415,6 +488,12 @@ TEST_CASE("siblings: scaled repulsion until a fragment overlaps no sibling (SPEC
   const auto j = grouped[1];
   CHECK(model.sibling_force_scale(s, i, j) == 0.2);
   CHECK(model.sibling_force_scale(s, i, 0) == 1.0);
+  CHECK(model.is_sibling_contact(s, i, contact_body<std::size_t>::particle(j)));
+  CHECK_FALSE(model.is_sibling_contact(s, i, contact_body<std::size_t>::geometry(k_steel)));
+  // A ghost of a sibling on another domain is named by its material and group.
+  CHECK(model.is_sibling_contact(s, i, contact_body<std::size_t>::remote(0, 5)));
+  CHECK_FALSE(model.is_sibling_contact(s, i, contact_body<std::size_t>::remote(0, 6)));
+  CHECK(model.compression_share(s, i, contact_body<std::size_t>::particle(j)) == 0.0);
   // The host reports the sibling contact i–j beginning and ending: once i has no open sibling
   // contact it is released.
   const event e{.first = contact_body<std::size_t>::particle(i),
@@ -429,6 +508,39 @@ TEST_CASE("siblings: scaled repulsion until a fragment overlaps no sibling (SPEC
   CHECK(b.max_sibling_overlap > 0.0);
   CHECK(b.sibling_energy > 0.0);
   CHECK(b.fragments == s.particles.size() - 1);
+}
+
+TEST_CASE("siblings: the model's test, not the force scale; their contact energy is no impact") {
+  // With a coefficient of 1 the force is not scaled, but siblings are still siblings: the release
+  // of their placement overlap neither damages nor breaks them (SPEC §9), unless asked to.
+  for (const bool breaks : {false, true}) {
+    model_type model({copper_ore()}, {.seed = 12,
+                                      .family_table = {.families = 10},
+                                      .sibling_coefficient = 1.0,
+                                      .sibling_energy_breaks = breaks});
+    vector_store s;
+    const auto id = s.add(20e-3, density);
+    model.on_particle_created(s, id, 5);
+    hit(model, s, id, 50.0);
+    model.apply_pending(s);
+    std::vector<std::size_t> grouped;
+    for (std::size_t j = 1; j < s.particles.size(); ++j)
+      if (s.particles[j].state.sibling_group != 0)
+        grouped.push_back(j);
+    REQUIRE(grouped.size() >= 2);
+    const auto i = grouped[0], j = grouped[1];
+    const auto other = contact_body<std::size_t>::particle(j);
+    CHECK(model.sibling_force_scale(s, i, j) == 1.0);
+    CHECK(model.is_sibling_contact(s, i, other));
+    CHECK(model.compression_share(s, i, other) == (breaks ? 0.5 : 0.0));
+    const double ef = s.particles[i].state.fracture_energy;
+    const event e{.first = contact_body<std::size_t>::particle(i),
+                  .second = other,
+                  .e_norm = 0.5 * ef * s.particles[i].mass};
+    model.on_contact_begin(s, e);
+    model.on_contact_end(s, e);
+    CHECK((s.particles[i].state.fracture_energy < ef) == breaks);
+  }
 }
 
 TEST_CASE("siblings: groups, largest overlap and stored energy match a pass over the fragments") {
@@ -515,10 +627,16 @@ TEST_CASE("bad input from a host is rejected with a clear error and changes noth
                        doctest::Contains("contact_event.e_norm"), invalid_parameter);
   CHECK_THROWS_WITH_AS(model.on_contact_end(s, against_steel(id, 1.0, -1.0)),
                        doctest::Contains("contact_event.e_tang"), invalid_parameter);
-  event e = against_steel(id, 0.0);
-  e.normal_force = std::numeric_limits<double>::infinity();
-  CHECK_THROWS_WITH_AS(model.on_contact_step(s, e), doctest::Contains("normal_force"),
+  const event e = against_steel(id, 0.0);
+  model.on_contact_begin(s, e);
+  model.on_contact_begin(s, e);
+  CHECK_THROWS_WITH_AS(model.on_compression(s, id, std::numeric_limits<double>::infinity()),
+                       doctest::Contains("compression work"), invalid_parameter);
+  CHECK_THROWS_WITH_AS(model.on_compression(s, id, -1.0), doctest::Contains("compression work"),
                        invalid_parameter);
+  CHECK(s.particles[id].state.compression_energy == 0.0);
+  model.on_contact_end(s, e);
+  model.on_contact_end(s, e);
   CHECK(s.particles[id].state.fracture_energy == before.fracture_energy);
   CHECK(s.particles[id].state.contacts == before.contacts);
   CHECK(model.pending() == 0);
@@ -554,4 +672,91 @@ TEST_CASE("families rule weighted: the model's tables are weighted, breakages ba
   }
   const auto t = model.ledger().totals();
   CHECK(std::abs(t.parent - t.fragments - t.banked - t.lost) <= 1e-12 * t.parent);
+}
+
+TEST_CASE("break_pending: the cascade of contact ends is the model's, in rounds") {
+  // a (uid 30) breaks; ending its contact with b gives b enough energy to break; b's contact with
+  // c ends in the next round and damages c. The host's closer only ends what it is asked to.
+  model_type model({copper_ore()}, {.seed = 9, .family_table = {.families = 10}});
+  vector_store s;
+  const auto a = s.add(20e-3, density), b = s.add(20e-3, density), c = s.add(20e-3, density);
+  model.on_particle_created(s, a, 30);
+  model.on_particle_created(s, b, 20);
+  model.on_particle_created(s, c, 10);
+  const auto particle = contact_body<std::size_t>::particle;
+  model.on_contact_begin(s, {.first = particle(a), .second = particle(b)});
+  model.on_contact_begin(s, {.first = particle(b), .second = particle(c)});
+  const double cap_b = s.particles[b].state.fracture_energy * s.particles[b].mass;
+  const double ef_c = s.particles[c].state.fracture_energy;
+  hit(model, s, a, 2.0);
+  REQUIRE(model.pending() == 1);
+  struct closer {
+    double e_ab, e_bc;
+    std::vector<std::vector<std::size_t>> rounds;
+    bool close(std::span<const std::size_t> ids, contact_sink<std::size_t> sink) {
+      rounds.emplace_back(ids.begin(), ids.end());
+      for (const auto i : ids) {
+        if (i == 0) // a–b: E_ef = ½ E for equal materials (SPEC §3a)
+          sink({.first = contact_body<std::size_t>::particle(0),
+                .second = contact_body<std::size_t>::particle(1),
+                .e_norm = e_ab});
+        if (i == 1)
+          sink({.first = contact_body<std::size_t>::particle(1),
+                .second = contact_body<std::size_t>::particle(2),
+                .e_norm = e_bc});
+      }
+      return !ids.empty();
+    }
+  } host{4.0 * cap_b, 0.2 * ef_c * s.particles[c].mass, {}};
+  const auto& plan = model.break_pending(s, host);
+  REQUIRE(host.rounds.size() == 3);
+  CHECK(host.rounds[0] == std::vector<std::size_t>{a});
+  CHECK(host.rounds[1] == std::vector<std::size_t>{b});
+  CHECK(host.rounds[2].empty());
+  CHECK(plan.removals == std::vector<std::size_t>{b, a}); // uid order: 20, 30
+  CHECK(s.particles[c].state.fracture_energy < ef_c);      // damaged by b's contact end
+  CHECK(s.particles[c].state.contacts == 0u);
+  CHECK_FALSE(s.particles[c].state.pending);
+  apply_plan(s, plan);
+  CHECK(model.log().breakages.size() == 2);
+}
+
+TEST_CASE("break_pending without a closer refuses a particle with open contacts") {
+  model_type model({copper_ore()}, {.seed = 9, .family_table = {.families = 10}});
+  vector_store s;
+  const auto a = s.add(20e-3, density);
+  model.on_particle_created(s, a, 3);
+  model.on_contact_begin(s, against_steel(a, 0.0));
+  model.on_contact_begin(s, against_steel(a, 0.0));
+  hit(model, s, a, 2.0); // one contact ends and breaks it; the other is still open
+  CHECK_THROWS_WITH_AS(model.break_pending(s), doctest::Contains("open contacts"),
+                       std::logic_error);
+}
+
+TEST_CASE("on_particle_removed: the partners get their energies, the leaving particle none") {
+  model_type model({copper_ore()}, {.seed = 9, .family_table = {.families = 10}});
+  vector_store s;
+  const auto a = s.add(20e-3, density), b = s.add(20e-3, density);
+  model.on_particle_created(s, a, 1);
+  model.on_particle_created(s, b, 2);
+  const auto particle = contact_body<std::size_t>::particle;
+  model.on_contact_begin(s, {.first = particle(a), .second = particle(b)});
+  const double ef_a = s.particles[a].state.fracture_energy;
+  const double ef_b = s.particles[b].state.fracture_energy;
+  struct closer {
+    double e;
+    bool close(std::span<const std::size_t> ids, contact_sink<std::size_t> sink) {
+      for (const auto i : ids)
+        sink({.first = contact_body<std::size_t>::particle(i),
+              .second = contact_body<std::size_t>::particle(1 - i),
+              .e_norm = e});
+      return !ids.empty();
+    }
+  } host{0.5 * ef_b * s.particles[b].mass};
+  model.on_particle_removed(s, a, host);
+  CHECK(s.particles[a].state.fracture_energy == ef_a);
+  CHECK_FALSE(s.particles[a].state.pending);
+  CHECK(s.particles[b].state.fracture_energy < ef_b);
+  CHECK(s.particles[b].state.contacts == 0u);
+  CHECK(model.pending() == 0u);
 }

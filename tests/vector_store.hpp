@@ -23,7 +23,6 @@ struct particle {
 
 struct vector_store {
   std::vector<particle> particles;
-  std::size_t next_parent = ~std::size_t{0}; // set by the test before apply_pending
 
   std::size_t add(double diameter, double density, std::size_t material = 0) {
     particle p;
@@ -49,14 +48,11 @@ template <> struct dembreak::particle_store_traits<dembreak::test::vector_store>
   }
   static std::size_t material(const store& s, id_type i) { return s.particles[i].material; }
   static particle_state& state(store& s, id_type i) { return s.particles[i].state; }
-  static void remove(store& s, id_type i) {
-    s.particles[i].alive = false;
-    s.next_parent = i;
-  }
-  static id_type insert(store& s, const fragment& f) {
+  static void remove(store& s, id_type i) { s.particles[i].alive = false; }
+  static id_type insert(store& s, const planned_fragment<id_type>& f) {
     dembreak::test::particle p{f.position, f.velocity, f.angular_velocity,
                                f.diameter, f.mass,     f.material,
-                               f.state,    true,       s.next_parent};
+                               f.state,    true,       f.parent};
     s.particles.push_back(p);
     return s.particles.size() - 1;
   }

@@ -1,23 +1,21 @@
-// breakage_model: the one entry point a host DEM engine calls (DESIGN "The adapter", SPEC §3–11).
+// breakage_model: what a host DEM engine talks to (DESIGN "The adapter", SPEC §3–11).
 //
-// The host reports contact begins and ends (and, for particles with two or more contacts, each
-// step of each contact); the model applies the energy split, the breakage test and damage, or
-// queues the particle for breakage. After its force loop the host calls apply_pending, which
-// replaces every queued particle by placed fragments and keeps the mass ledger. Every random
-// number is drawn from a stream keyed by (seed, particle uid, that particle's event counter), so
-// results do not depend on event order between particles, thread count or domain decomposition.
+// The host reports what happened — particles created, contacts begun and ended with their
+// dissipated energies, each particle's compression work per step — and applies what the model
+// returns: between steps, break_pending ends the contacts of every particle queued for breakage
+// through the host's ContactCloser (a partner that breaks in turn is handled in the next round),
+// places the fragments, keeps the mass ledger and returns a breakage_plan of removals and
+// fragments (each with its parent) that the host applies in one batch. The protocol table is in
+// concepts.hpp. Every random number is drawn from a stream keyed by (seed, particle uid, that
+// particle's event counter), so results do not depend on event order between particles, thread
+// count or domain decomposition.
 //
-// Host obligations: particle ids stay valid until apply_pending returns (removing one particle
-// does not move another); on_particle_created for every particle that enters (with a unique
-// non-zero uid); on_contact_begin / on_contact_end for every particle contact and every
-// particle–geometry contact; on_contact_step every step for the contacts of particles with two
-// or more contacts (state.contacts ≥ 2) — or, one side at a time and possibly in parallel,
-// add_compression and then serially compression_reached — and with compression_trigger =
-// end_of_loading settle_loading once per step after them; the host multiplies the normal repulsion
-// between particles i and j by sibling_force_scale(store, i, j). Contacts of a particle queued for
-// breakage (state.pending) are best ended before apply_pending, with both ids valid (the model
-// skips the pending side; minidem does this); one found only after the removal is reported for
-// the survivor, the removed side given as contact_body::geometry(its stiffness).
+// Host obligations: particle ids stay valid from a contact event to the plan's application;
+// on_particle_created for every particle that enters (a unique non-zero uid); on_contact_begin
+// and on_contact_end for every contact of a particle (with particles, with geometry); each step,
+// on_compression for every particle (possibly concurrently, for distinct particles); the normal
+// repulsion between particles scaled by sibling_force_scale; a contact's compression work
+// computed with compression_share.
 #pragma once
 
 #include <Eigen/Core>
@@ -26,22 +24,28 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
-#include <ostream>
+#include <limits>
+#include <mutex>
 #include <span>
+#include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
 #include "appearance.hpp"
+#include "breakage_plan.hpp"
 #include "compression.hpp"
 #include "concepts.hpp"
 #include "damage.hpp"
 #include "energy_split.hpp"
 #include "errors.hpp"
+#include "event_log.hpp"
 #include "families.hpp"
 #include "fracture_energy.hpp"
 #include "mass_balance.hpp"
 #include "material.hpp"
+#include "model_options.hpp"
 #include "packing.hpp"
 #include "random.hpp"
 #include "t10.hpp"
@@ -57,87 +61,13 @@ struct default_config {
   using appearance_model = appearance::incomplete_beta;     // §6
   using packer_model = packing::overlap;                    // §9
   using mass_balance_model = mass_balance::fines_bank;      // §8
+  using compression_trigger_model = compression::selectable; // §10, model_options' choice
 };
 
 /// The defaults with the mass balance chosen at run time: a mass_balance::selectable given to
 /// the constructor (how minidem and the LAMMPS plugin offer SPEC §8's three policies).
 struct selectable_config : default_config {
   using mass_balance_model = mass_balance::selectable;
-};
-
-/// Options of a breakage_model that are not material parameters.
-struct model_options {
-  std::uint64_t seed = 0;
-  energy_split::params energy_split{};   // c_n, c_t, E_min, k_steel (§3)
-  families::params families{};           // r, n_c, relative minimum size (§7, §8)
-  families::table_params family_table{}; // t10 grid, families per value, selection (§7)
-  mass_balance::bank::params bank{};     // size classes of the fines bank (§8)
-  packing::params packing{};             // fragment placement (§9)
-  double min_size = 0.0;                 // m, absolute minimum fragment size (§8)
-  double sibling_coefficient = 0.2;      // -, sibling repulsion factor (§9, Barrios et al. 2015)
-  compression::trigger compression_trigger = compression::trigger::threshold; // §10
-  bool log_events = true;                                                     // keep the event log
-
-  void validate() const {
-    energy_split.validate();
-    families.validate();
-    family_table.validate();
-    bank.validate();
-    packing.validate();
-    require(detail::non_negative(min_size), "min_size", min_size, "finite and >= 0 (m)");
-    require(std::isfinite(sibling_coefficient) && sibling_coefficient > 0.0 &&
-                sibling_coefficient <= 1.0,
-            "sibling_coefficient", sibling_coefficient, "in (0, 1]");
-  }
-};
-
-/// Which rule broke a particle.
-enum class breakage_rule { impact, compression };
-
-struct breakage_record {
-  std::uint64_t uid; // of the parent
-  std::size_t material;
-  double size;                // m
-  double mass;                // kg
-  double e_ef;                // J, effective energy (E_comp for compression)
-  double t10;                 // %, of III.6
-  double table_t10;           // %, of the family set used
-  std::size_t family;         // index in that set
-  std::size_t fragments;      // number inserted
-  double mass_error;          // |m_p − Σ m_j − banked − lost| / m_p
-  double max_sibling_overlap; // m
-  double sibling_energy;      // J, elastic energy stored in sibling overlaps
-  breakage_rule rule;
-};
-
-struct damage_record {
-  std::uint64_t uid;
-  double ratio;           // x = E_ef/(Ef·m_p)
-  double damage;          // D
-  double fracture_energy; // J/kg, Ef after damage
-};
-
-/// What happened, for a host to read or write to CSV.
-struct event_log {
-  std::vector<breakage_record> breakages;
-  std::vector<damage_record> damages;
-
-  void write_breakages_csv(std::ostream& out) const {
-    out << "uid,material,size,mass,e_ef,t10,table_t10,family,fragments,mass_error,"
-           "max_sibling_overlap,sibling_energy,rule\n";
-    out.precision(17);
-    for (const auto& b : breakages)
-      out << b.uid << ',' << b.material << ',' << b.size << ',' << b.mass << ',' << b.e_ef << ','
-          << b.t10 << ',' << b.table_t10 << ',' << b.family << ',' << b.fragments << ','
-          << b.mass_error << ',' << b.max_sibling_overlap << ',' << b.sibling_energy << ','
-          << (b.rule == breakage_rule::impact ? "impact" : "compression") << '\n';
-  }
-  void write_damages_csv(std::ostream& out) const {
-    out << "uid,ratio,damage,fracture_energy\n";
-    out.precision(17);
-    for (const auto& d : damages)
-      out << d.uid << ',' << d.ratio << ',' << d.damage << ',' << d.fracture_energy << '\n';
-  }
 };
 
 /// Hertz elastic energy (8/15)·E*·√R*·δ^(5/2) of an overlap δ between spheres of radii r_i, r_j
@@ -157,6 +87,8 @@ public:
   using event = contact_event<id_type>;
 
   using mass_balance_type = typename Config::mass_balance_model;
+  static_assert(compression::CompressionTrigger<typename Config::compression_trigger_model>,
+                "Config::compression_trigger_model must be a compression::CompressionTrigger");
 
   /// Builds a family table per material (about 20 ms each with the defaults). `balance` is the
   /// mass-balance policy with its parameters (SPEC §8), e.g. a mass_balance::selectable.
@@ -185,6 +117,9 @@ public:
                             typename Config::t10_model(m.t10), m.elastic->stiffness(),
                             std::move(tables[k])});
     }
+    // A trigger chosen at run time takes model_options' choice; a fixed one is the config's.
+    if constexpr (requires { trigger_.choice = options_.compression_trigger; })
+      trigger_.choice = options_.compression_trigger;
     pending_.reserve(64);
   }
 
@@ -202,9 +137,9 @@ public:
 
   /// A contact starts: counts it (and sibling contacts, for the release of §9).
   void on_contact_begin(Store& s, const event& e) {
-    const bool siblings = are_siblings(s, e);
+    const bool siblings = are_siblings(s, e.first, e.second);
     for (const auto* b : {&e.first, &e.second})
-      if (b->is_particle) {
+      if (b->is_particle()) {
         auto& st = traits::state(s, b->id);
         ++st.contacts;
         st.sibling_contacts += siblings ? 1 : 0;
@@ -212,114 +147,154 @@ public:
   }
 
   /// A contact ends with dissipated energies e.e_norm, e.e_tang (J): energy split, breakage
-  /// test, damage (SPEC §3–4). Non-finite or negative energies throw and change nothing.
+  /// test, damage (SPEC §3–4), for each particle side that is not queued already. The energy of a
+  /// contact between siblings is the release of their placement overlap (§9), not an impact,
+  /// unless model_options::sibling_energy_breaks. Non-finite or negative energies throw and
+  /// change nothing.
   void on_contact_end(Store& s, const event& e) {
     require(std::isfinite(e.e_norm) && e.e_norm >= 0.0, "contact_event.e_norm", e.e_norm,
             "finite and >= 0 (J)");
     require(std::isfinite(e.e_tang) && e.e_tang >= 0.0, "contact_event.e_tang", e.e_tang,
             "finite and >= 0 (J)");
-    const bool siblings = are_siblings(s, e);
-    const bool ignored = split_.ignored(e.e_norm, e.e_tang);
+    require(std::isfinite(e.overlap), "contact_event.overlap", e.overlap, "finite (m)");
+    const bool siblings = are_siblings(s, e.first, e.second);
+    const bool ignored =
+        (siblings && !options_.sibling_energy_breaks) || split_.ignored(e.e_norm, e.e_tang);
     for (const auto* b : {&e.first, &e.second}) {
-      if (!b->is_particle)
+      if (!b->is_particle())
         continue;
       auto& st = traits::state(s, b->id);
-      if (!ignored && !st.pending)
-        impact(s, b->id, other(s, e, *b), e);
-      close_contact(st, siblings);
+      if (st.pending)
+        note_closed_contact(st, e, b == &e.first);
+      else if (!ignored)
+        impact(s, b->id, other(s, b == &e.first ? e.second : e.first), e);
+      close_contact(s, b->id, st, siblings);
     }
   }
 
-  /// One step of a contact of a particle with ≥ 2 contacts: E_comp accumulation (SPEC §10).
-  void on_contact_step(Store& s, const event& e) {
-    require(std::isfinite(e.normal_force), "contact_event.normal_force", e.normal_force,
-            "finite (N)");
-    require(std::isfinite(e.overlap_change), "contact_event.overlap_change", e.overlap_change,
-            "finite (m)");
-    for (const auto* b : {&e.first, &e.second}) {
-      if (!b->is_particle)
-        continue;
-      const double share = overlap_share(s, b->id, b == &e.first ? e.second : e.first);
-      if (add_compression(s, b->id, compression::work(e.normal_force, share * e.overlap_change)))
-        compression_reached(s, b->id, e.normal);
-    }
-  }
-
-  /// Particle `id`'s share δ_i/δ of the overlap of a contact with `other` (SPEC §10): fixed
-  /// while both exist, so a host may compute it once per contact.
-  [[nodiscard]] double overlap_share(const Store& s, id_type id,
-                                     const contact_body<id_type>& other) const {
-    const double k_other = other.is_particle ? stiffness(s, other.id) : other.stiffness;
-    return compression::overlap_share(stiffness(s, id), k_other, !other.is_particle);
-  }
-
-  /// The part of on_contact_step for particle `id` alone: adds `work` ≥ 0 (J, finite, unchecked),
-  /// compression::work of one or more of its contacts this step, to its E_comp (SPEC §10) and
-  /// returns true when E_comp has reached Ef·m_p; the host then calls compression_reached. It
-  /// writes only `id`'s state, so a host may call it concurrently for distinct particles
-  /// (minidem does, once per particle and step with the sum over its loading contacts). With
-  /// trigger::threshold nothing is added once Ef·m_p is reached.
-  bool add_compression(Store& s, id_type id, double work) {
+  /// This step's compression work of particle `id` (J, ≥ 0: Σ over its contacts of
+  /// compression::work(F_n, compression_share·Δδ), SPEC §10): accumulated while it has ≥ 2
+  /// contacts; the trigger policy decides whether it breaks. Call every step for every particle
+  /// (the model ignores those with fewer contacts). It writes only `id`'s state and, rarely, the
+  /// queue under a lock: a host may call it concurrently for distinct particles.
+  void on_compression(Store& s, id_type id, double work) {
+    require(std::isfinite(work) && work >= 0.0, "compression work", work, "finite and >= 0 (J)");
     auto& st = traits::state(s, id);
     if (st.pending || st.contacts < 2)
-      return false;
-    const double limit = st.fracture_energy * traits::mass(s, id);
-    if (options_.compression_trigger == compression::trigger::threshold &&
-        st.compression_energy >= limit)
-      return false; // reached earlier in this step: breaks with that E_comp
-    st.compression_energy += work;
-    return st.compression_energy >= limit;
-  }
-
-  /// Particle `id`'s E_comp has reached Ef·m_p (add_compression returned true) in a contact of
-  /// unit normal `normal`: it is queued for breakage, at once or at the end of its loading stroke
-  /// (model_options::compression_trigger). Call serially; repeated calls are harmless.
-  void compression_reached(Store& s, id_type id, const Eigen::Vector3d& normal) {
-    auto& st = traits::state(s, id);
-    if (st.pending)
       return;
-    if (options_.compression_trigger == compression::trigger::threshold)
-      queue(st, id, st.compression_energy, normal, breakage_rule::compression);
-    else if (std::none_of(loaded_.begin(), loaded_.end(),
-                          [&](const auto& l) { return l.uid == st.uid; }))
-      loaded_.push_back({st.uid, id, st.compression_energy, -1.0, normal});
+    const auto d = trigger_.step(st.compression_energy, work, capacity(s, id, st));
+    st.compression_energy = d.compression_energy;
+    if (d.breaks) {
+      const std::lock_guard lock(queue_mutex_);
+      queue(st, id, d.e_ef, no_normal(), breakage_rule::compression);
+    }
   }
 
-  /// With compression_trigger = end_of_loading: queues the particles past their fracture energy
-  /// whose E_comp did not grow since the last call (SPEC §10, compression.hpp). Call once per
-  /// step, after the step's contact events and before pending() / apply_pending.
-  void settle_loading(Store& s) {
-    std::erase_if(loaded_, [&](auto& l) {
-      auto& st = traits::state(s, l.id);
-      if (st.uid != l.uid || st.pending)
-        return true;                                        // gone, or broken otherwise
-      l.energy = std::max(l.energy, st.compression_energy); // E_comp resets at ≤ 1 contact
-      if (st.compression_energy > l.settled) {
-        l.settled = st.compression_energy; // still loading
-        return false;
-      }
-      queue(st, l.id, l.energy, l.normal, breakage_rule::compression);
-      return true;
-    });
+  /// Whether particle `id` and `other` are siblings still overlapping (SPEC §9).
+  [[nodiscard]] bool is_sibling_contact(Store& s, id_type id, const contact_body<id_type>& other) {
+    return are_siblings(s, contact_body<id_type>::particle(id), other);
   }
 
-  /// The factor for the normal repulsion between particles i and j (SPEC §9).
-  [[nodiscard]] double sibling_force_scale(Store& s, id_type i, id_type j) const {
-    const auto g = traits::state(s, i).sibling_group;
-    return g != 0 && g == traits::state(s, j).sibling_group ? options_.sibling_coefficient : 1.0;
+  /// The factor for the normal repulsion between particle `id` and `other` (SPEC §9).
+  [[nodiscard]] double sibling_force_scale(Store& s, id_type id,
+                                           const contact_body<id_type>& other) {
+    return is_sibling_contact(s, id, other) ? options_.sibling_coefficient : 1.0;
+  }
+  [[nodiscard]] double sibling_force_scale(Store& s, id_type i, id_type j) {
+    return sibling_force_scale(s, i, contact_body<id_type>::particle(j));
   }
 
-  /// Replaces every queued particle by its fragments (SPEC §5–9); returns how many broke.
-  /// `energy(r_i, r_j, overlap, elastic)` gives the elastic energy of a sibling overlap (J).
-  template <class Energy = hertz_energy>
-  std::size_t apply_pending(Store& s, const Energy& energy = {}) {
+  /// Particle `id`'s share δ_i/δ of the overlap of a contact with `other` (SPEC §10), by
+  /// stiffness alone: fixed while both exist, so a host may keep it per pair of materials.
+  [[nodiscard]] double overlap_share(const Store& s, id_type id,
+                                     const contact_body<id_type>& other) const {
+    return compression::overlap_share(stiffness(s, id), stiffness_of(s, other), other.is_geometry());
+  }
+
+  /// The share to multiply a contact's Δδ by for particle `id`'s compression work: its overlap
+  /// share, or 0 for the release of a sibling overlap (§9) unless sibling_energy_breaks.
+  [[nodiscard]] double compression_share(Store& s, id_type id, const contact_body<id_type>& other) {
+    if (!options_.sibling_energy_breaks && is_sibling_contact(s, id, other))
+      return 0.0;
+    return overlap_share(s, id, other);
+  }
+
+  /// Breaks every queued particle (SPEC §5–9): first, in rounds, ends the open contacts of the
+  /// particles queued since the last round through the host's `closer` (their partners get their
+  /// energies and may break in turn); then replaces each queued particle, in uid order, by placed
+  /// fragments and records the ledger. Returns the plan the host applies: remove plan.removals,
+  /// insert plan.fragments. The plan stays valid until the next call. `energy(r_i, r_j, overlap,
+  /// elastic)` gives the elastic energy of a sibling overlap (J), for the log.
+  template <class Closer, class Energy = hertz_energy>
+    requires ContactCloser<Closer, id_type>
+  const breakage_plan<id_type>& break_pending(Store& s, Closer& closer, const Energy& energy = {}) {
+    plan_.clear();
+    auto sink_fn = [&](const event& e) { on_contact_end(s, e); };
+    const contact_sink<id_type> sink(sink_fn);
+    for (std::size_t closed = 0;;) {
+      std::sort(pending_.begin() + std::ptrdiff_t(closed), pending_.end(),
+                [](const auto& a, const auto& b) { return a.uid < b.uid; });
+      round_.clear();
+      for (std::size_t k = closed; k < pending_.size(); ++k)
+        round_.push_back(pending_[k].id);
+      closed = pending_.size();
+      if (!closer.close(std::span<const id_type>(round_), sink))
+        break;
+    }
     std::sort(pending_.begin(), pending_.end(),
               [](const auto& a, const auto& b) { return a.uid < b.uid; });
-    for (const auto& p : pending_)
+    for (const auto& p : pending_) {
+      auto& st = traits::state(s, p.id);
+      if (st.contacts != 0)
+        throw std::logic_error("breakage_model::break_pending: particle uid " +
+                               std::to_string(p.uid) + " still has " +
+                               std::to_string(st.contacts) +
+                               " open contacts after the host's closer ended them");
       break_particle(s, p, energy);
-    const std::size_t broken = pending_.size();
+    }
     pending_.clear();
-    return broken;
+    return plan_;
+  }
+
+  /// break_pending for a host whose contacts are all ended when it is called.
+  template <class Energy = hertz_energy>
+  const breakage_plan<id_type>& break_pending(Store& s, const Energy& energy = {}) {
+    no_open_contacts<id_type> none;
+    return break_pending(s, none, energy);
+  }
+
+  /// break_pending and then the plan applied (apply_plan), for a store whose traits remove and
+  /// insert one particle at a time; returns how many broke.
+  template <class Energy = hertz_energy>
+    requires BatchParticleStore<Store>
+  std::size_t apply_pending(Store& s, const Energy& energy = {}) {
+    const auto& plan = break_pending(s, energy);
+    apply_plan(s, plan);
+    return plan.removals.size();
+  }
+  template <class Closer, class Energy = hertz_energy>
+    requires BatchParticleStore<Store> && ContactCloser<Closer, id_type>
+  std::size_t apply_pending(Store& s, Closer& closer, const Energy& energy = {}) {
+    const auto& plan = break_pending(s, closer, energy);
+    apply_plan(s, plan);
+    return plan.removals.size();
+  }
+
+  /// A particle leaves other than by breakage (removed by the host, out of bounds): its open
+  /// contacts end through `closer` and give their partners their energies; it is not damaged.
+  /// The host removes it afterwards. Not for a queued particle.
+  template <class Closer>
+    requires ContactCloser<Closer, id_type>
+  void on_particle_removed(Store& s, id_type id, Closer& closer) {
+    auto& st = traits::state(s, id);
+    if (st.pending)
+      throw std::logic_error("breakage_model::on_particle_removed: particle uid " +
+                             std::to_string(st.uid) + " is queued for breakage");
+    auto sink_fn = [&](const event& e) { on_contact_end(s, e); };
+    st.pending = true; // its side of each contact is skipped
+    const std::array<id_type, 1> ids{id};
+    closer.close(std::span<const id_type>(ids), contact_sink<id_type>(sink_fn));
+    st.pending = false;
   }
 
   [[nodiscard]] std::size_t pending() const noexcept { return pending_.size(); }
@@ -350,9 +325,10 @@ private:
   struct pending_break {
     std::uint64_t uid;
     id_type id;
-    double e_ef; // J
-    Eigen::Vector3d normal;
+    double e_ef;            // J
+    Eigen::Vector3d normal; // of the breaking contact; zero: of the deepest contact closed
     breakage_rule rule;
+    double deepest; // m, the overlap of that contact
   };
 
   static std::vector<families::family_table> build_tables(const std::vector<material>& materials,
@@ -374,34 +350,71 @@ private:
     return model_of(s, id).fracture_energy.at(traits::diameter(s, id));
   }
   double stiffness(const Store& s, id_type id) const { return model_of(s, id).stiffness; }
+  double stiffness_of(const Store& s, const contact_body<id_type>& b) const {
+    if (b.is_particle())
+      return stiffness(s, b.id);
+    if (b.is_remote())
+      return materials_.at(b.material).stiffness;
+    return b.stiffness;
+  }
+  double capacity(const Store& s, id_type id, const particle_state& st) const {
+    return st.fracture_energy * traits::mass(s, id); // J, Ef·m_p
+  }
+  static Eigen::Vector3d no_normal() { return Eigen::Vector3d::Zero(); }
 
-  bool are_siblings(Store& s, const event& e) const {
-    if (!e.first.is_particle || !e.second.is_particle)
+  std::uint64_t sibling_group(Store& s, const contact_body<id_type>& b) const {
+    if (b.is_particle())
+      return traits::state(s, b.id).sibling_group;
+    return b.is_remote() ? b.sibling_group : 0;
+  }
+  bool are_siblings(Store& s, const contact_body<id_type>& a, const contact_body<id_type>& b) const {
+    if (a.is_geometry() || b.is_geometry())
       return false;
-    const auto g = traits::state(s, e.first.id).sibling_group;
-    return g != 0 && g == traits::state(s, e.second.id).sibling_group;
+    const auto g = sibling_group(s, a);
+    return g != 0 && g == sibling_group(s, b);
   }
 
-  /// The other body of the contact, as the energy split and the compression share see it.
+  /// The other body of the contact, as the energy split sees it.
   struct other_side {
-    bool is_particle;
+    bool is_particle; // a particle (local or remote), not geometry
     double stiffness;
     std::size_t material;
   };
-  other_side other(const Store& s, const event& e, const contact_body<id_type>& self) const {
-    const auto& o = &self == &e.first ? e.second : e.first;
-    if (!o.is_particle)
+  other_side other(const Store& s, const contact_body<id_type>& o) const {
+    if (o.is_geometry())
       return {false, o.stiffness, 0};
-    return {true, stiffness(s, o.id), static_cast<std::size_t>(traits::material(s, o.id))};
+    const auto m = o.is_remote() ? o.material : static_cast<std::size_t>(traits::material(s, o.id));
+    return {true, stiffness_of(s, o), m};
   }
 
-  void close_contact(particle_state& st, bool siblings) {
+  /// A contact of particle `id` ended: counts, the sibling release (§9), and E_comp, which
+  /// ends with ≤ 1 contact — where the trigger may break the particle (§10).
+  void close_contact(Store& s, id_type id, particle_state& st, bool siblings) {
     if (st.contacts > 0)
       --st.contacts;
     if (siblings && st.sibling_contacts > 0 && --st.sibling_contacts == 0)
       st.sibling_group = 0;
-    if (st.contacts <= 1)
-      st.compression_energy = 0.0;
+    if (st.contacts > 1)
+      return;
+    if (!st.pending && st.compression_energy > 0.0) {
+      const auto d = trigger_.unloaded(st.compression_energy, capacity(s, id, st));
+      if (d.breaks)
+        queue(st, id, d.e_ef, no_normal(), breakage_rule::compression);
+    }
+    st.compression_energy = 0.0;
+  }
+
+  /// A contact of a queued particle ended while its contacts are closed: the deepest gives the
+  /// plane of the largest fragments of a compression breakage (§9).
+  void note_closed_contact(const particle_state& st, const event& e, bool first) {
+    for (auto& p : pending_)
+      if (p.uid == st.uid) {
+        if (p.rule == breakage_rule::compression && e.overlap > p.deepest) {
+          p.deepest = e.overlap;
+          p.normal = first ? e.normal : Eigen::Vector3d(-e.normal);
+        }
+        return;
+      }
   }
 
   /// The end of one contact for one particle: break (queue) or damage it (SPEC §3–4).
@@ -412,11 +425,11 @@ private:
     const double factor = split_.factor(
         k_p, {.stiffness = o.stiffness, .same_material = o.is_particle && o.material == material});
     const double e_ef = split_.e_ef(factor, e.e_norm, e.e_tang);
-    const double capacity = st.fracture_energy * traits::mass(s, id); // J
-    if (e_ef >= capacity) {
+    const double cap = capacity(s, id, st); // J
+    if (e_ef >= cap) {
       queue(st, id, e_ef, e.normal, breakage_rule::impact);
     } else if (e_ef > 0.0) {
-      const double x = e_ef / capacity;
+      const double x = e_ef / cap;
       const double d = materials_[material].damage.solve(x);
       st.fracture_energy *= 1.0 - d;
       if (options_.log_events)
@@ -427,7 +440,7 @@ private:
   void queue(particle_state& st, id_type id, double e_ef, const Eigen::Vector3d& normal,
              breakage_rule rule) {
     st.pending = true;
-    pending_.push_back({st.uid, id, e_ef, normal, rule});
+    pending_.push_back({st.uid, id, e_ef, normal, rule, -std::numeric_limits<double>::infinity()});
   }
 
   template <class Energy>
@@ -457,7 +470,9 @@ private:
     centres_.resize(n);
     for (std::size_t j = 0; j < n; ++j)
       radii_[j] = 0.5 * d * sizes_[j];
-    packer_.place(c_p, 0.5 * d, p.normal.normalized(), radii_, rng, centres_); // §9
+    const Eigen::Vector3d normal = p.normal.squaredNorm() > 0.0 ? Eigen::Vector3d(p.normal.normalized())
+                                                                 : Eigen::Vector3d(0.0, 0.0, 1.0);
+    packer_.place(c_p, 0.5 * d, normal, radii_, rng, centres_); // §9
 
     // Sibling overlaps (§9): who starts in a sibling group, from squared distances without
     // branches; for the log, the largest overlap and the elastic energy stored in all of them,
@@ -489,18 +504,20 @@ private:
         }
     }
 
-    traits::remove(s, p.id);
+    plan_.removals.push_back(p.id);
     mass_balance::exact_sum inserted;
     fracture_energy::at_size at{};
     std::array<std::uint64_t, 4> uids{};
     for (std::size_t j = 0; j < n; ++j) {
-      fragment f{.position = centres_[j],
-                 .velocity = v + omega.cross(centres_[j] - c_p),
-                 .angular_velocity = omega,
-                 .diameter = d * sizes_[j],
-                 .mass = m * sizes_[j] * sizes_[j] * sizes_[j],
-                 .material = mat,
-                 .state = {}};
+      planned_fragment<id_type> f{{.position = centres_[j],
+                                   .velocity = v + omega.cross(centres_[j] - c_p),
+                                   .angular_velocity = omega,
+                                   .diameter = d * sizes_[j],
+                                   .mass = m * sizes_[j] * sizes_[j] * sizes_[j],
+                                   .material = mat,
+                                   .state = {},
+                                   .parent_uid = p.uid},
+                                  p.id};
       // A fresh Ef by the fragment's own size (SPEC §2), drawn from this breakage's stream;
       // fragments of one class share a size (sizes_ is grouped), so `at` is reused.
       if (j == 0 || sizes_[j] != sizes_[j - 1])
@@ -512,7 +529,7 @@ private:
       f.state.events = 1;
       f.state.sibling_group = sibling_[j] ? p.uid : 0;
       inserted.add(f.mass);
-      traits::insert(s, f);
+      plan_.fragments.push_back(f);
     }
     ledger_.record(entry);
     if (options_.log_events)
@@ -530,16 +547,11 @@ private:
   mass_balance::ledger ledger_;
   event_log log_;
   std::vector<pending_break> pending_;
-  // Particles past their fracture energy under a loading stroke (end_of_loading): E_comp so far.
-  struct loading_stroke {
-    std::uint64_t uid;
-    id_type id;
-    double energy;  // J, the largest E_comp seen
-    double settled; // J, E_comp at the last settle_loading (−1: none yet)
-    Eigen::Vector3d normal;
-  };
-  std::vector<loading_stroke> loaded_;
-  // Scratch buffers of apply_pending, kept so that steady state allocates nothing.
+  typename Config::compression_trigger_model trigger_;
+  std::mutex queue_mutex_; // on_compression may queue from several threads
+  breakage_plan<id_type> plan_;
+  std::vector<id_type> round_; // the particles whose contacts a round of break_pending ends
+  // Scratch buffers of break_pending, kept so that steady state allocates nothing.
   std::vector<double> sizes_, radii_;
   std::vector<Eigen::Vector3d> centres_;
   std::vector<std::uint32_t> sibling_; // 1: overlaps a sibling

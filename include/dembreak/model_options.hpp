@@ -1,0 +1,45 @@
+// Options of a breakage_model that are not material parameters (SPEC §3, §7–10).
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+
+#include "compression.hpp"
+#include "energy_split.hpp"
+#include "errors.hpp"
+#include "families.hpp"
+#include "mass_balance.hpp"
+#include "material.hpp"
+#include "packing.hpp"
+
+namespace dembreak {
+
+struct model_options {
+  std::uint64_t seed = 0;
+  energy_split::params energy_split{};   // c_n, c_t, E_min, k_steel (§3)
+  families::params families{};           // r, n_c, relative minimum size (§7, §8)
+  families::table_params family_table{}; // t10 grid, families per value, selection (§7)
+  mass_balance::bank::params bank{};     // size classes of the fines bank (§8)
+  packing::params packing{};             // fragment placement (§9)
+  double min_size = 0.0;                 // m, absolute minimum fragment size (§8)
+  double sibling_coefficient = 0.2;      // -, sibling repulsion factor (§9, Barrios et al. 2015)
+  // The energy of a contact between overlapping siblings is the release of their placement
+  // overlap (§9): false, it neither breaks nor damages them, nor compresses them (§10).
+  bool sibling_energy_breaks = false;
+  compression::trigger compression_trigger = compression::trigger::threshold; // §10
+  bool log_events = true;                                                     // keep the event log
+
+  void validate() const {
+    energy_split.validate();
+    families.validate();
+    family_table.validate();
+    bank.validate();
+    packing.validate();
+    require(detail::non_negative(min_size), "min_size", min_size, "finite and >= 0 (m)");
+    require(std::isfinite(sibling_coefficient) && sibling_coefficient > 0.0 &&
+                sibling_coefficient <= 1.0,
+            "sibling_coefficient", sibling_coefficient, "in (0, 1]");
+  }
+};
+
+} // namespace dembreak
