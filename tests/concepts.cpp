@@ -1,4 +1,5 @@
-// Tests of concepts.hpp: what satisfies ParticleStore and what does not.
+// Tests of concepts.hpp: what satisfies ParticleStore, BatchParticleStore and ContactCloser, and
+// what does not.
 #include <dembreak/concepts.hpp>
 
 #include <doctest/doctest.h>
@@ -21,7 +22,7 @@ template <int Missing> struct dembreak::particle_store_traits<incomplete_store<M
   static std::size_t material(const S&, int) requires(Missing != 5) { return 0; }
   static particle_state& state(S& s, int) requires(Missing != 6) { return s.state; }
   static void remove(S&, int) requires(Missing != 7) {}
-  static int insert(S&, const fragment&) requires(Missing != 8) { return 0; }
+  static int insert(S&, const planned_fragment<int>&) requires(Missing != 8) { return 0; }
 };
 
 // Position as an Eigen expression instead of a concrete vector does not qualify either.
@@ -44,10 +45,51 @@ static_assert(!ParticleStore<incomplete_store<3>>);
 static_assert(!ParticleStore<incomplete_store<4>>);
 static_assert(!ParticleStore<incomplete_store<5>>);
 static_assert(!ParticleStore<incomplete_store<6>>);
-static_assert(!ParticleStore<incomplete_store<7>>);
-static_assert(!ParticleStore<incomplete_store<8>>);
+// remove and insert are needed only by stores that apply a plan one particle at a time.
+static_assert(ParticleStore<incomplete_store<7>> && !BatchParticleStore<incomplete_store<7>>);
+static_assert(ParticleStore<incomplete_store<8>> && !BatchParticleStore<incomplete_store<8>>);
+static_assert(BatchParticleStore<incomplete_store<9>> && BatchParticleStore<test::vector_store>);
 static_assert(!ParticleStore<expression_store>);
 static_assert(!ParticleStore<int>); // no traits at all
+
+// A closer ends contacts of some particles and says whether another round is needed.
+struct good_closer {
+  bool close(std::span<const int>, contact_sink<int>) { return false; }
+};
+struct closer_of_one { // one particle at a time is not the protocol
+  bool close(int, contact_sink<int>) { return false; }
+};
+struct closer_without_sink {
+  bool close(std::span<const int>) { return false; }
+};
+static_assert(ContactCloser<good_closer, int>);
+static_assert(ContactCloser<no_open_contacts<int>, int>);
+static_assert(!ContactCloser<closer_of_one, int>);
+static_assert(!ContactCloser<closer_without_sink, int>);
+static_assert(!ContactCloser<good_closer, long>); // ids of another type
+
+TEST_CASE("contact_body: particle, remote and geometry bodies") {
+  const auto p = contact_body<int>::particle(4);
+  const auto r = contact_body<int>::remote(2, 77);
+  const auto g = contact_body<int>::geometry(236e9);
+  CHECK((p.is_particle() && !p.is_remote() && !p.is_geometry() && p.id == 4));
+  CHECK((r.is_remote() && r.material == 2 && r.sibling_group == 77));
+  CHECK((g.is_geometry() && g.stiffness == 236e9));
+}
+
+TEST_CASE("contact_sink calls the callable it refers to") {
+  int calls = 0;
+  double energy = 0.0;
+  auto f = [&](const contact_event<int>& e) {
+    ++calls;
+    energy += e.e_norm;
+  };
+  const contact_sink<int> sink(f);
+  sink({.e_norm = 1.5});
+  sink({.e_norm = 2.0});
+  CHECK(calls == 2);
+  CHECK(energy == 3.5);
+}
 
 TEST_CASE("side_state_store keeps one state per host id") {
   side_state_store<long> side;

@@ -1,7 +1,9 @@
-// The smallest honest host of dembreak: a std::vector of particles, no DEM. N equal particles are
-// hit repeatedly against steel by analytic impacts of a fixed specific energy (E_ef = E·m_p per
-// impact, the dissertation's drop test, Fig. IV.5); fragments leave the test. Prints per impact
-// {"impact": k, "broken": cumulative broken, "total": N}.
+// The smallest honest host of dembreak: a std::vector of particles, no DEM. First N equal
+// particles are hit K times against steel by analytic impacts of a fixed specific energy
+// (E_ef = E·m_p, the dissertation's drop test, Fig. IV.5); then the survivors, two by two, are
+// squeezed between two steel plates (Hertz contacts plate–a, a–b, b–plate) until both break.
+// Fragments leave the test. Prints {"impact": k, "broken": cumulative broken, "total": N} per
+// impact and {"squeezed": pairs, "broken": broken, "steps": steps} at the end.
 //
 //   embed --material F --size D --specific-energy E --particles N --impacts K --seed S
 #include <dembreak/breakage_model.hpp>
@@ -9,6 +11,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <numbers>
@@ -18,10 +22,11 @@
 struct particle {
   Eigen::Vector3d position{0, 0, 0}, velocity{0, 0, 0}, angular_velocity{0, 0, 0};
   double diameter = 0, mass = 0;
-  bool alive = true, fragment = false;
+  bool alive = true;
   dembreak::particle_state state{}; // the library's per-particle state
 };
 using store = std::vector<particle>;
+using body = dembreak::contact_body<std::size_t>;
 
 // 2. The adapter: one traits specialisation (SPEC §11).
 template <> struct dembreak::particle_store_traits<store> {
@@ -35,16 +40,10 @@ template <> struct dembreak::particle_store_traits<store> {
   }
   static std::size_t material(const store&, id_type) { return 0; } // one material here
   static particle_state& state(store& s, id_type i) { return s[i].state; }
-  static void remove(store& s, id_type i) { s[i].alive = false; }
-  static id_type insert(store& s, const fragment& f) {
-    s.push_back(
-        {f.position, f.velocity, f.angular_velocity, f.diameter, f.mass, true, true, f.state});
-    return s.size() - 1;
-  }
 };
 
 int main(int argc, char** argv) {
-  CLI::App app("embed: repeated impacts of equal particles against steel");
+  CLI::App app("embed: impacts of equal particles against steel, then squeezes in pairs");
   std::string material_file;
   double size = 0, specific_energy = 0;
   std::size_t particles = 0, impacts = 0;
@@ -58,38 +57,93 @@ int main(int argc, char** argv) {
   app.add_option("--impacts", impacts, "K")->required()->check(CLI::Range(1, 100000));
   app.add_option("--seed", seed, "seed")->required()->check(CLI::NonNegativeNumber);
   CLI11_PARSE(app, argc, argv);
-
   try {
     const auto m = dembreak::io::read_material(material_file);
-    if (!m.density)
-      throw dembreak::parse_error(material_file + ": 'density' is needed here");
+    if (!m.density || !m.elastic)
+      throw dembreak::parse_error(material_file + ": 'density' and 'elastic' are needed here");
     // 3. The model: one material, defaults otherwise (fines bank, 100 families per t10).
     dembreak::breakage_model<store> model({m}, {.seed = seed});
-
     store s(particles);
     for (std::size_t i = 0; i < particles; ++i) {
       s[i].diameter = size;
       s[i].mass = *m.density * std::numbers::pi / 6.0 * size * size * size;
       model.on_particle_created(s, i, i + 1); // assigns Ef; uid i + 1 (0 means none)
     }
+    const auto steel = body::geometry(model.options().energy_split.k_steel);
+    // 4. After each round the model's plan: parents out (fragments leave the test here).
     std::size_t broken = 0;
+    const auto apply = [&](const dembreak::breakage_plan<std::size_t>& plan) {
+      for (const auto id : plan.removals)
+        s[id].alive = false;
+      broken += plan.removals.size();
+    };
     for (std::size_t k = 1; k <= impacts; ++k) {
-      // 4. Each survivor hits steel: the contact's whole dissipated energy is E·m_p, normal.
-      for (std::size_t i = 0; i < particles; ++i) {
-        if (!s[i].alive)
-          continue;
-        dembreak::contact_event<std::size_t> hit{
-            .first = dembreak::contact_body<std::size_t>::particle(i),
-            .second =
-                dembreak::contact_body<std::size_t>::geometry(model.options().energy_split.k_steel),
-            .e_norm = specific_energy * s[i].mass};
-        model.on_contact_begin(s, hit);
-        model.on_contact_end(s, hit); // breakage test or damage
-      }
-      // 5. After the "force loop": broken particles become fragments (which leave the test).
-      broken += model.apply_pending(s);
+      for (std::size_t i = 0; i < particles; ++i) // each survivor hits steel: E·m_p dissipated
+        if (s[i].alive) {
+          const dembreak::contact_event<std::size_t> hit{
+              .first = body::particle(i), .second = steel, .e_norm = specific_energy * s[i].mass};
+          model.on_contact_begin(s, hit);
+          model.on_contact_end(s, hit); // breakage test or damage
+        }
+      apply(model.break_pending(s)); // no contact is open now
       std::printf("{\"impact\": %zu, \"broken\": %zu, \"total\": %zu}\n", k, broken, particles);
     }
+    // 5. Squeezes: pairs (a, b) of survivors between plates, the a–b overlap growing by dδ a
+    // step; Hertz (SPEC §13): one force F through the column, the plate overlaps follow from it.
+    const double k_p = m.elastic->stiffness(), r = 0.5 * size, dd = 1e-4 * size;
+    const double e_pp = 0.5 * k_p, e_pw = 1.0 / (1.0 / k_p + 1.0 / steel.stiffness);
+    const auto force = [&](double d_pp) {
+      return 4.0 / 3.0 * e_pp * std::sqrt(0.5 * r) * std::pow(d_pp, 1.5);
+    };
+    const auto plate_overlap = [&](double f) {
+      return std::pow(0.75 * f / (e_pw * std::sqrt(r)), 2.0 / 3.0);
+    };
+    std::vector<std::size_t> partner(particles, particles); // particles: none
+    std::vector<std::size_t> firsts;
+    for (std::size_t i = 0, a = particles; i < particles; ++i)
+      if (s[i].alive && a == particles)
+        a = i;
+      else if (s[i].alive) {
+        partner[a] = i, partner[i] = a, firsts.push_back(a), a = particles;
+        for (const auto& [x, y] : {std::pair(body::particle(a), steel),
+                                   {body::particle(a), body::particle(i)},
+                                   {body::particle(i), steel}})
+          model.on_contact_begin(s, {.first = x, .second = y});
+      }
+    // The host's closer: ends the open contacts of the particles it is given (the model runs the
+    // cascade); the partner of a broken particle is unloaded: its plate contact ends too.
+    struct squeeze_closer {
+      std::vector<std::size_t>& partner;
+      body steel;
+      bool close(std::span<const std::size_t> ids, dembreak::contact_sink<std::size_t> sink) {
+        for (const auto id : ids) {
+          sink({.first = body::particle(id), .second = steel});
+          if (const auto p = partner[id]; p != partner.size()) {
+            sink({.first = body::particle(id), .second = body::particle(p)});
+            sink({.first = body::particle(p), .second = steel});
+            partner[p] = partner[id] = partner.size();
+          }
+        }
+        return !ids.empty();
+      }
+    } closer{partner, steel};
+    const double share = model.compression_share(s, 0, body::particle(1)); // δ_i/δ (SPEC §10)
+    const std::size_t before = broken;
+    std::size_t steps = 0, loaded = firsts.size();
+    for (double d_pp = dd; loaded > 0 && steps < 100000; d_pp += dd, ++steps) {
+      const double f = force(d_pp), plate = plate_overlap(f) - plate_overlap(force(d_pp - dd));
+      for (const auto a : firsts)
+        if (partner[a] != particles) // plate share 1, pair share δ_i/δ
+          for (const auto id : {a, partner[a]})
+            model.on_compression(s, id,
+                                 dembreak::compression::work(f, plate) +
+                                     dembreak::compression::work(f, share * dd));
+      apply(model.break_pending(s, closer));
+      loaded = std::size_t(std::count_if(firsts.begin(), firsts.end(),
+                                         [&](auto a) { return partner[a] != particles; }));
+    }
+    std::printf("{\"squeezed\": %zu, \"broken\": %zu, \"steps\": %zu}\n", firsts.size(),
+                broken - before, steps);
     const auto t = model.ledger().totals();
     std::fprintf(stderr, "mass: parents %.6g kg = fragments %.6g + fines %.6g + lost %.3g\n",
                  t.parent, t.fragments, t.banked, t.lost);

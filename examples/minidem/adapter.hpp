@@ -18,18 +18,6 @@ template <> struct dembreak::particle_store_traits<minidem::particles> {
   }
   static std::size_t material(const store& s, id_type i) { return s.material[i]; }
   static particle_state& state(store& s, id_type i) { return s.state[i]; }
-  static void remove(store& s, id_type i) { s.remove(i); }
-  static id_type insert(store& s, const fragment& f) {
-    const auto id = s.insert({.position = f.position,
-                              .velocity = f.velocity,
-                              .angular_velocity = f.angular_velocity,
-                              .radius = 0.5 * f.diameter,
-                              .density = 0.0,
-                              .mass = f.mass,
-                              .material = static_cast<std::uint32_t>(f.material)});
-    s.state[id] = f.state;
-    return id;
-  }
 };
 
 static_assert(dembreak::ParticleStore<minidem::particles>);

@@ -16,13 +16,13 @@
 //      evaluated in one vectorized loop, scattered in pair order). With breakage, the loading
 //      contacts of particles with ≥ 2 contacts (counted at the start of the step) give their
 //      work to E_comp (SPEC §10) in the same loops, summed per particle and handed to the model
-//      once per particle (add_compression);
+//      once per particle (on_compression);
 //   3. after the region: the bodies' second kick; contact begins and ends in pair order (ends
-//      with the contact's dissipated energies), then the particles whose E_comp reached Ef·m_p
-//      (compression_reached);
-//   4. between steps: broken particles are replaced by fragments (apply_pending, after their
-//      remaining contacts are ended), particles that left the bounds are removed (lost), and the
-//      time step follows the smallest particle (a fraction of its Rayleigh time, SPEC §9, §13).
+//      with the contact's dissipated energies);
+//   4. between steps: the model's plan replaces broken particles by fragments (break_pending,
+//      which ends their contacts through the engine's closer), particles that left the bounds are
+//      removed (lost), and the time step follows the smallest particle (a fraction of its
+//      Rayleigh time, SPEC §9, §13).
 // Before the first step that has particles, parts 1–3 run once with dt = 0 for the forces F(0)
 // of the first kick (as LAMMPS's setup does): the overlaps of that initial configuration are
 // real contacts. A particle inserted later starts with its weight as its force
@@ -45,7 +45,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
-#include <unordered_map>
+#include <span>
 #include <vector>
 
 #include "adapter.hpp"
@@ -73,9 +73,6 @@ struct engine_options {
   double time_step = 0.0;          // s; 0: rayleigh_fraction · T_R of the smallest particle
   double rayleigh_fraction = 0.05; // -, SPEC §9: 5 % for drops, 1 % for the confined DWT
   int threads = 1;
-  // Report the energy of contacts between overlapping siblings (SPEC §9) to the model as impact
-  // and compression energy; off by default: it is the release of the placement overlap.
-  bool sibling_energy_breaks = false;
   // Contacts that begin overlapped (fragments, SPEC §9) start from that overlap as a baseline
   // (contact_law.hpp), so that placement creates no energy; false: the full overlap repels.
   // The contacts of the particles present at the first step always repel (step).
@@ -190,17 +187,19 @@ public:
     return id;
   }
 
-  /// Removes a particle between steps: its contacts end (and are reported), its mass is lost.
+  /// Removes a particle between steps: its contacts end (its partners get their energies, it
+  /// is not damaged), its mass is lost.
   void remove_particle(std::size_t id) {
     if (id >= particles_.slots() || !particles_.alive[id])
       throw std::out_of_range("minidem: removing a particle that does not exist");
-    auto& st = particles_.state[id];
-    if (st.pending)
+    if (particles_.state[id].pending)
       throw std::logic_error("minidem: removing a particle that breaks at the next step");
-    // Its contacts end without breaking or damaging it: the model skips pending particles
-    // (their partners still get their energies, SPEC §3).
-    st.pending = model_ != nullptr;
-    end_contacts_of(id);
+    if (model_) {
+      closer c{*this};
+      model_->on_particle_removed(particles_, id, c);
+    } else {
+      end_contacts_of(id, [](const event&) {}); // the totals only
+    }
     removed_mass_ += particles_.mass[id];
     particles_.remove(id);
     structure_changed_ = true;
@@ -212,7 +211,7 @@ public:
                 const vec3& angular_velocity) {
     if (id >= particles_.slots() || !particles_.alive[id])
       throw std::out_of_range("minidem: relocating a particle that does not exist");
-    end_contacts_of(id);
+    end_contacts_of(id, [&](const event& e) { model_->on_contact_end(particles_, e); });
     particles_.position[id] = position;
     particles_.velocity[id] = velocity;
     particles_.angular_velocity[id] = angular_velocity;
@@ -388,7 +387,6 @@ private:
       vec3 normal;
     };
     std::vector<change> changes;       // contact begins and ends, in pair order
-    std::vector<std::size_t> reached;  // particles at E_comp ≥ Ef·m_p (SPEC §10)
     std::vector<std::uint32_t> active; // force_block's pairs to evaluate
     contact_law::batch lanes{};        // force_block's contacts being evaluated
     std::uint32_t lane_pairs[contact_law::batch::lanes];
@@ -397,7 +395,6 @@ private:
     std::exception_ptr error[3]; // of the step's parts: serial, phase_1, phase_2
     void clear() {
       changes.clear();
-      reached.clear();
       displacement2 = 0.0;
       for (auto& e : error)
         e = nullptr;
@@ -495,7 +492,7 @@ private:
       const auto second = clock::now();
       s.guard(phase_2, [&] {
         for (std::size_t k = first; k < last; ++k)
-          finish_block(k, half, s);
+          finish_block(k, half);
       });
       s.busy += clock::now() - second;
     };
@@ -591,7 +588,7 @@ private:
                                   model_->overlap_share(p, j, body_of::particle(i))};
         // Groups are set when fragments are made (a rebuild follows) and cleared later, never
         // joined: a pair apart at the rebuild stays apart until the next.
-        siblings_[c] = model_->sibling_force_scale(particles_, i, j) != 1.0;
+        siblings_[c] = model_->is_sibling_contact(particles_, i, body_of::particle(j));
       }
       if (block_of_[i] != block_of_[j])
         ++cross_start_[j + 1];
@@ -752,7 +749,7 @@ private:
 
   /// Phase 2 for the particles of block b: the pairs from earlier blocks, in pair order; then,
   /// its force being complete, the particle's second kick.
-  void finish_block(std::size_t b, double half, thread_scratch& out) {
+  void finish_block(std::size_t b, double half) {
     auto& p = particles_;
     const std::size_t lo = block_start_[b], hi = block_start_[b + 1];
     model_type* const model = model_.get();
@@ -767,11 +764,9 @@ private:
       }
       p.torque[k] *= -p.radius[k];
       integrator::kick(p, half, k, k + 1);
-      // Also with no work: whether a particle loads this step is unpredictable, and adding
-      // nothing changes nothing (with end_of_loading a particle past Ef·m_p is reported again,
-      // which is harmless).
-      if (model && model->add_compression(p, k, compression_work_[k] + work))
-        out.reached.push_back(k); // acted on after the loop
+      // Every particle, also with no work: a step without loading ends a stroke (SPEC §10).
+      if (model && p.alive[k])
+        model->on_compression(p, k, compression_work_[k] + work);
     }
   }
 
@@ -785,10 +780,10 @@ private:
       double scale = 1.0;
       auto [share_i, share_j] = pair_shares_[p.kind[c]]; // 0 without breakage
       if (siblings_[c]) { // SPEC §9: sibling repulsion scaled; the release of the placement
-                          // overlap, it is no compression
+                          // overlap is no compression (the model's shares say so)
         scale = model_->sibling_force_scale(particles_, i, j);
-        if (scale != 1.0 && !options_.sibling_energy_breaks)
-          share_i = share_j = 0.0;
+        share_i = model_->compression_share(particles_, i, body_of::particle(j));
+        share_j = model_->compression_share(particles_, j, body_of::particle(i));
       }
       x.load_pair(l, pair_constants_[p.kind[c]], p.position[i] - p.position[j], r_i, r_j, p.mass[i],
                   p.mass[j], p.velocity[i] - p.velocity[j],
@@ -830,41 +825,24 @@ private:
             .normal = n};
   }
 
-  /// A contact ended: its energies go to the totals and to the model (SPEC §3).
-  void report_end(const pair_entry& e, contact_law::history& h, const vec3& n) {
-    const double en = std::max(0.0, h.e_norm), et = std::max(0.0, h.e_tang);
-    dissipated_.normal += en;
-    dissipated_.tangential += et;
-    if (model_) {
-      auto ev = make_event(e, n);
-      // The energy of a contact between siblings is the release of their placement overlap
-      // (SPEC §9), not an impact: by default it does not count towards their breakage.
-      const bool siblings = !e.with_body && model_->sibling_force_scale(particles_, e.i, e.j) < 1.0;
-      if (!siblings || options_.sibling_energy_breaks) {
-        ev.e_norm = en;
-        ev.e_tang = et;
-      }
-      model_->on_contact_end(particles_, ev);
-    }
+  /// A contact ended: its energies go to the totals and into the event for the model (SPEC §3).
+  event end_event(const pair_entry& e, contact_law::history& h, const vec3& n) {
+    auto ev = make_event(e, n);
+    ev.e_norm = std::max(0.0, h.e_norm);
+    ev.e_tang = std::max(0.0, h.e_tang);
+    ev.overlap = std::max(0.0, h.overlap - h.baseline);
+    dissipated_.normal += ev.e_norm;
+    dissipated_.tangential += ev.e_tang;
     h.e_norm = h.e_tang = 0.0;
+    return ev;
+  }
+  void report_end(const pair_entry& e, contact_law::history& h, const vec3& n) {
+    const auto ev = end_event(e, h, n);
+    if (model_)
+      model_->on_contact_end(particles_, ev);
   }
 
-  /// The unit normal of particle k's contact with the largest overlap.
-  vec3 most_compressed_normal(std::size_t k) const {
-    vec3 normal(0.0, 0.0, 1.0);
-    double deepest = -1.0;
-    for (std::uint32_t q = list_.start[k]; q < list_.start[k + 1]; ++q) {
-      const std::uint32_t c = list_.incidence[q] >> 1;
-      const auto& h = list_.history[c];
-      if (h.touching() && h.overlap - h.baseline > deepest) {
-        deepest = h.overlap - h.baseline;
-        normal = contact_normal(list_.pairs[c]);
-      }
-    }
-    return normal;
-  }
-
-  /// Contact begins and ends in pair order, then the particles whose E_comp reached Ef·m_p.
+  /// Contact begins and ends in pair order.
   void process_events() {
     // In thread order, which is block order: the threads' ranges of blocks are contiguous and
     // ascending (balance.hpp), so the events' order does not depend on the split.
@@ -876,55 +854,58 @@ private:
         else
           model_->on_contact_begin(particles_, make_event(e, ch.normal));
       }
-    for (const auto& s : scratch_)
-      for (const auto k : s.reached)
-        model_->compression_reached(particles_, k, most_compressed_normal(k));
   }
 
-  /// Fragments inherit their parent's origin; their uids are derive_uid(parent, j) (SPEC §11),
-  /// their number is in the log from record `first` on (without the log, origins stay 0).
-  void inherit_origins(std::size_t first, std::unordered_map<std::uint64_t, std::uint64_t> parent) {
-    std::unordered_map<std::uint64_t, std::uint64_t> child;
-    const auto& log = model_->log().breakages;
-    for (std::size_t r = first; r < log.size(); ++r)
-      for (std::size_t j = 0; j < log[r].fragments; ++j)
-        child[dembreak::random::derive_uid(log[r].uid, j)] = parent[log[r].uid];
-    for (std::size_t k = 0; k < particles_.slots() && !child.empty(); ++k)
-      if (particles_.alive[k] && particles_.origin[k] == 0)
-        if (const auto it = child.find(particles_.state[k].uid); it != child.end())
-          particles_.origin[k] = it->second;
-  }
-
-  /// Ends every open contact of particle `id` and clears its pairs' histories.
-  void end_contacts_of(std::size_t id) {
+  /// Ends every open contact of particle `id`, each given to `report`, and clears its pairs.
+  template <class Report> void end_contacts_of(std::size_t id, const Report& report) {
     if (id + 1 >= list_.start.size())
       return;
     for (std::uint32_t q = list_.start[id]; q < list_.start[id + 1]; ++q) {
       const std::uint32_t c = list_.incidence[q] >> 1;
       auto& h = list_.history[c];
       if (h.touching())
-        report_end(list_.pairs[c], h, contact_normal(list_.pairs[c]));
+        report(end_event(list_.pairs[c], h, contact_normal(list_.pairs[c])));
     }
     list_.forget(id);
   }
 
+  /// The engine as the model's ContactCloser (dembreak/concepts.hpp).
+  struct closer {
+    engine& host;
+    bool close(std::span<const std::size_t> ids, dembreak::contact_sink<std::size_t> sink) {
+      for (const auto id : ids)
+        host.end_contacts_of(id, sink);
+      return !ids.empty();
+    }
+  };
+
+  /// The model's plan applied: parents out, fragments in with their parent's origin.
+  void apply(const dembreak::breakage_plan<std::size_t>& plan) {
+    origins_.clear();
+    for (const auto& f : plan.fragments)
+      origins_.push_back(particles_.origin[f.parent]);
+    for (const auto id : plan.removals)
+      particles_.remove(id);
+    for (std::size_t k = 0; k < plan.fragments.size(); ++k) {
+      const auto& f = plan.fragments[k];
+      const auto id = particles_.insert({.position = f.position,
+                                         .velocity = f.velocity,
+                                         .angular_velocity = f.angular_velocity,
+                                         .radius = 0.5 * f.diameter,
+                                         .density = 0.0,
+                                         .mass = f.mass,
+                                         .material = static_cast<std::uint32_t>(f.material)});
+      particles_.state[id] = f.state;
+      particles_.origin[id] = origins_[k];
+    }
+    broken_ += plan.removals.size();
+    structure_changed_ = true;
+  }
+
   void between_steps() {
-    if (model_)
-      model_->settle_loading(particles_);
     if (model_ && model_->pending() > 0) {
-      // Ending a parent's contacts may break a partner: repeat until no new parent appears.
-      std::unordered_map<std::uint64_t, std::uint64_t> origin; // uid → origin, of the parents
-      for (std::size_t queued = 0; queued != model_->pending();) {
-        queued = model_->pending();
-        for (std::size_t k = 0; k < particles_.slots(); ++k)
-          if (particles_.alive[k] && particles_.state[k].pending &&
-              origin.try_emplace(particles_.state[k].uid, particles_.origin[k]).second)
-            end_contacts_of(k);
-      }
-      const std::size_t logged = model_->log().breakages.size();
-      broken_ += model_->apply_pending(particles_);
-      structure_changed_ = true;
-      inherit_origins(logged, std::move(origin));
+      closer c{*this};
+      apply(model_->break_pending(particles_, c));
     }
     if (options_.bounds) {
       const auto& [lo, hi] = *options_.bounds;
@@ -973,6 +954,7 @@ private:
   std::vector<double> compression_work_; // J, per particle this step (SPEC §10), with breakage
   std::vector<std::uint32_t> body_pairs_;
   std::vector<double> body_stiffness_; // Pa, per body
+  std::vector<std::uint64_t> origins_; // apply's scratch: the fragments' origins
   energy_split dissipated_;
   double time_ = 0.0, dt_ = 0.0;
   bool set_up_ = false; // F(0) computed (step)

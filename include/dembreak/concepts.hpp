@@ -138,8 +138,8 @@ template <class Id> struct contact_body {
 /// the normal, and the overlap it had (the deepest contact of a particle broken by compression
 /// gives the plane of its largest fragments, §9).
 template <class Id> struct contact_event {
-  contact_body<Id> first;
-  contact_body<Id> second;
+  contact_body<Id> first{};
+  contact_body<Id> second{};
   double e_norm = 0.0;                   // J, normal dissipated energy of the whole contact
   double e_tang = 0.0;                   // J, tangential dissipated energy
   Eigen::Vector3d normal{0.0, 0.0, 1.0}; // unit contact normal
