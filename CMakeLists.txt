@@ -48,6 +48,17 @@ target_include_directories(dembreak INTERFACE
   "$<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>")
 target_link_libraries(dembreak INTERFACE Eigen3::Eigen Boost::headers Random123::Random123)
 
+# The host kit (include/dembreak/host: the SPEC §13 contact law for a host's force loop). Its
+# batch law is an OpenMP simd loop (-fopenmp-simd: the pragma only, no runtime); it vectorizes
+# only with -fno-math-errno -fno-trapping-math, and gives the same bits in every instruction-set
+# version only with -ffp-contract=off, flags left to the host's own target (minidem sets them).
+add_library(dembreak_host INTERFACE)
+add_library(dembreak::host ALIAS dembreak_host)
+set_target_properties(dembreak_host PROPERTIES EXPORT_NAME host)
+target_link_libraries(dembreak_host INTERFACE dembreak::dembreak)
+target_compile_options(dembreak_host INTERFACE
+  "$<$<COMPILE_LANG_AND_ID:CXX,GNU,Clang,AppleClang>:-fopenmp-simd>")
+
 # --- options for dembreak's own targets only (never installed, never on dembreak) -------------
 
 add_library(dembreak_sanitizers INTERFACE)
@@ -95,7 +106,7 @@ set(DEMBREAK_INSTALL_CMAKEDIR "${CMAKE_INSTALL_LIBDIR}/cmake/dembreak"
 install(DIRECTORY include/
   DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}"
   FILES_MATCHING PATTERN "*.hpp")
-install(TARGETS dembreak EXPORT dembreakTargets)
+install(TARGETS dembreak dembreak_host EXPORT dembreakTargets)
 install(EXPORT dembreakTargets
   NAMESPACE dembreak::
   DESTINATION "${DEMBREAK_INSTALL_CMAKEDIR}")

@@ -19,7 +19,7 @@ find_package(OpenMP REQUIRED)
 add_library(minidem_engine INTERFACE)
 target_include_directories(minidem_engine INTERFACE "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(minidem_engine INTERFACE
-  dembreak::dembreak nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
+  dembreak::host nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
 # GCC 12 reports a false -Wrestrict inside std::string's operator+ once dembreak/io/json.hpp is
 # inlined at -O3 (GCC bug 105329).
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)

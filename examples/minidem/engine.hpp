@@ -50,8 +50,8 @@
 
 #include "adapter.hpp"
 #include "balance.hpp"
-#include "contact_law.hpp"
 #include "integrator.hpp"
+#include "law.hpp"
 #include "neighbours.hpp"
 #include "particles.hpp"
 #include "walls.hpp"

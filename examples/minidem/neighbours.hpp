@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "contact_law.hpp"
+#include "law.hpp"
 #include "particles.hpp"
 #include "walls.hpp"
 

@@ -15,7 +15,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "contact_law.hpp"
+#include "law.hpp"
 
 namespace minidem {
 

@@ -9,7 +9,7 @@
 #include <numbers>
 #include <string>
 
-#include "contact_law.hpp"
+#include "law.hpp"
 
 namespace minidem {
 

@@ -52,11 +52,10 @@ set_target_properties(dembreakplugin PROPERTIES PREFIX "" SUFFIX ".so"
 target_compile_features(dembreakplugin PRIVATE cxx_std_20)
 # LAMMPS headers as system headers: the warnings are ours to fix, not theirs.
 target_include_directories(dembreakplugin SYSTEM PRIVATE "${LAMMPS_SOURCE_DIR}")
-# The reference engine's contact law (SPEC §13), shared so that both engines use one law.
-target_include_directories(dembreakplugin PRIVATE "${DEMBREAK_ROOT}/examples")
-# As for minidem (examples/CMakeLists.txt): the batched contact law is an OpenMP simd loop that
-# vectorizes only without errno and trapping math, and gives the same bits in every version only
-# without FMA contraction.
+# The contact law is the host kit's (dembreak::host, SPEC §13), as minidem's. As for minidem
+# (examples/CMakeLists.txt): the batched contact law is an OpenMP simd loop that vectorizes only
+# without errno and trapping math, and gives the same bits in every version only without FMA
+# contraction.
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(dembreakplugin PRIVATE -fopenmp-simd -fno-math-errno -fno-trapping-math
     -ffp-contract=off)
@@ -64,7 +63,7 @@ endif()
 # Must match how LAMMPS was built (scripts/setup-lammps: exceptions on, smallbig).
 target_compile_definitions(dembreakplugin PRIVATE LAMMPS_SMALLBIG LAMMPS_EXCEPTIONS
   OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
-target_link_libraries(dembreakplugin PRIVATE dembreak::dembreak dembreak_warnings
+target_link_libraries(dembreakplugin PRIVATE dembreak::host dembreak_warnings
   nlohmann_json::nlohmann_json MPI::MPI_CXX "${LAMMPS_BUILD_DIR}/liblammps.so")
 
 # The library's analytic drop test (examples/embed), the reference of the pellet-drop test.

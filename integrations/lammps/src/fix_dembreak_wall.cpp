@@ -12,7 +12,7 @@
 #include "update.h"
 #include "utils.h"
 
-#include <minidem/contact_law.hpp>
+#include <dembreak/host/hertz_mindlin.hpp>
 
 #include "history_slots.h"
 
@@ -21,8 +21,8 @@
 
 using namespace LAMMPS_NS;
 using namespace FixConst;
-namespace law = minidem::contact_law;
-using vec3 = minidem::vec3;
+namespace law = dembreak::host::hertz_mindlin;
+using vec3 = dembreak::host::vec3;
 
 FixDembreakWall::FixDembreakWall(LAMMPS* lmp, int narg, char** arg) : Fix(lmp, narg, arg) {
   if (narg != 10)
@@ -118,7 +118,7 @@ void FixDembreakWall::post_force(int) {
   double* work = fix_ != nullptr && !setup ? fix_->compression_work() : nullptr;
 
   const auto wall = FixDembreak::body_type::geometry(k_wall);
-  // The contacts go through the contact law eight at a time (minidem's contact_law::batch).
+  // The contacts go through the contact law eight at a time (the host kit's hertz_mindlin::batch).
   law::batch lanes{};
   int atoms[law::batch::lanes];
   int loaded = 0;
@@ -204,7 +204,7 @@ double FixDembreakWall::contact_depth(int i) const {
   return s[slot_size - 1] != 0.0 ? s[11] - s[12] : -std::numeric_limits<double>::infinity();
 }
 
-minidem::vec3 FixDembreakWall::normal() const {
+dembreak::host::vec3 FixDembreakWall::normal() const {
   vec3 n = vec3::Zero();
   n[axis_] = side_;
   return n;

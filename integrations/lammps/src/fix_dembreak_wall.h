@@ -51,7 +51,7 @@ public:
   /// δ − δ0 of owned atom i's open contact with the plane, −∞ when there is none.
   [[nodiscard]] double contact_depth(int i) const;
   /// The plane's normal, from the wall into the particles.
-  [[nodiscard]] minidem::vec3 normal() const;
+  [[nodiscard]] dembreak::host::vec3 normal() const;
 
 private:
   [[nodiscard]] double gap(int i) const; // signed distance of atom i's centre from the plane
@@ -61,7 +61,7 @@ private:
   double position_ = 0.0;
   double youngs_ = 0.0, poisson_ = 0.0, restitution_ = 1.0, friction_ = 0.0;
   std::vector<double> slots_;
-  std::vector<minidem::contact_law::pair_constants> constants_; // per particle type
+  std::vector<dembreak::host::hertz_mindlin::pair_constants> constants_; // per particle type
   FixDembreak* fix_ = nullptr;
   double energy_ = 0.0; // this rank's ended contacts
 };

@@ -2,7 +2,7 @@
 // or a per-atom wall slot (fix dembreak/wall): shared so that both read and write it alike.
 #pragma once
 
-#include <minidem/contact_law.hpp>
+#include <dembreak/host/hertz_mindlin.hpp>
 
 namespace dembreak_lammps {
 
@@ -10,8 +10,8 @@ inline constexpr int history_doubles = 13;
 
 /// A slot's history; `touching` is LAMMPS's touch flag, set exactly when the slot holds a
 /// contact (its overlap > 0, history::touching).
-inline minidem::contact_law::history load_history(const double* h, bool touching) {
-  minidem::contact_law::history out;
+inline dembreak::host::hertz_mindlin::history load_history(const double* h, bool touching) {
+  dembreak::host::hertz_mindlin::history out;
   out.tangential_displacement = {h[0], h[1], h[2]};
   out.normal_damping_force = Eigen::Vector3d(h[3], h[4], h[5]).cast<float>();
   out.tangential_force = Eigen::Vector3d(h[6], h[7], h[8]).cast<float>();
@@ -22,7 +22,7 @@ inline minidem::contact_law::history load_history(const double* h, bool touching
   return out;
 }
 
-inline void store_history(const minidem::contact_law::history& in, double* h) {
+inline void store_history(const dembreak::host::hertz_mindlin::history& in, double* h) {
   for (int k = 0; k < 3; ++k) {
     h[k] = in.tangential_displacement[k];
     h[3 + k] = in.normal_damping_force[k];
@@ -35,8 +35,8 @@ inline void store_history(const minidem::contact_law::history& in, double* h) {
 }
 
 /// Lane l of a contact batch back into a slot (pair style and wall fix).
-inline void store_lane(const minidem::contact_law::batch& b, int l, double* h) {
-  minidem::contact_law::history out;
+inline void store_lane(const dembreak::host::hertz_mindlin::batch& b, int l, double* h) {
+  dembreak::host::hertz_mindlin::history out;
   b.store_history(l, out);
   store_history(out, h);
 }

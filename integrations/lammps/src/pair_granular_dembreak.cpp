@@ -16,7 +16,7 @@
 #include "update.h"
 #include "utils.h"
 
-#include <minidem/contact_law.hpp>
+#include <dembreak/host/hertz_mindlin.hpp>
 
 #include "history_slots.h"
 
@@ -24,8 +24,8 @@
 #include <cstring>
 
 using namespace LAMMPS_NS;
-namespace law = minidem::contact_law;
-using vec3 = minidem::vec3;
+namespace law = dembreak::host::hertz_mindlin;
+using vec3 = dembreak::host::vec3;
 
 namespace {
 
@@ -192,7 +192,7 @@ void PairGranularDembreak::compute(int eflag, int vflag) {
   const double* shares = fix_ != nullptr ? fix_->overlap_shares() : nullptr;
   const int nshares = atom->ntypes + 1;
   const bool siblings = fix_ != nullptr && fix_->siblings_exist(); // SPEC §9, fixed in a step
-  // The contacts go through the contact law eight at a time (minidem's contact_law::batch);
+  // The contacts go through the contact law eight at a time (the host kit's hertz_mindlin::batch);
   // per lane: i, j and j's place in i's list.
   law::batch lanes{};
   struct lane_pair {

@@ -49,7 +49,8 @@ public:
   [[nodiscard]] long count_overlaps() const;
 
 private:
-  using coefficients = minidem::contact_law::pair_constants; // made by pair_constants::make
+  using coefficients =
+      dembreak::host::hertz_mindlin::pair_constants; // made by pair_constants::make
   void allocate();
   [[nodiscard]] const coefficients& at(int i, int j) const {
     return coeffs_[static_cast<std::size_t>(i * (ntypes_ + 1) + j)];

@@ -1,5 +1,8 @@
-// Hertz–Mindlin no-slip contact law of the reference engine (SPEC §13), evaluated on batches of
-// contacts (batch, evaluate below).
+// Hertz–Mindlin no-slip contact law of SPEC §13 with its energy accounting and the SPEC §10
+// compression work, evaluated on batches of contacts (batch, evaluate below): the host kit's
+// force loop, used by minidem (examples/minidem) and the LAMMPS plugin (integrations/lammps).
+// Constants per kind of interaction: contact_constants.hpp. The loop is an OpenMP simd loop: build
+// with -fopenmp-simd (the dembreak::host target adds it), -fno-math-errno -fno-trapping-math.
 //
 // For bodies i, j with 1/E* = Σ(1 − ν²)/E, 1/G* = Σ 2(2 − ν)(1 + ν)/E, 1/R* = Σ 1/R,
 // 1/m* = Σ 1/m (a wall: R, m → ∞), overlap δ > 0 and tangential displacement δ_t:
@@ -22,69 +25,20 @@
 #pragma once
 
 #include <dembreak/compression.hpp>
+#include <dembreak/host/contact_constants.hpp>
 
 #include <Eigen/Core>
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 
-namespace minidem {
+namespace dembreak::host {
 
 using vec3 = Eigen::Vector3d;
 
-/// Elastic constants of a body.
-struct elastic_constants {
-  double youngs_modulus; // Pa, E
-  double poisson_ratio;  // -, ν
-};
+} // namespace dembreak::host
 
-namespace contact_law {
-
-/// E* of two bodies (SPEC §13).
-[[nodiscard]] inline double effective_modulus(const elastic_constants& a,
-                                              const elastic_constants& b) {
-  return 1.0 / ((1.0 - a.poisson_ratio * a.poisson_ratio) / a.youngs_modulus +
-                (1.0 - b.poisson_ratio * b.poisson_ratio) / b.youngs_modulus);
-}
-
-/// G* of two bodies (SPEC §13).
-[[nodiscard]] inline double effective_shear_modulus(const elastic_constants& a,
-                                                    const elastic_constants& b) {
-  const auto term = [](const elastic_constants& c) {
-    return 2.0 * (2.0 - c.poisson_ratio) * (1.0 + c.poisson_ratio) / c.youngs_modulus;
-  };
-  return 1.0 / (term(a) + term(b));
-}
-
-/// β = ln e / √(ln² e + π²) for a restitution e ∈ (0, 1]; β ≤ 0 (SPEC §13).
-[[nodiscard]] inline double damping_ratio(double restitution) {
-  const double l = std::log(restitution);
-  return l / std::sqrt(l * l + std::numbers::pi * std::numbers::pi);
-}
-
-/// Rayleigh time T_R = π R √(ρ/G) / (0.1631 ν + 0.8766), G = E/(2(1 + ν)) (SPEC §13).
-[[nodiscard]] inline double rayleigh_time(double radius, double density,
-                                          const elastic_constants& c) {
-  const double g = c.youngs_modulus / (2.0 * (1.0 + c.poisson_ratio));
-  return std::numbers::pi * radius * std::sqrt(density / g) / (0.1631 * c.poisson_ratio + 0.8766);
-}
-
-/// Constants of one kind of interaction (a pair of materials, or a material and a body).
-struct pair_constants {
-  double e_star;               // Pa, E*
-  double g_star;               // Pa, G*
-  double damping;              // -, −2 √(5/6) β ≥ 0
-  double friction;             // -, μ
-  double root_stiffness_ratio; // -, √(S_t/S_n) = √(4 G*/E*)
-
-  static pair_constants make(const elastic_constants& a, const elastic_constants& b,
-                             double restitution, double friction) {
-    const double e_star = effective_modulus(a, b), g_star = effective_shear_modulus(a, b);
-    return {e_star, g_star, -2.0 * std::sqrt(5.0 / 6.0) * damping_ratio(restitution), friction,
-            std::sqrt(4.0 * g_star / e_star)};
-  }
-};
+namespace dembreak::host::hertz_mindlin {
 
 /// What a contact remembers between steps.
 struct history {
@@ -277,5 +231,4 @@ evaluate(batch& b, double dt, bool baseline) {
   }
 }
 
-} // namespace contact_law
-} // namespace minidem
+} // namespace dembreak::host::hertz_mindlin
