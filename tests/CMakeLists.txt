@@ -92,3 +92,21 @@ if(DEMBREAK_BUILD_EXAMPLES)
     set_tests_properties(minidem.${name} PROPERTIES LABELS minidem)
   endforeach()
 endif()
+
+# --- host kit tests: tests/host/<name>.cpp, label "host" (Release ctest only) -----------------
+# The contact benchmarks (Chung & Ooi 2011, SPEC §13) with minidem's floating-point options; the
+# measured points go to contact_benchmarks.csv here (tools/plot_contact_benchmarks.py).
+foreach(name IN ITEMS contact_benchmarks)
+  add_executable(test_host_${name} host/${name}.cpp)
+  target_include_directories(test_host_${name} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+  target_compile_definitions(test_host_${name} PRIVATE
+    CONTACT_BENCHMARKS_CSV="${CMAKE_CURRENT_BINARY_DIR}/contact_benchmarks.csv")
+  if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+    target_compile_options(test_host_${name} PRIVATE -fno-math-errno -fno-trapping-math
+      -ffp-contract=off)
+  endif()
+  target_link_libraries(test_host_${name} PRIVATE dembreak::host dembreak_warnings
+    dembreak_doctest_main)
+  add_test(NAME host.${name} COMMAND test_host_${name})
+  set_tests_properties(host.${name} PROPERTIES LABELS host)
+endforeach()

@@ -8,7 +8,13 @@
 // 1/m* = Σ 1/m (a wall: R, m → ∞), overlap δ > 0 and tangential displacement δ_t:
 //   F_n  = (4/3) E* √R* δ^(3/2),            S_n = 2 E* √(R* δ)
 //   F_nd = −2 √(5/6) β √(S_n m*) v_n,        β = ln e / √(ln² e + π²)
-//   F_t  = −S_t δ_t − 2 √(5/6) β' √(S_t m*) v_t,   S_t = 8 G* √(R* δ),   |F_t| ≤ μ F_n
+//   F_t  = −S_t δ_t − 2 √(5/6) β √(S_t m*) v_t,    S_t = 8 G* √(R* δ),   |F_t| ≤ μ F_n
+// In gross slip (|F_t| of the trial above > μ F_n) F_t = μ F_n along the trial force and the
+// spring is reset to carry all of it, δ_t = −F_t/S_t (Cundall & Strack 1979; as LIGGGHTS's
+// tangential_history, whose spring never holds the damping part): the tangential impulse of a
+// sliding contact is then μ∫F_n dt (SPEC §13 [revised 2026-12]). A rescale that keeps the damping
+// in the spring, δ_t = −(F_t + c_t v_t)/S_t, leaves it pointing backwards early in a contact,
+// where c_t|v_t| > μ F_n, and the contact then sticks below μ F_n while it slides.
 // The normal force may be slightly tensile at the end of unloading (damping ∝ δ^(1/4) v_n); that
 // is what makes the restitution exactly e, independent of the impact speed (SPEC §13).
 //
@@ -193,7 +199,9 @@ evaluate(batch& b, double dt, bool baseline) {
     tx = tx * keep + vtx * dt, ty = ty * keep + vty * dt, tz = tz * keep + vtz * dt;
     const double c_t = b.damping[l] * b.root_ratio[l] * root_n; // √(S_t m*) = √(S_t/S_n)·√(S_n m*)
     double ftx = -s_t * tx - c_t * vtx, fty = -s_t * ty - c_t * vty, ftz = -s_t * tz - c_t * vtz;
-    // Sliding: F_t at the Coulomb limit, δ_t rescaled to match.
+    // Sliding (Cundall & Strack 1979's rescale): the total F_t is set to μ F_n along the trial
+    // force, and the spring alone carries it, δ_t = −F_t/S_t, so that it points against the
+    // slip and the next step starts from the Coulomb force.
     const double limit = b.friction[l] * std::max(f_n, 0.0);
     const double ft2 = ftx * ftx + fty * fty + ftz * ftz;
     const bool sliding = ft2 > limit * limit;
@@ -202,9 +210,9 @@ evaluate(batch& b, double dt, bool baseline) {
     ftx *= cut, fty *= cut, ftz *= cut;
     const double inverse = -1.0 / s_t;
     const double back = s_t > 0.0 ? inverse : 0.0;
-    tx = sliding ? (ftx + c_t * vtx) * back : tx;
-    ty = sliding ? (fty + c_t * vty) * back : ty;
-    tz = sliding ? (ftz + c_t * vtz) * back : tz;
+    tx = sliding ? ftx * back : tx;
+    ty = sliding ? fty * back : ty;
+    tz = sliding ? ftz * back : tz;
 
     // An open lane has no force; its energies take the last trapezoid all the same (F = 0 at the
     // end), and a lane that was not touching adds nothing (its history is zero).
