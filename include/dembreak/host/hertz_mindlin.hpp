@@ -10,9 +10,10 @@
 //   F_nd = −2 √(5/6) β √(S_n m*) v_n,        β = ln e / √(ln² e + π²)
 //   F_t  = −S_t δ_t − 2 √(5/6) β √(S_t m*) v_t,    S_t = 8 G* √(R* δ),   |F_t| ≤ μ F_n
 // In gross slip (|F_t| of the trial above > μ F_n) F_t = μ F_n along the trial force and the
-// spring is reset to carry all of it, δ_t = −F_t/S_t (Cundall & Strack 1979; as LIGGGHTS's
-// tangential_history, whose spring never holds the damping part): the tangential impulse of a
-// sliding contact is then μ∫F_n dt (SPEC §13 [revised 2026-12]). A rescale that keeps the damping
+// spring is reset to carry all of it, δ_t = −F_t/S_t (Cundall & Strack 1979; LIGGGHTS's
+// tangential_history likewise never puts the damping into the spring): the tangential impulse
+// of a sliding contact is then μ∫max(F_n, 0) dt (SPEC §13 [revised 2026-12];
+// docs/contact_benchmarks.md). A rescale that keeps the damping
 // in the spring, δ_t = −(F_t + c_t v_t)/S_t, leaves it pointing backwards early in a contact,
 // where c_t|v_t| > μ F_n, and the contact then sticks below μ F_n while it slides.
 // The normal force may be slightly tensile at the end of unloading (damping ∝ δ^(1/4) v_n); that
