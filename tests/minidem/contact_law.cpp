@@ -1,5 +1,7 @@
 // Contact law of minidem against analytic values (SPEC §13): restitution, Hertz contact time,
-// energy conservation, dissipated-energy bookkeeping and its convergence, sliding to rolling.
+// energy conservation, dissipated-energy bookkeeping and its convergence, sliding to rolling, the
+// Coulomb impulse of an oblique impact in gross slip (the law alone: tests/host).
+#include "../reference/contact_values.hpp"
 #include "common.hpp"
 
 #include <doctest/doctest.h>
@@ -136,4 +138,29 @@ TEST_CASE("a sphere sliding on a plate ends rolling at 5/7 of its initial speed 
   MESSAGE("v/v0 = ", v / v0, ", slip ", slip, " m/s");
   CHECK(v / v0 == doctest::Approx(5.0 / 7.0).epsilon(0.01));
   CHECK(std::abs(slip) < 1e-3 * v0);
+}
+
+TEST_CASE("oblique impact on a plate in gross slip: tangential impulse = mu P_n+ (1 %)") {
+  // SPEC §13 [revised 2026-12]: v_t = 5, v_n = 1 m/s, μ = 0.3, the plate of the test material.
+  // P_n+ is the compressive part of the normal impulse (tests/reference/contact_reference.py).
+  int cases = 0;
+  for (const auto& c : dembreak::reference::contact::impacts) {
+    if (c.test != 0)
+      continue;
+    ++cases;
+    CAPTURE(c.e);
+    REQUIRE(c.radius == radius);
+    engine eng({test_material()}, options(c.e, c.mu, 0.01));
+    eng.add_body(plane_body(vec3::Zero(), {0, 0, 1}, c.e, c.mu));
+    eng.add_particle(
+        {.position = {0, 0, radius + 1e-5}, .velocity = {c.v_t, 0, -c.v_n}, .radius = radius});
+    run_through_contact(eng);
+    const vec3 v = eng.store().velocity[0];
+    const double ratio = (c.v_t - v.x()) / (c.mu * (v.z() + c.v_n) * c.compressive_share);
+    MESSAGE("e = ", c.e, ": J_t / (mu P_n+) = ", ratio, ", v_x' = ", v.x(), " (theory ", c.vx, ")");
+    CHECK(ratio == doctest::Approx(1.0).epsilon(0.01));
+    CHECK(v.x() == doctest::Approx(c.vx).epsilon(0.01));
+    CHECK(eng.store().angular_velocity[0].y() == doctest::Approx(c.wy).epsilon(0.01));
+  }
+  CHECK(cases == 3);
 }
