@@ -41,13 +41,17 @@
 //                keep the class means (families.hpp; family_batch_size not allowed)
 //                "mass_balance": "fines_bank" | "to_finest" | "discard",
 //                "keep_surplus": false,  true: a family heavier than its parent is kept (SPEC §8)
-//                "compression_trigger": "threshold" | "end_of_loading"}  (SPEC §10,
+//                "compression_trigger": "threshold" | "end_of_loading",  (SPEC §10,
 //                compression.hpp)
+//                ...}  besides "enabled", any option of dembreak/io/options.hpp, by the names
+//                of README "Options" (the same as fix dembreak's keywords and dembreak-calc's
+//                flags): c_n, c_t, e_min, k_steel, ratio, classes, t10_step, selection, ...
 // }
 // With "breakage" absent or "enabled": false, minidem is a plain DEM.
 #pragma once
 
 #include <dembreak/io/json.hpp>
+#include <dembreak/io/options.hpp>
 
 #include <cmath>
 #include <filesystem>
@@ -411,42 +415,11 @@ inline body impactor(const json_object& w, const std::string& fallback_name) {
 
   if (top.has("breakage")) {
     const auto b = top.object("breakage");
-    b.allow_only({"enabled", "seed", "min_size", "min_relative_size", "sibling_coefficient",
-                  "families_per_t10", "family_batch_size", "family_batch_tolerance", "family_rule",
-                  "mass_balance", "keep_surplus", "compression_trigger"});
     s.breakage = flag(b, "enabled", true);
-    s.model.seed = count(b, "seed", 1e15, 0);
-    s.model.min_size = ranged(b, "min_size", 0.0, huge, 0.0);
-    s.model.families.min_relative_size = ranged(b, "min_relative_size", 0.0, 1.0, 0.0);
-    s.model.sibling_coefficient = ranged(b, "sibling_coefficient", 0.0, 1.0, 0.2, true);
-    if (b.has("families_per_t10"))
-      s.model.family_table.families = count(b, "families_per_t10", 100000);
-    s.model.families.batch_size = int(count(b, "family_batch_size", 1000, 10));
-    s.model.families.batch_tolerance = ranged(b, "family_batch_tolerance", 0.0, 1.0, 0.05, true);
-    if (b.has("family_rule")) {
-      const auto r = b.string("family_rule");
-      if (r != "batch" && r != "weighted")
-        b.fail("family_rule", "\"batch\" or \"weighted\" (got '" + r + "')");
-      s.model.families.rule = dembreak::families::rule_named(r);
-      if (r == "weighted" && b.has("family_batch_size"))
-        b.fail("family_batch_size", "absent with \"family_rule\": \"weighted\" (single families)");
-    }
-    if (b.has("mass_balance")) {
-      try {
-        s.mass_balance.choice = dembreak::mass_balance::policy_named(b.string("mass_balance"));
-      } catch (const dembreak::invalid_parameter&) {
-        b.fail("mass_balance", "one of fines_bank, to_finest, discard");
-      }
-    }
-    s.mass_balance.keep_surplus = flag(b, "keep_surplus", false);
-    if (b.has("compression_trigger")) {
-      const auto t = b.string("compression_trigger");
-      if (t != "threshold" && t != "end_of_loading")
-        b.fail("compression_trigger", "\"threshold\" or \"end_of_loading\" (got '" + t + "')");
-      s.model.compression_trigger = t == "threshold"
-                                        ? dembreak::compression::trigger::threshold
-                                        : dembreak::compression::trigger::end_of_loading;
-    }
+    const auto settings = dembreak::io::options_from_json(top.member("breakage"), src, "breakage",
+                                                          {"enabled"}, {s.model, s.mass_balance});
+    s.model = settings.model;
+    s.mass_balance = settings.mass_balance;
   }
   return s;
 }
