@@ -106,7 +106,7 @@ add_test(NAME lammps.impactor_ranks COMMAND "${RUN}" impactor --np-list 1 2 ${CO
 list(APPEND LAMMPS_TESTS lammps.impactor_ranks)
 # The proposed settings of SPEC §7 and §10 (family rule weighted, trigger end_of_loading).
 add_test(NAME lammps.impactor_ranks_proposed COMMAND "${RUN}" impactor --np-list 1 2
-  --options "rule weighted trigger end_of_loading" --compression ${COMMON})
+  --options "family_rule weighted compression_trigger end_of_loading" --compression ${COMMON})
 list(APPEND LAMMPS_TESTS lammps.impactor_ranks_proposed)
 add_test(NAME lammps.impactor_ranks_to_finest COMMAND "${RUN}" impactor --np-list 1 2
   --options "mass_balance to_finest keep_surplus yes" ${COMMON})

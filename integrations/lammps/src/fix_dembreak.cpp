@@ -18,6 +18,7 @@
 #include "utils.h"
 
 #include <dembreak/io/json.hpp>
+#include <dembreak/io/options.hpp>
 
 #include <algorithm>
 #include <bit>
@@ -28,6 +29,7 @@
 #include <limits>
 #include <map>
 #include <numeric>
+#include <utility>
 
 using namespace LAMMPS_NS;
 using namespace FixConst;
@@ -160,55 +162,26 @@ FixDembreak::FixDembreak(LAMMPS* lmp, int narg, char** arg) : Fix(lmp, narg, arg
   if (narg < 3 + ntypes)
     error->all(FLERR, "fix dembreak: one material file (or NULL) per atom type is needed");
 
-  dembreak::model_options options;
-  dembreak::mass_balance::selectable balance;
+  // Keywords: `file PREFIX` is the fix's own; every other is an option of dembreak/io/options.hpp
+  // by its name (README "Options"), as minidem's "breakage" section spells it.
+  std::vector<std::pair<std::string, std::string>> keywords;
   for (int k = 3 + ntypes; k < narg; k += 2) {
     const std::string key = arg[k];
     if (k + 1 >= narg)
       error->all(FLERR, "fix dembreak: missing value for " + key);
-    const char* value = arg[k + 1];
-    if (key == "seed")
-      options.seed = static_cast<std::uint64_t>(utils::bnumeric(FLERR, value, false, lmp));
-    else if (key == "min_size")
-      options.min_size = utils::numeric(FLERR, value, false, lmp);
-    else if (key == "min_relative")
-      options.families.min_relative_size = utils::numeric(FLERR, value, false, lmp);
-    else if (key == "sibling")
-      options.sibling_coefficient = utils::numeric(FLERR, value, false, lmp);
-    else if (key == "families")
-      options.family_table.families =
-          static_cast<std::size_t>(utils::inumeric(FLERR, value, false, lmp));
-    else if (key == "classes")
-      options.families.classes = utils::inumeric(FLERR, value, false, lmp);
-    else if (key == "file")
-      prefix_ = value;
-    else if (key == "rule") // SPEC §7 family rule, as minidem's "family_rule"
-      try {
-        options.families.rule = dembreak::families::rule_named(value);
-      } catch (const std::exception& e) {
-        error->all(FLERR, std::string("fix dembreak: rule: ") + e.what());
-      }
-    else if (key == "trigger") { // SPEC §10, as minidem's "compression_trigger"
-      const std::string t = value;
-      if (t != "threshold" && t != "end_of_loading")
-        error->all(FLERR, "fix dembreak: trigger must be threshold or end_of_loading, not " + t);
-      options.compression_trigger = t == "threshold"
-                                        ? dembreak::compression::trigger::threshold
-                                        : dembreak::compression::trigger::end_of_loading;
-    } else if (key == "mass_balance") // SPEC §8, as minidem's "mass_balance"
-      try {
-        balance.choice = dembreak::mass_balance::policy_named(value);
-      } catch (const std::exception& e) {
-        error->all(FLERR, std::string("fix dembreak: ") + e.what());
-      }
-    else if (key == "keep_surplus") {
-      const std::string v = value;
-      if (v != "yes" && v != "no")
-        error->all(FLERR, "fix dembreak: keep_surplus must be yes or no, not " + v);
-      balance.keep_surplus = v == "yes";
-    } else
-      error->all(FLERR, "fix dembreak: unknown keyword " + key);
+    if (key == "file")
+      prefix_ = arg[k + 1];
+    else
+      keywords.emplace_back(key, arg[k + 1]);
   }
+  dembreak::io::model_settings settings;
+  try {
+    settings = dembreak::io::options_from_strings(keywords);
+  } catch (const std::exception& e) {
+    error->all(FLERR, std::string("fix dembreak: ") + e.what());
+  }
+  const auto& options = settings.model;
+  const auto& balance = settings.mass_balance;
 
   // One material per distinct file; types sharing a file share the material (SPEC §3a).
   std::vector<dembreak::material> materials;

@@ -1,7 +1,9 @@
 // fix dembreak: the dembreak breakage model (SPEC §2–11) inside LAMMPS.
 //
-//   fix ID all dembreak M1 ... Mn [seed S] [min_size m] [min_relative r] [sibling c]
-//                                 [families N] [classes n] [file PREFIX]
+//   fix ID all dembreak M1 ... Mn [KEY VALUE]... [file PREFIX]
+//
+// KEY is an option of dembreak/io/options.hpp by its name (seed, min_size, min_relative_size,
+// sibling_coefficient, families_per_t10, family_rule, compression_trigger, mass_balance, ...).
 //
 // Mk is the material file (JSON, io::read_material) of atom type k, or NULL for a type that does
 // not break (a steel ball: it enters the energy split as geometry with its pair stiffness).

@@ -303,7 +303,7 @@ pair_style granular/dembreak
 pair_coeff * * 5e9 0.25 0.39 0.5
 neighbor 0.001 bin
 neigh_modify delay 0 every 1 check yes
-fix B all dembreak ${material} seed 11 min_size 0.003 sibling ${sibling} file ${prefix}
+fix B all dembreak ${material} seed 11 min_size 0.003 sibling_coefficient ${sibling} file ${prefix}
 fix floor all dembreak/wall zplane lo 0.0 210e9 0.3 0.39 0.5
 fix I all nve/sphere
 timestep 2.5e-7
@@ -480,7 +480,7 @@ pair_coeff 1 2 5e9 0.25 214.76e9 0.3 0.39 0.5
 pair_coeff 2 2 214.76e9 0.3 0.39 0.5
 neighbor 0.001 bin
 neigh_modify delay 0 every 1 check yes
-fix B all dembreak ${material} NULL seed 5 min_size 0.002 sibling 0.001 ${options} file ${prefix}
+fix B all dembreak ${material} NULL seed 5 min_size 0.002 sibling_coefficient 0.001 ${options} file ${prefix}
 fix floor all dembreak/wall zplane lo 0.0 214.76e9 0.3 0.39 0.5
 fix G all gravity 9.81 vector 0 0 -1
 fix I all nve/sphere
@@ -495,7 +495,7 @@ def impactor(args):
     """A steel ball (a NULL type: geometry for the energy split) at 15 m/s onto three pellets on
     a plate, on 1 and 2 ranks (one rank starts with no atoms): contact counts consistent every
     200 steps, a balanced ledger, and the same breakages on both. --options adds fix dembreak
-    keywords (the proposed settings: rule weighted trigger end_of_loading), --compression asks
+    keywords (the proposed settings: family_rule weighted compression_trigger end_of_loading), --compression asks
     for at least one breakage under compression (SPEC §10)."""
     material = os.path.join(args.root, "examples", "materials", "iron_ore_pellet.json")
     finals = {}
