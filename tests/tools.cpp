@@ -87,7 +87,7 @@ struct result {
 };
 
 /// Runs dembreak-calc with `args` (each shell-quoted).
-result calc(std::initializer_list<std::string> args) {
+result calc(const std::vector<std::string>& args) {
   const fs::path err_file = scratch() / "stderr.txt";
   std::string command = quote(calc_path);
   for (const auto& a : args)
@@ -388,11 +388,11 @@ TEST_CASE("families: class sizes, retained mass and fines at t10 = 20 %; counts 
   CHECK(run("8")["families"] != list);
 }
 
-TEST_CASE("families --rule weighted: each family has a weight; weighted means are mu_i") {
+TEST_CASE("families --family-rule weighted: each family has a weight; weighted means are mu_i") {
   const auto& ref = dembreak::reference::class_mu[2];
   REQUIRE(ref.t10 == 20.0);
   const json j = ok(calc({"families", "--material", copper_file, "--t10", "20", "--count", "100",
-                          "--seed", "7", "--rule", "weighted"}));
+                          "--seed", "7", "--family-rule", "weighted"}));
   const json& list = j["families"];
   REQUIRE(list.size() >= 100); // a weighted set may grow (families.hpp)
   std::vector<double> mean(10, 0.0);
@@ -410,8 +410,8 @@ TEST_CASE("families --rule weighted: each family has a weight; weighted means ar
     CHECK(std::abs(mean[i] - ref.mu[i]) <= 2e-10 * ref.mu[i]);
   }
   rejected(calc({"families", "--material", copper_file, "--t10", "20", "--count", "10", "--seed",
-                 "7", "--rule", "tilted"}),
-           {"--rule", "tilted"});
+                 "7", "--family-rule", "tilted"}),
+           {"family_rule", "tilted", "batch, weighted"});
 }
 
 TEST_CASE("family-table: build, then draws from the file are reproducible and on the grid") {
@@ -454,11 +454,11 @@ TEST_CASE("family-table: build, then draws from the file are reproducible and on
   CHECK(read_text(again) == read_text(table));
 }
 
-TEST_CASE(
-    "family-table: a table built with --stochastic picks one of the two neighbouring grid values") {
+TEST_CASE("family-table: a table built with --selection stochastic_rounding picks one of the two "
+          "neighbouring grid values") {
   const std::string stochastic = (scratch() / "table-stochastic.json").string();
-  ok(calc({"family-table", "--material", copper_file, "--seed", "11", "--families", "10",
-           "--stochastic", "--out", stochastic}));
+  ok(calc({"family-table", "--material", copper_file, "--seed", "11", "--families-per-t10", "10",
+           "--selection", "stochastic_rounding", "--out", stochastic}));
   const json s = ok(
       calc({"family-table", "--in", stochastic, "--t10", "20.25", "--draw", "200", "--seed", "3"}));
   int upper = 0;
@@ -527,5 +527,26 @@ TEST_CASE("bad input: exit status 2, nothing on stdout, a message naming the pro
     rejected(calc({"t10", "--material", copper_file, "--size", "0.02"}), {"--specific-energy"});
     rejected(calc({"no-such-command"}), {"subcommand"}); // CLI11 does not echo the name
     rejected(calc({}), {"subcommand"});
+  }
+  SUBCASE("model options (io/options.hpp): the key, the value and the valid values") {
+    const std::vector<std::string> families = {"families", "--material", copper_file, "--t10", "20",
+                                               "--count",  "3",          "--seed",    "1"};
+    const auto with = [&](std::vector<std::string> extra) {
+      auto args = families;
+      args.insert(args.end(), extra.begin(), extra.end());
+      return calc(args);
+    };
+    rejected(with({"--classes", "2.5"}), {"classes = 2.5", "a whole number in [1, 200]"});
+    rejected(with({"--classes", "1e30"}), {"classes = 1e30", "a whole number in [1, 200]"});
+    rejected(with({"--ratio", "1"}), {"ratio = 1", "a number in (0, 1)"});
+    rejected(with({"--min-relative-size", "0.9"}), {"min_relative_size = 0.9", "ratio"});
+    rejected(with({"--family-rule", "weighted", "--family-batch-size", "3"}),
+             {"family_batch_size", "family_rule = weighted"});
+    rejected(calc({"family-table", "--material", copper_file, "--seed", "1", "--out",
+                   (scratch() / "never.json").string(), "--selection", "round"}),
+             {"selection = 'round'", "nearest, stochastic_rounding"});
+    rejected(calc({"energy-split", "--material", copper_file, "--steel", "--e-norm", "1",
+                   "--e-tang", "1", "--k-steel", "0"}),
+             {"k_steel = 0", "a number in (0, inf)"});
   }
 }

@@ -4,14 +4,18 @@
 #include <dembreak/dembreak.hpp>
 #include <dembreak/io/families_json.hpp>
 #include <dembreak/io/json.hpp>
+#include <dembreak/io/options.hpp>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <functional>
 #include <iostream>
 #include <optional>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 using namespace dembreak;
@@ -45,24 +49,37 @@ void add_seed(CLI::App* sub, std::uint64_t& seed) {
       ->check(CLI::NonNegativeNumber);
 }
 
-void add_family_options(CLI::App* sub, families::params& p) {
-  sub->add_option("--ratio", p.ratio, "size ratio r of D_i = r^i")->capture_default_str();
-  sub->add_option("--classes", p.classes, "number of size classes n_c")->capture_default_str();
-  sub->add_option("--min-relative-size", p.min_relative_size,
-                  "classes below this fraction of the parent size are fines")
-      ->capture_default_str();
-  sub->add_option("--batch-size", p.batch_size, "families per accepted batch (rule batch)")
-      ->capture_default_str()
-      ->check(CLI::Range(1, 1000));
-  sub->add_option("--tolerance", p.batch_tolerance,
-                  "a batch (rule weighted: a family) is kept within +-this of its mass")
-      ->capture_default_str()
-      ->check(CLI::Range(0.0, 1.0).description("in (0, 1]"));
-  sub->add_option_function<std::string>(
-         "--rule", [&p](const std::string& r) { p.rule = families::rule_named(r); },
-         "batch (SPEC §7) or weighted (single families drawn with weights that keep the class "
-         "means; the families then carry a \"weight\"; default batch)")
-      ->check(CLI::IsMember({"batch", "weighted"}));
+// The options of io/options.hpp a subcommand takes, as flags --some-name for some_name; their
+// values are read together (io::options_from_strings) when the subcommand runs.
+using given_options = std::vector<std::pair<std::string, std::string>>;
+
+void add_model_options(CLI::App* sub, given_options& given,
+                       const std::vector<std::string_view>& names) {
+  for (const auto name : names) {
+    const auto& row = io::find_option(name);
+    std::string flag = "--" + std::string(name);
+    std::replace(flag.begin(), flag.end(), '_', '-');
+    sub->add_option_function<std::string>(
+           flag, [&given, name](const std::string& v) { given.emplace_back(name, v); },
+           std::string(row.help) + "; " + row.valid())
+        ->type_name(row.type == io::option::kind::choice ? "NAME" : "VALUE");
+  }
+}
+
+const std::vector<std::string_view> family_option_names = {"ratio",
+                                                           "classes",
+                                                           "min_relative_size",
+                                                           "family_rule",
+                                                           "family_batch_size",
+                                                           "family_batch_tolerance",
+                                                           "family_max_batches",
+                                                           "family_weight_tolerance",
+                                                           "family_weight_iterations",
+                                                           "family_max_families",
+                                                           "family_min_effective_fraction"};
+
+bool given_option(const given_options& given, std::string_view name) {
+  return std::any_of(given.begin(), given.end(), [name](const auto& g) { return g.first == name; });
 }
 
 void positive_size(CLI::App* sub, double& d) {
@@ -72,17 +89,15 @@ void positive_size(CLI::App* sub, double& d) {
 struct options {
   std::string material, other;
   double size = 0, e_spec = 0, p = 0, gamma = 0, ratio = 0, t10 = 0;
-  double e_norm = 0, e_tang = 0, c_n = 1, c_t = 1;
+  double e_norm = 0, e_tang = 0;
   bool has_e_spec = false, has_p = false, steel = false;
   std::vector<double> relative_sizes;
   std::string policy = "thesis";
   std::size_t count = 0;
   std::uint64_t seed = 0;
-  families::params family{};
-  families::table_params table{};
+  given_options model; // io/options.hpp options given as flags
   std::string in, out;
   std::size_t draws = 0;
-  bool stochastic = false;
 };
 
 json family_json(const families::family_set& s, std::size_t f) {
@@ -195,8 +210,7 @@ subcommand energy_split_command(CLI::App& app, options& o) {
   sub->add_option("--e-tang", o.e_tang, "tangential dissipated energy (J)")
       ->required()
       ->check(CLI::NonNegativeNumber);
-  sub->add_option("--c-n", o.c_n, "weight of E_norm")->capture_default_str();
-  sub->add_option("--c-t", o.c_t, "weight of E_tang")->capture_default_str();
+  add_model_options(sub, o.model, {"c_n", "c_t", "k_steel"});
   sub->add_option("--policy", o.policy, "thesis (III.1 + III.3) or stiffness (III.3 always)")
       ->check(CLI::IsMember({"thesis", "stiffness"}))
       ->capture_default_str();
@@ -204,7 +218,7 @@ subcommand energy_split_command(CLI::App& app, options& o) {
             if (o.other.empty() == !o.steel)
               throw parse_error("energy-split: give exactly one of --other F2 or --steel");
             const material m = load(o.material);
-            const energy_split::params p{.c_n = o.c_n, .c_t = o.c_t};
+            const energy_split::params p = io::options_from_strings(o.model).model.energy_split;
             energy_split::other_body body{.stiffness = p.k_steel, .same_material = false};
             if (!o.steel) {
               const material other = load(o.other);
@@ -229,11 +243,12 @@ subcommand families_command(CLI::App& app, options& o) {
       ->required()
       ->check(CLI::Range(1, 10000000));
   add_seed(sub, o.seed);
-  add_family_options(sub, o.family);
+  add_model_options(sub, o.model, family_option_names);
   return {sub, [&o] {
+            const auto family = io::options_from_strings(o.model).model.families;
             const appearance::incomplete_beta model(load(o.material).appearance);
             random::stream rng(o.seed, 0, 0);
-            const auto s = families::generate(o.t10, model.passing(o.t10), o.family, o.count, rng);
+            const auto s = families::generate(o.t10, model.passing(o.t10), family, o.count, rng);
             json list = json::array();
             for (std::size_t f = 0; f < s.size(); ++f)
               list.push_back(family_json(s, f));
@@ -252,11 +267,8 @@ subcommand family_table_command(CLI::App& app, options& o) {
   auto* out = sub->add_option("--out", o.out, "table file to write");
   auto* in = sub->add_option("--in", o.in, "table file to read");
   add_seed(sub, o.seed);
-  sub->add_option("--t10-step", o.table.t10_step, "grid spacing (%)")->capture_default_str();
-  sub->add_option("--families", o.table.families, "families per grid value")->capture_default_str();
-  add_family_options(sub, o.family);
-  sub->add_flag("--stochastic", o.stochastic,
-                "stochastic rounding between grid values (with --in: instead of the file's rule)");
+  add_model_options(sub, o.model, family_option_names);
+  add_model_options(sub, o.model, {"t10_step", "t10_max", "families_per_t10", "selection"});
   auto* t10 = sub->add_option("--t10", o.t10, "t10 (%) to draw families for")
                   ->check(CLI::Range(0.0, 100.0).description("in (0, 100]"));
   auto* draw = sub->add_option("--draw", o.draws, "number of families to draw")
@@ -267,21 +279,20 @@ subcommand family_table_command(CLI::App& app, options& o) {
   return {sub, [&o] {
             if (o.in.empty() == o.out.empty())
               throw parse_error("family-table: give --material F --out FILE, or --in FILE");
-            o.table.select = o.stochastic ? families::selection::stochastic_rounding
-                                          : families::selection::nearest;
+            const auto settings = io::options_from_strings(o.model).model;
             if (!o.out.empty()) {
               const material m = load(o.material);
               const families::family_table table(appearance::incomplete_beta(m.appearance), m.t10.A,
-                                                 o.family, o.table, o.seed);
+                                                 settings.families, settings.family_table, o.seed);
               io::write_family_table(table, o.out);
               return json{{"out", o.out}, {"sets", table.sets().size()}};
             }
             if (!(o.t10 > 0.0))
               throw invalid_parameter("--t10 must be in (0, 100] (%)");
             const auto stored = io::read_family_table(o.in);
-            auto grid = stored.grid(); // the file's grid and selection, unless --stochastic
-            if (o.stochastic)
-              grid.select = families::selection::stochastic_rounding;
+            auto grid = stored.grid(); // the file's grid and selection, unless --selection
+            if (given_option(o.model, "selection"))
+              grid.select = settings.family_table.select;
             const families::family_table table(stored.parameters(), grid, stored.sets());
             json list = json::array();
             for (std::size_t k = 0; k < o.draws; ++k) {
