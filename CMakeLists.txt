@@ -21,6 +21,7 @@ option(DEMBREAK_BUILD_TESTS "Build dembreak's unit and packaging tests" ${PROJEC
 option(DEMBREAK_BUILD_BENCHMARKS "Build dembreak's benchmarks" ${PROJECT_IS_TOP_LEVEL})
 option(DEMBREAK_BUILD_EXAMPLES "Build dembreak's examples (minidem, embed)" ${PROJECT_IS_TOP_LEVEL})
 option(DEMBREAK_BUILD_TOOLS "Build the dembreak-calc command-line tool" ${PROJECT_IS_TOP_LEVEL})
+option(DEMBREAK_INSTALL "Generate dembreak's install and export rules" ${PROJECT_IS_TOP_LEVEL})
 option(DEMBREAK_SANITIZE "Build dembreak's own targets with ASan+UBSan" OFF)
 option(DEMBREAK_BUILD_LAMMPS
   "Build the LAMMPS plugin (integrations/lammps; needs scripts/setup-lammps first)" OFF)
@@ -89,26 +90,29 @@ endif()
 
 # --- install + export -------------------------------------------------------------------------
 
-set(DEMBREAK_INSTALL_CMAKEDIR "${CMAKE_INSTALL_LIBDIR}/cmake/dembreak"
-  CACHE STRING "Where to install dembreak's CMake package files")
+# Off by default when dembreak is a subproject (add_subdirectory, FetchContent).
+if(DEMBREAK_INSTALL)
+  set(DEMBREAK_INSTALL_CMAKEDIR "${CMAKE_INSTALL_LIBDIR}/cmake/dembreak"
+    CACHE STRING "Where to install dembreak's CMake package files")
 
-install(DIRECTORY include/
-  DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}"
-  FILES_MATCHING PATTERN "*.hpp")
-install(TARGETS dembreak EXPORT dembreakTargets)
-install(EXPORT dembreakTargets
-  NAMESPACE dembreak::
-  DESTINATION "${DEMBREAK_INSTALL_CMAKEDIR}")
+  install(DIRECTORY include/
+    DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}"
+    FILES_MATCHING PATTERN "*.hpp")
+  install(TARGETS dembreak EXPORT dembreakTargets)
+  install(EXPORT dembreakTargets
+    NAMESPACE dembreak::
+    DESTINATION "${DEMBREAK_INSTALL_CMAKEDIR}")
 
-configure_package_config_file(cmake/dembreakConfig.cmake.in
-  "${CMAKE_CURRENT_BINARY_DIR}/dembreakConfig.cmake"
-  INSTALL_DESTINATION "${DEMBREAK_INSTALL_CMAKEDIR}")
-write_basic_package_version_file("${CMAKE_CURRENT_BINARY_DIR}/dembreakConfigVersion.cmake"
-  COMPATIBILITY SameMajorVersion
-  ARCH_INDEPENDENT)
-install(FILES
-  "${CMAKE_CURRENT_BINARY_DIR}/dembreakConfig.cmake"
-  "${CMAKE_CURRENT_BINARY_DIR}/dembreakConfigVersion.cmake"
-  cmake/FindRandom123.cmake
-  DESTINATION "${DEMBREAK_INSTALL_CMAKEDIR}")
-install(FILES LICENSE DESTINATION "${CMAKE_INSTALL_DATADIR}/doc/dembreak")
+  configure_package_config_file(cmake/dembreakConfig.cmake.in
+    "${CMAKE_CURRENT_BINARY_DIR}/dembreakConfig.cmake"
+    INSTALL_DESTINATION "${DEMBREAK_INSTALL_CMAKEDIR}")
+  write_basic_package_version_file("${CMAKE_CURRENT_BINARY_DIR}/dembreakConfigVersion.cmake"
+    COMPATIBILITY SameMajorVersion
+    ARCH_INDEPENDENT)
+  install(FILES
+    "${CMAKE_CURRENT_BINARY_DIR}/dembreakConfig.cmake"
+    "${CMAKE_CURRENT_BINARY_DIR}/dembreakConfigVersion.cmake"
+    cmake/FindRandom123.cmake
+    DESTINATION "${DEMBREAK_INSTALL_CMAKEDIR}")
+  install(FILES LICENSE DESTINATION "${CMAKE_INSTALL_DATADIR}/doc/dembreak")
+endif()

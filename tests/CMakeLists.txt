@@ -50,9 +50,27 @@ add_test(NAME packaging.add_subdirectory
   COMMAND "${CMAKE_COMMAND}" ${_dembreak_consumer_args}
     "-DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/packaging/add_subdirectory"
     "-DCONSUMER_BINARY_DIR=${CMAKE_CURRENT_BINARY_DIR}/packaging/add_subdirectory"
-    "-DDEMBREAK_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+    "-DDEMBREAK_SOURCE_DIR=${PROJECT_SOURCE_DIR}" -DEXPECT_INSTALLED=OFF
     -P "${CMAKE_CURRENT_SOURCE_DIR}/packaging/run_consumer.cmake")
 set_tests_properties(packaging.add_subdirectory PROPERTIES LABELS packaging)
+
+# FetchContent from this checkout; DEMBREAK_INSTALL off (the subproject default, and set
+# explicitly here) installs nothing, on installs dembreak with the consumer.
+foreach(_dembreak_install IN ITEMS OFF ON)
+  set(_dembreak_dir fetch_content)
+  if(_dembreak_install)
+    set(_dembreak_dir fetch_content_install)
+  endif()
+  set(_dembreak_name packaging.${_dembreak_dir})
+  add_test(NAME ${_dembreak_name}
+    COMMAND "${CMAKE_COMMAND}" ${_dembreak_consumer_args}
+      "-DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/packaging/fetch_content"
+      "-DCONSUMER_BINARY_DIR=${CMAKE_CURRENT_BINARY_DIR}/packaging/${_dembreak_dir}"
+      "-DDEMBREAK_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+      "-DDEMBREAK_INSTALL=${_dembreak_install}" "-DEXPECT_INSTALLED=${_dembreak_install}"
+      -P "${CMAKE_CURRENT_SOURCE_DIR}/packaging/run_consumer.cmake")
+  set_tests_properties(${_dembreak_name} PROPERTIES LABELS packaging)
+endforeach()
 
 # --- tools tests: dembreak-calc run as a process, label "tools" --------------------------------
 
