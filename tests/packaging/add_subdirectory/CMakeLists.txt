@@ -7,12 +7,4 @@ if(NOT DEMBREAK_SOURCE_DIR)
 endif()
 add_subdirectory("${DEMBREAK_SOURCE_DIR}" dembreak-build)
 
-# As a subproject, dembreak must not build its own tests, benchmarks, examples or tools.
-foreach(target IN ITEMS dembreak_doctest_main bench_core dembreak-calc)
-  if(TARGET ${target})
-    message(FATAL_ERROR "dembreak built its own target '${target}' as a subproject")
-  endif()
-endforeach()
-
-add_executable(consumer main.cpp)
-target_link_libraries(consumer PRIVATE dembreak::dembreak)
+include("${CMAKE_CURRENT_LIST_DIR}/../subproject_consumer.cmake")

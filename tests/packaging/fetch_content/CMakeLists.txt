@@ -11,12 +11,4 @@ include(FetchContent)
 FetchContent_Declare(dembreak SOURCE_DIR "${DEMBREAK_SOURCE_DIR}")
 FetchContent_MakeAvailable(dembreak)
 
-# As a subproject, dembreak must not build its own tests, benchmarks, examples or tools.
-foreach(target IN ITEMS dembreak_doctest_main bench_core dembreak-calc)
-  if(TARGET ${target})
-    message(FATAL_ERROR "dembreak built its own target '${target}' as a subproject")
-  endif()
-endforeach()
-
-add_executable(consumer main.cpp)
-target_link_libraries(consumer PRIVATE dembreak::dembreak)
+include("${CMAKE_CURRENT_LIST_DIR}/../subproject_consumer.cmake")
