@@ -1,6 +1,6 @@
-// The model's options by name (README "Options"): one table, read from a JSON object (minidem's
-// "breakage" section) or from key/value strings (LAMMPS `fix dembreak` keywords, dembreak-calc
-// flags --some-name for some_name). Needs nlohmann/json, as io/json.hpp does.
+// The model's options by name (README "Options by name"): one table, read from a JSON object
+// (minidem's "breakage" section) or from key/value strings (LAMMPS `fix dembreak` keywords,
+// dembreak-calc flags --some-name for some_name). Needs nlohmann/json, as io/json.hpp does.
 //
 // Each row of option_table() names a field of model_options (or of the mass-balance choice), its
 // kind and its valid range; adding an option is one row. Bad values throw invalid_parameter
@@ -20,6 +20,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -35,7 +36,7 @@ struct model_settings {
   mass_balance::selectable mass_balance{};
 };
 
-namespace detail {
+namespace options_detail {
 
 /// The shortest text that reads back as `v` (std::to_chars).
 inline std::string shown(double v) {
@@ -44,7 +45,7 @@ inline std::string shown(double v) {
   return {buf, end};
 }
 
-} // namespace detail
+} // namespace options_detail
 
 /// One named option: how its value is read and checked, and which field it sets.
 struct option {
@@ -63,7 +64,7 @@ struct option {
 
   /// The valid values, as messages and help texts print them.
   [[nodiscard]] std::string valid() const {
-    using detail::shown;
+    using options_detail::shown;
     switch (type) {
     case kind::real:
       return std::string(open_lo ? "a number in (" : "a number in [") + shown(lo) + ", " +
@@ -85,7 +86,7 @@ struct option {
   }
 };
 
-namespace detail {
+namespace options_detail {
 
 inline constexpr double unbounded = std::numeric_limits<double>::infinity();
 inline constexpr double any_uint64 = 0x1p64; // whole: every std::uint64_t
@@ -140,15 +141,15 @@ option choice(std::string_view name, Field field,
   return o;
 }
 
-} // namespace detail
+} // namespace options_detail
 
-/// Every option, by name (README "Options"). Names are the same in every front end.
+/// Every option, by name (README "Options by name"). Names are the same in every front end.
 [[nodiscard]] inline const std::vector<option>& option_table() {
-  using detail::any_uint64, detail::unbounded;
+  using options_detail::any_uint64, options_detail::unbounded;
   using s = model_settings;
   namespace f = families;
   using mb = mass_balance::selectable::policy;
-  using detail::choice, detail::flag, detail::real, detail::whole;
+  using options_detail::choice, options_detail::flag, options_detail::real, options_detail::whole;
   static const std::vector<option> table = {
       whole(
           "seed", [](s & x) -> auto& { return x.model.seed; }, 0, any_uint64,
@@ -265,7 +266,7 @@ option choice(std::string_view name, Field field,
   throw parse_error(std::string(key) + " is not an option (valid: " + valid + ")");
 }
 
-namespace detail {
+namespace options_detail {
 
 [[noreturn]] inline void bad_value(const option& o, std::string_view shown) {
   throw invalid_parameter(std::string(o.name) + " = " + std::string(shown) +
@@ -318,67 +319,70 @@ template <class T> std::optional<T> parse_all(std::string_view text) {
   return v;
 }
 
-} // namespace detail
+} // namespace options_detail
 
 /// Sets option `key` from its text: a number, a whole number, true/false (also yes/no, on/off)
 /// or a name, as the option's kind says.
 inline void set_option(model_settings& s, std::string_view key, std::string_view value) {
+  using namespace options_detail;
   const option& o = find_option(key);
   switch (o.type) {
   case option::kind::real:
-    if (const auto v = detail::parse_all<double>(value))
-      return detail::set_real(o, s, *v, value);
-    detail::bad_value(o, detail::quoted(value));
+    if (const auto v = parse_all<double>(value))
+      return set_real(o, s, *v, value);
+    bad_value(o, quoted(value));
   case option::kind::whole:
-    if (const auto v = detail::parse_all<std::uint64_t>(value))
-      return detail::set_whole(o, s, *v, value);
-    if (const auto v = detail::parse_all<double>(value))
-      return detail::set_whole(o, s, *v, value);
-    detail::bad_value(o, detail::quoted(value));
+    if (const auto v = parse_all<std::uint64_t>(value))
+      return set_whole(o, s, *v, value);
+    if (const auto v = parse_all<double>(value))
+      return set_whole(o, s, *v, value);
+    bad_value(o, quoted(value));
   case option::kind::flag:
     if (value == "true" || value == "yes" || value == "on")
       return o.set_flag(s, true);
     if (value == "false" || value == "no" || value == "off")
       return o.set_flag(s, false);
-    detail::bad_value(o, detail::quoted(value));
+    bad_value(o, quoted(value));
   case option::kind::choice:
-    return detail::set_choice(o, s, value);
+    return set_choice(o, s, value);
   }
 }
 
 /// Sets option `key` from a JSON value: a number, a boolean or a string, as the option's kind says.
 inline void set_option(model_settings& s, std::string_view key, const nlohmann::json& value) {
+  using namespace options_detail;
   const option& o = find_option(key);
   const std::string text = value.dump();
   switch (o.type) {
   case option::kind::real:
     if (!value.is_number())
-      detail::bad_value(o, text);
-    return detail::set_real(o, s, value.get<double>(), text);
+      bad_value(o, text);
+    return set_real(o, s, value.get<double>(), text);
   case option::kind::whole:
     if (value.is_number_unsigned() || (value.is_number_integer() && value.get<std::int64_t>() >= 0))
-      return detail::set_whole(o, s, value.get<std::uint64_t>(), text);
+      return set_whole(o, s, value.get<std::uint64_t>(), text);
     if (!value.is_number() || value.is_number_integer()) // a negative integer
-      detail::bad_value(o, text);
-    return detail::set_whole(o, s, value.get<double>(), text);
+      bad_value(o, text);
+    return set_whole(o, s, value.get<double>(), text);
   case option::kind::flag:
     if (!value.is_boolean())
-      detail::bad_value(o, text);
+      bad_value(o, text);
     return o.set_flag(s, value.get<bool>());
   case option::kind::choice:
     if (!value.is_string())
-      detail::bad_value(o, text);
-    return detail::set_choice(o, s, value.get<std::string>());
+      bad_value(o, text);
+    return set_choice(o, s, value.get<std::string>());
   }
 }
 
 /// The checks between options, given which keys were set: min_relative_size ≤ ratio, and
 /// family_batch_size only with family_rule batch.
 inline void check_options(const model_settings& s, const std::vector<std::string>& given) {
+  using options_detail::shown;
   const auto& f = s.model.families;
   if (f.min_relative_size > f.ratio)
-    throw invalid_parameter("min_relative_size = " + detail::shown(f.min_relative_size) +
-                            " is invalid: must be <= ratio = " + detail::shown(f.ratio) +
+    throw invalid_parameter("min_relative_size = " + shown(f.min_relative_size) +
+                            " is invalid: must be <= ratio = " + shown(f.ratio) +
                             " (at least the largest class must be kept)");
   const bool batch_size_given =
       std::find(given.begin(), given.end(), "family_batch_size") != given.end();
