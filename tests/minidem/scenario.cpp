@@ -158,3 +158,21 @@ TEST_CASE("family_rule: batch or weighted; family_batch_size is not allowed with
   CHECK(message({"/breakage/family_rule=\"weighted\"", "/breakage/family_batch_size=1"})
             .find("breakage.family_batch_size") != std::string::npos);
 }
+
+TEST_CASE("the breakage section takes every option of io/options.hpp by its name") {
+  const std::filesystem::path file = MINIDEM_SOURCE_DIR "/examples/scenarios/dwt.json";
+  const auto s = scenario::read(
+      file, {"/breakage/c_n=0.5", "/breakage/t10_step=0.5", "/breakage/keep_surplus=true"});
+  CHECK(s.model.energy_split.c_n == 0.5);
+  CHECK(s.model.family_table.t10_step == 0.5);
+  CHECK(s.mass_balance.keep_surplus);
+  CHECK(s.model.families.min_relative_size == 0.25); // from the file
+  std::string message;
+  try {
+    (void)scenario::read(file, {"/breakage/sibling=0.2"});
+  } catch (const dembreak::parse_error& e) {
+    message = e.what();
+  }
+  CHECK(message.find("dwt.json: breakage.sibling is not an option") != std::string::npos);
+  CHECK(message.find("sibling_coefficient") != std::string::npos);
+}
