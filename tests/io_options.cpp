@@ -47,6 +47,7 @@ std::vector<double> fields(const model_settings& s) {
           double(m.packing.in_plane),
           m.min_size,
           m.sibling_coefficient,
+          m.sibling_energy_breaks ? 1.0 : 0.0,
           double(static_cast<int>(m.compression_trigger)),
           m.log_events ? 1.0 : 0.0,
           double(static_cast<int>(s.mass_balance.choice)),
@@ -109,6 +110,7 @@ const std::vector<case_>& cases() {
          return s.model.compression_trigger == dembreak::compression::trigger::end_of_loading;
        }},
       {"log_events", "no", false, [](auto& s) { return !s.model.log_events; }},
+      {"sibling_energy_breaks", "yes", true, [](auto& s) { return s.model.sibling_energy_breaks; }},
       {"mass_balance", "discard", "discard",
        [](auto& s) { return s.mass_balance.choice == policy::discard; }},
       {"keep_surplus", "yes", true, [](auto& s) { return s.mass_balance.keep_surplus; }},

@@ -236,6 +236,9 @@ option choice(std::string_view name, Field field,
       real(
           "sibling_coefficient", [](s & x) -> auto& { return x.model.sibling_coefficient; }, 0, 1,
           true, false, "sibling repulsion factor (SPEC §9)"),
+      flag(
+          "sibling_energy_breaks", [](s & x) -> auto& { return x.model.sibling_energy_breaks; },
+          "a sibling overlap's release breaks, damages and compresses (SPEC §9)"),
       choice<compression::trigger>(
           "compression_trigger", [](s & x) -> auto& { return x.model.compression_trigger; },
           {{"threshold", compression::trigger::threshold},
