@@ -21,6 +21,8 @@ option(DEMBREAK_BUILD_TESTS "Build dembreak's unit and packaging tests" ${PROJEC
 option(DEMBREAK_BUILD_BENCHMARKS "Build dembreak's benchmarks" ${PROJECT_IS_TOP_LEVEL})
 option(DEMBREAK_BUILD_EXAMPLES "Build dembreak's examples (minidem, embed)" ${PROJECT_IS_TOP_LEVEL})
 option(DEMBREAK_BUILD_TOOLS "Build the dembreak-calc command-line tool" ${PROJECT_IS_TOP_LEVEL})
+option(DEMBREAK_BUILD_PYTHON "Build the Python module dembreak (python/; skipped without pybind11)"
+  ${PROJECT_IS_TOP_LEVEL})
 option(DEMBREAK_SANITIZE "Build dembreak's own targets with ASan+UBSan" OFF)
 option(DEMBREAK_BUILD_LAMMPS
   "Build the LAMMPS plugin (integrations/lammps; needs scripts/setup-lammps first)" OFF)
@@ -82,6 +84,9 @@ if(DEMBREAK_BUILD_EXAMPLES AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/examples/CMak
 endif()
 if(DEMBREAK_BUILD_TOOLS)
   add_subdirectory(tools)
+endif()
+if(DEMBREAK_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()
 if(DEMBREAK_BUILD_LAMMPS)
   add_subdirectory(integrations/lammps)

@@ -1,0 +1,522 @@
+// dembreak.BreakageModel: breakage_model over a particle store held in C++ for a Python host
+// (SPEC §3–11). The Python API takes contact events in batches of arrays and returns the removals
+// and fragments (with their parents) as arrays; it does not expose the C++ call sequence.
+#include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
+#include <pybind11/stl.h>
+
+#include <dembreak/breakage_model.hpp>
+#include <dembreak/concepts.hpp>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "common.hpp"
+
+namespace dembreak::python {
+
+namespace {
+
+struct host_particle {
+  Eigen::Vector3d position;
+  Eigen::Vector3d velocity;
+  Eigen::Vector3d angular_velocity;
+  double diameter;
+  double mass;
+  std::size_t material;
+  particle_state state;
+  bool alive;
+  std::int64_t parent; // id of the parent for fragments, −1 otherwise
+};
+
+/// Particles by index; a removed particle is only flagged, so ids stay valid.
+struct host_store {
+  std::vector<host_particle> particles;
+  std::vector<std::int64_t> removed; // ids removed by the current apply
+};
+
+} // namespace
+} // namespace dembreak::python
+
+template <> struct dembreak::particle_store_traits<dembreak::python::host_store> {
+  using store = dembreak::python::host_store;
+  using id_type = std::size_t;
+  static double diameter(const store& s, id_type i) { return s.particles[i].diameter; }
+  static double mass(const store& s, id_type i) { return s.particles[i].mass; }
+  static Eigen::Vector3d position(const store& s, id_type i) { return s.particles[i].position; }
+  static Eigen::Vector3d velocity(const store& s, id_type i) { return s.particles[i].velocity; }
+  static Eigen::Vector3d angular_velocity(const store& s, id_type i) {
+    return s.particles[i].angular_velocity;
+  }
+  static std::size_t material(const store& s, id_type i) { return s.particles[i].material; }
+  static particle_state& state(store& s, id_type i) { return s.particles[i].state; }
+  static void remove(store& s, id_type i) {
+    s.particles[i].alive = false;
+    s.removed.push_back(static_cast<std::int64_t>(i));
+  }
+  static id_type insert(store& s, const fragment& f) {
+    s.particles.push_back({f.position, f.velocity, f.angular_velocity, f.diameter, f.mass,
+                           f.material, f.state, true, s.removed.back()});
+    return s.particles.size() - 1;
+  }
+};
+
+namespace dembreak::python {
+
+namespace {
+
+using model_type = breakage_model<host_store, selectable_config>;
+using body = contact_body<std::size_t>;
+using array_d = py::array_t<double, py::array::c_style | py::array::forcecast>;
+using array_i = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>;
+
+model_options model_options_from(const options_dict& o, mass_balance::selectable& balance) {
+  o.allow_only({"seed", "mass_balance", "keep_surplus", "energy_split", "families", "family_table",
+                "bank", "packing", "min_size", "sibling_coefficient", "compression_trigger"});
+  model_options m;
+  const auto seed = o.integer("seed", 0);
+  require(seed >= 0, o.name("seed"), double(seed), "an integer >= 0");
+  m.seed = static_cast<std::uint64_t>(seed);
+  balance.choice = mass_balance::policy_named(o.text("mass_balance", "fines_bank"));
+  balance.keep_surplus = o.boolean("keep_surplus", false);
+  const auto es = o.sub("energy_split");
+  es.allow_only({"c_n", "c_t", "e_min", "k_steel"});
+  m.energy_split = {.c_n = es.number("c_n", 1.0),
+                    .c_t = es.number("c_t", 1.0),
+                    .e_min = es.number("e_min", 0.0),
+                    .k_steel = es.number("k_steel", 236e9)};
+  m.families = families_params(o.sub("families"));
+  m.family_table = table_params(o.sub("family_table"));
+  const auto bank = o.sub("bank");
+  bank.allow_only({"top_size", "classes"});
+  m.bank.top_size = bank.number("top_size", m.bank.top_size);
+  m.bank.classes = static_cast<int>(bank.integer("classes", m.bank.classes));
+  const auto packing = o.sub("packing");
+  packing.allow_only({"candidates", "in_plane"});
+  m.packing.candidates = static_cast<int>(packing.integer("candidates", m.packing.candidates));
+  m.packing.in_plane = static_cast<int>(packing.integer("in_plane", m.packing.in_plane));
+  m.min_size = o.number("min_size", 0.0);
+  m.sibling_coefficient = o.number("sibling_coefficient", m.sibling_coefficient);
+  const auto trigger = o.text("compression_trigger", "threshold");
+  if (trigger == "threshold")
+    m.compression_trigger = compression::trigger::threshold;
+  else if (trigger == "end_of_loading")
+    m.compression_trigger = compression::trigger::end_of_loading;
+  else
+    throw invalid_parameter(o.name("compression_trigger") + " = '" + trigger +
+                            "' is invalid: must be threshold or end_of_loading");
+  m.log_events = true;
+  m.validate();
+  return m;
+}
+
+std::vector<material> materials_from(const py::iterable& list) {
+  std::vector<material> out;
+  for (const auto& item : list)
+    out.push_back(item.cast<material>());
+  return out;
+}
+
+/// Element k of an array of size n, or the single element of an array of size 1.
+template <class T>
+T at(const py::array_t<T, py::array::c_style | py::array::forcecast>& a, py::ssize_t k) {
+  return a.size() == 1 ? a.data()[0] : a.data()[k];
+}
+
+/// An array of one value, broadcast by at().
+template <class T> py::array_t<T, py::array::c_style | py::array::forcecast> single(T value) {
+  py::array_t<T, py::array::c_style | py::array::forcecast> a(1);
+  a.mutable_data()[0] = value;
+  return a;
+}
+
+void check_length(const char* name, py::ssize_t size, py::ssize_t n) {
+  if (size != n && size != 1)
+    throw invalid_parameter(std::string(name) + " has " + std::to_string(size) +
+                            " values: must have " + std::to_string(n) + " (or 1)");
+}
+
+/// Rows of an (n, 3) array (or one row for all), zero when `value` is None.
+std::vector<Eigen::Vector3d> vectors(const char* name, const py::object& value, py::ssize_t n,
+                                     const Eigen::Vector3d& fallback) {
+  std::vector<Eigen::Vector3d> out(std::size_t(n), fallback);
+  if (value.is_none())
+    return out;
+  const auto a = value.cast<array_d>();
+  const bool one = a.ndim() == 1 && a.shape(0) == 3;
+  if (!one && !(a.ndim() == 2 && a.shape(1) == 3 && a.shape(0) == n))
+    throw invalid_parameter(std::string(name) + " must have shape (" + std::to_string(n) +
+                            ", 3) or (3,)");
+  for (py::ssize_t k = 0; k < n; ++k) {
+    const double* r = a.data() + (one ? 0 : 3 * k);
+    out[std::size_t(k)] = {r[0], r[1], r[2]};
+  }
+  return out;
+}
+
+py::array_t<double> rows(const std::vector<Eigen::Vector3d>& v) {
+  py::array_t<double> out({static_cast<py::ssize_t>(v.size()), py::ssize_t(3)});
+  for (std::size_t k = 0; k < v.size(); ++k)
+    for (int j = 0; j < 3; ++j)
+      out.mutable_data()[3 * k + std::size_t(j)] = v[k][j];
+  return out;
+}
+
+template <class T> py::array_t<T> array_of(const std::vector<T>& v) {
+  return py::array_t<T>(static_cast<py::ssize_t>(v.size()), v.data());
+}
+
+class host_model {
+public:
+  host_model(const py::iterable& materials, const py::object& options)
+      : materials_(static_cast<std::int64_t>(py::len(materials))),
+        model_(make(materials_from(materials), options_dict(options, ""))) {}
+
+  py::array_t<std::int64_t> add_particles(const array_d& diameter, const array_d& mass,
+                                          const py::object& position, const py::object& velocity,
+                                          const py::object& omega, const py::object& material,
+                                          const py::object& uid) {
+    const py::ssize_t n = diameter.size();
+    check_length("mass", mass.size(), n);
+    const auto p = vectors("position", position, n, Eigen::Vector3d::Zero());
+    const auto v = vectors("velocity", velocity, n, Eigen::Vector3d::Zero());
+    const auto w = vectors("omega", omega, n, Eigen::Vector3d::Zero());
+    const auto mat = material.is_none() ? single<std::int64_t>(0) : material.cast<array_i>();
+    check_length("material", mat.size(), n);
+    using uid_array = py::array_t<std::uint64_t, py::array::c_style | py::array::forcecast>;
+    const auto uids = uid.is_none() ? uid_array(0) : uid.cast<uid_array>();
+    if (!uid.is_none())
+      check_length("uid", uids.size(), n);
+    const auto materials = materials_;
+    for (py::ssize_t k = 0; k < n; ++k) { // validate all before adding any
+      const std::string i = "[" + std::to_string(k) + "]";
+      require(detail::positive(at(diameter, k)), "diameter" + i, at(diameter, k),
+              "finite and > 0 (m)");
+      require(detail::positive(at(mass, k)), "mass" + i, at(mass, k), "finite and > 0 (kg)");
+      const auto m = at(mat, k);
+      require(m >= 0 && m < materials, "material" + i, double(m),
+              "an index in [0, " + std::to_string(materials) + ")");
+      if (!uid.is_none())
+        require(uids.data()[k] != 0, "uid" + i, 0.0, "non-zero (0 means none)");
+    }
+    py::array_t<std::int64_t> ids(n);
+    for (py::ssize_t k = 0; k < n; ++k) {
+      const std::size_t id = store_.particles.size();
+      store_.particles.push_back({p[std::size_t(k)], v[std::size_t(k)], w[std::size_t(k)],
+                                  at(diameter, k), at(mass, k), std::size_t(at(mat, k)),
+                                  particle_state{}, true, -1});
+      model_.on_particle_created(store_, id, uid.is_none() ? next_uid_++ : uids.data()[k]);
+      ids.mutable_data()[k] = static_cast<std::int64_t>(id);
+    }
+    return ids;
+  }
+
+  void contact_begin(const array_i& first, const array_i& second, const py::object& stiffness) {
+    for_each_event(first, second, stiffness, [&](py::ssize_t, contact_event<std::size_t>& e) {
+      model_.on_contact_begin(store_, e);
+    });
+  }
+
+  void contact_end(const array_i& first, const array_i& second, const array_d& e_norm,
+                   const array_d& e_tang, const py::object& normal, const py::object& stiffness) {
+    const py::ssize_t n = first.size();
+    check_length("e_norm", e_norm.size(), n);
+    check_length("e_tang", e_tang.size(), n);
+    const auto normals = vectors("normal", normal, n, Eigen::Vector3d::UnitZ());
+    for (py::ssize_t k = 0; k < n; ++k) { // validate all before applying any
+      const std::string i = "[" + std::to_string(k) + "]";
+      require(std::isfinite(at(e_norm, k)) && at(e_norm, k) >= 0.0, "e_norm" + i, at(e_norm, k),
+              "finite and >= 0 (J)");
+      require(std::isfinite(at(e_tang, k)) && at(e_tang, k) >= 0.0, "e_tang" + i, at(e_tang, k),
+              "finite and >= 0 (J)");
+    }
+    for_each_event(first, second, stiffness, [&](py::ssize_t k, contact_event<std::size_t>& e) {
+      e.e_norm = at(e_norm, k);
+      e.e_tang = at(e_tang, k);
+      e.normal = normals[std::size_t(k)];
+      model_.on_contact_end(store_, e);
+    });
+  }
+
+  void contact_step(const array_i& first, const array_i& second, const array_d& normal_force,
+                    const array_d& overlap_change, const py::object& normal,
+                    const py::object& stiffness) {
+    const py::ssize_t n = first.size();
+    check_length("normal_force", normal_force.size(), n);
+    check_length("overlap_change", overlap_change.size(), n);
+    const auto normals = vectors("normal", normal, n, Eigen::Vector3d::UnitZ());
+    for_each_event(first, second, stiffness, [&](py::ssize_t k, contact_event<std::size_t>& e) {
+      e.normal_force = at(normal_force, k);
+      e.overlap_change = at(overlap_change, k);
+      e.normal = normals[std::size_t(k)];
+      model_.on_contact_step(store_, e);
+    });
+  }
+
+  void settle_loading() { model_.settle_loading(store_); }
+
+  py::dict apply() {
+    const std::size_t before = store_.particles.size();
+    store_.removed.clear();
+    model_.apply_pending(store_);
+    const auto log = model_.take_log();
+    const std::size_t n = store_.particles.size() - before;
+    std::vector<std::int64_t> parent(n), material(n);
+    std::vector<std::uint64_t> parent_uid(n), uid(n);
+    std::vector<double> diameter(n), mass(n), fracture_energy(n);
+    std::vector<Eigen::Vector3d> position(n), velocity(n), omega(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      const auto& f = store_.particles[before + k];
+      parent[k] = f.parent;
+      parent_uid[k] = store_.particles[std::size_t(f.parent)].state.uid;
+      uid[k] = f.state.uid;
+      position[k] = f.position;
+      velocity[k] = f.velocity;
+      omega[k] = f.angular_velocity;
+      diameter[k] = f.diameter;
+      mass[k] = f.mass;
+      material[k] = static_cast<std::int64_t>(f.material);
+      fracture_energy[k] = f.state.fracture_energy;
+    }
+    std::vector<std::int64_t> ids(n);
+    for (std::size_t k = 0; k < n; ++k)
+      ids[k] = static_cast<std::int64_t>(before + k);
+    py::dict fragments;
+    fragments["id"] = array_of(ids);
+    fragments["parent"] = array_of(parent);
+    fragments["parent_uid"] = array_of(parent_uid);
+    fragments["uid"] = array_of(uid);
+    fragments["position"] = rows(position);
+    fragments["velocity"] = rows(velocity);
+    fragments["omega"] = rows(omega);
+    fragments["diameter"] = array_of(diameter);
+    fragments["mass"] = array_of(mass);
+    fragments["material"] = array_of(material);
+    fragments["fracture_energy"] = array_of(fracture_energy);
+
+    const std::size_t b = log.breakages.size();
+    std::vector<double> e_ef(b), t10(b), table_t10(b), mass_error(b);
+    std::vector<std::uint64_t> broken_uid(b);
+    std::vector<std::int64_t> count(b), family(b);
+    std::vector<std::uint8_t> compression(b);
+    for (std::size_t k = 0; k < b; ++k) {
+      const auto& r = log.breakages[k];
+      broken_uid[k] = r.uid;
+      e_ef[k] = r.e_ef;
+      t10[k] = r.t10;
+      table_t10[k] = r.table_t10;
+      family[k] = static_cast<std::int64_t>(r.family);
+      count[k] = static_cast<std::int64_t>(r.fragments);
+      mass_error[k] = r.mass_error;
+      compression[k] = r.rule == breakage_rule::compression ? 1 : 0;
+    }
+    py::dict breakages;
+    breakages["uid"] = array_of(broken_uid);
+    breakages["e_ef"] = array_of(e_ef);
+    breakages["t10"] = array_of(t10);
+    breakages["table_t10"] = array_of(table_t10);
+    breakages["family"] = array_of(family);
+    breakages["fragments"] = array_of(count);
+    breakages["mass_error"] = array_of(mass_error);
+    breakages["compression"] = array_of(compression).attr("astype")("bool");
+    damages_ += log.damages.size();
+
+    py::dict out;
+    out["removed"] = array_of(store_.removed);
+    out["fragments"] = fragments;
+    out["breakages"] = breakages;
+    return out;
+  }
+
+  py::dict particles() const {
+    const std::size_t n = store_.particles.size();
+    std::vector<double> diameter(n), mass(n), fracture_energy(n), compression_energy(n);
+    std::vector<std::int64_t> material(n), parent(n);
+    std::vector<std::uint64_t> uid(n);
+    std::vector<std::uint8_t> alive(n), pending(n);
+    std::vector<Eigen::Vector3d> position(n), velocity(n), omega(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      const auto& p = store_.particles[k];
+      diameter[k] = p.diameter;
+      mass[k] = p.mass;
+      fracture_energy[k] = p.state.fracture_energy;
+      compression_energy[k] = p.state.compression_energy;
+      material[k] = static_cast<std::int64_t>(p.material);
+      parent[k] = p.parent;
+      uid[k] = p.state.uid;
+      alive[k] = p.alive ? 1 : 0;
+      pending[k] = p.state.pending ? 1 : 0;
+      position[k] = p.position;
+      velocity[k] = p.velocity;
+      omega[k] = p.angular_velocity;
+    }
+    py::dict d;
+    d["alive"] = array_of(alive).attr("astype")("bool");
+    d["pending"] = array_of(pending).attr("astype")("bool");
+    d["uid"] = array_of(uid);
+    d["parent"] = array_of(parent);
+    d["material"] = array_of(material);
+    d["diameter"] = array_of(diameter);
+    d["mass"] = array_of(mass);
+    d["fracture_energy"] = array_of(fracture_energy);
+    d["compression_energy"] = array_of(compression_energy);
+    d["position"] = rows(position);
+    d["velocity"] = rows(velocity);
+    d["omega"] = rows(omega);
+    return d;
+  }
+
+  py::dict ledger() const {
+    const auto t = model_.ledger().totals();
+    py::dict d;
+    d["parent"] = t.parent;
+    d["fragments"] = t.fragments;
+    d["banked"] = t.banked;
+    d["lost"] = t.lost;
+    d["events"] = model_.ledger().events();
+    d["damages"] = damages_;
+    return d;
+  }
+
+  py::dict fines(std::size_t material) const {
+    const auto& bank = model_.fines();
+    require(material < bank.materials(), "material", double(material),
+            "an index in [0, " + std::to_string(bank.materials()) + ")");
+    const auto mass = bank.mass(material);
+    std::vector<double> edge(mass.size());
+    for (std::size_t k = 0; k < mass.size(); ++k)
+      edge[k] = bank.upper_edge(k);
+    py::dict d;
+    d["upper_edge"] = array_of(edge);
+    d["mass"] = array_of(std::vector<double>(mass.begin(), mass.end()));
+    return d;
+  }
+
+  py::array_t<double> sibling_force_scale(const array_i& i, const array_i& j) {
+    const py::ssize_t n = i.size();
+    check_length("j", j.size(), n);
+    py::array_t<double> out(n);
+    for (py::ssize_t k = 0; k < n; ++k)
+      out.mutable_data()[k] = model_.sibling_force_scale(store_, id("i", i, k), id("j", j, k));
+    return out;
+  }
+
+  [[nodiscard]] std::size_t pending() const { return model_.pending(); }
+  [[nodiscard]] std::size_t size() const { return store_.particles.size(); }
+  [[nodiscard]] double k_steel() const { return model_.options().energy_split.k_steel; }
+  [[nodiscard]] py::list family_table(std::size_t m) const {
+    py::list sets;
+    for (const auto& s : model_.table(m).sets())
+      sets.append(py::dict(py::arg("t10") = s.t10(), py::arg("families") = s.size()));
+    return sets;
+  }
+
+private:
+  static model_type make(std::vector<material> materials, const options_dict& o) {
+    mass_balance::selectable balance;
+    const auto options = model_options_from(o, balance);
+    return model_type(std::move(materials), options, balance);
+  }
+
+  std::size_t id(const char* name, const array_i& a, py::ssize_t k) const {
+    const auto v = a.data()[k];
+    const auto n = static_cast<std::int64_t>(store_.particles.size());
+    if (v < 0 || v >= n || !store_.particles[std::size_t(v)].alive)
+      throw invalid_parameter(std::string(name) + "[" + std::to_string(k) +
+                              "] = " + std::to_string(v) + " is invalid: must be the id of a " +
+                              "live particle, in [0, " + std::to_string(n) + ")");
+    return std::size_t(v);
+  }
+
+  /// Builds the event of each (first[k], second[k]); second[k] = −1 is geometry of stiffness
+  /// stiffness[k] (Pa; default: the model's k_steel). All ids are checked before any event runs.
+  template <class F>
+  void for_each_event(const array_i& first, const array_i& second, const py::object& stiffness,
+                      F&& f) {
+    const py::ssize_t n = first.size();
+    check_length("second", second.size(), n);
+    const auto k_geo = stiffness.is_none() ? single(k_steel()) : stiffness.cast<array_d>();
+    check_length("stiffness", k_geo.size(), n);
+    std::vector<contact_event<std::size_t>> events(static_cast<std::size_t>(n));
+    for (py::ssize_t k = 0; k < n; ++k) {
+      auto& e = events[std::size_t(k)];
+      e.first = body::particle(id("first", first, k));
+      if (at(second, k) == -1) {
+        require(detail::positive(at(k_geo, k)), "stiffness[" + std::to_string(k) + "]",
+                at(k_geo, k), "finite and > 0 (Pa)");
+        e.second = body::geometry(at(k_geo, k));
+      } else {
+        e.second = body::particle(id("second", second, k));
+      }
+    }
+    for (py::ssize_t k = 0; k < n; ++k)
+      f(k, events[std::size_t(k)]);
+  }
+
+  host_store store_;
+  std::int64_t materials_; // number of materials
+  model_type model_;
+  std::uint64_t next_uid_ = 1;
+  std::size_t damages_ = 0;
+};
+
+} // namespace
+
+void bind_breakage_model(py::module_& m) {
+  py::class_<host_model>(m, "BreakageModel", R"doc(
+The breakage model over a particle store kept in C++ (SPEC §3–11), for a Python host: a DEM
+written in Python, LAMMPS's or Chrono's Python interface.
+
+``BreakageModel(materials, options=None)``: materials a list of Material (or dicts; each needs
+``elastic``); options a dict with seed, mass_balance ("fines_bank" | "to_finest" | "discard"),
+keep_surplus, energy_split {c_n, c_t, e_min, k_steel}, families {...}, family_table {...},
+bank {top_size, classes}, packing {candidates, in_plane}, min_size (m), sibling_coefficient,
+compression_trigger ("threshold" | "end_of_loading"). The energy split is the thesis policy.
+
+A host adds particles (each gets its Ef from the stream (seed, uid, 0)), reports contact events
+in batches of arrays (an id of -1 as the second body is geometry of the given stiffness, by
+default steel), then calls ``apply()`` after its force loop and applies what it returns: the ids
+removed and the fragments to insert, with their parents.)doc")
+      .def(py::init<const py::iterable&, const py::object&>(), py::arg("materials"),
+           py::arg("options") = py::none())
+      .def("add_particles", &host_model::add_particles, py::arg("diameter"), py::arg("mass"),
+           py::arg("position") = py::none(), py::arg("velocity") = py::none(),
+           py::arg("omega") = py::none(), py::arg("material") = py::none(),
+           py::arg("uid") = py::none(),
+           "Adds particles (diameter m, mass kg, (n, 3) position, velocity, omega, material "
+           "index, optional non-zero uids; default uids 1, 2, ...) and returns their ids.")
+      .def("contact_begin", &host_model::contact_begin, py::arg("first"), py::arg("second"),
+           py::arg("stiffness") = py::none(),
+           "Contacts that start (counts contacts for compression and siblings, SPEC §9–10).")
+      .def("contact_end", &host_model::contact_end, py::arg("first"), py::arg("second"),
+           py::arg("e_norm"), py::arg("e_tang"), py::arg("normal") = py::none(),
+           py::arg("stiffness") = py::none(),
+           "Contacts that end with dissipated energies e_norm, e_tang (J): energy split, breakage "
+           "test, damage (SPEC §3–4). second = -1: geometry of stiffness[k] (Pa, default steel).")
+      .def("contact_step", &host_model::contact_step, py::arg("first"), py::arg("second"),
+           py::arg("normal_force"), py::arg("overlap_change"), py::arg("normal") = py::none(),
+           py::arg("stiffness") = py::none(),
+           "One step of contacts of particles with >= 2 contacts: E_comp accumulation (SPEC §10).")
+      .def("settle_loading", &host_model::settle_loading,
+           "With compression_trigger = end_of_loading: once per step after the contact steps.")
+      .def("apply", &host_model::apply,
+           "Breaks the queued particles: dict(removed=ids, fragments=dict(id, parent, parent_uid, "
+           "uid, position, velocity, omega, diameter, mass, material, fracture_energy), "
+           "breakages=dict(uid, e_ef, t10, table_t10, family, fragments, mass_error, "
+           "compression)). Fragment ids are the host ids the model gives them.")
+      .def("particles", &host_model::particles, "Every particle (removed ones too) as arrays.")
+      .def(
+          "ledger", &host_model::ledger,
+          "Mass ledger totals (kg): parent = fragments + banked + lost (SPEC §8); events, damages.")
+      .def("fines", &host_model::fines, py::arg("material") = 0,
+           "The fines bank of a material: upper_edge (m) and mass (kg) per size class.")
+      .def("sibling_force_scale", &host_model::sibling_force_scale, py::arg("i"), py::arg("j"),
+           "The factor of the normal repulsion between particles i and j (SPEC §9).")
+      .def("family_table", &host_model::family_table, py::arg("material") = 0,
+           "The t10 grid of a material's family table and the families per value.")
+      .def_property_readonly("pending", &host_model::pending, "Particles queued for breakage.")
+      .def("__len__", &host_model::size);
+}
+
+} // namespace dembreak::python
