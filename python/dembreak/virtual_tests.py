@@ -33,7 +33,8 @@ class VirtualTestResult:
     sizes: diameter of each particle tested (m); masses (kg); energy: specific energy per impact
     (J/kg); broken: particles broken at impact 1..k; broken_fraction: cumulative broken fraction
     after impact 1..k; t10 / table_t10: per broken particle, the model's t10 (%) and that of the
-    family set used; fragments: dict of arrays (diameter, mass, parent_size, impact); fines: the
+    family set used; fragments: dict of arrays (diameter, mass, parent: the index of the particle
+    in sizes, parent_size, impact); fines: the
     fines bank (upper_edge m, mass kg); ledger: the mass ledger totals (kg).
     """
 
@@ -123,7 +124,8 @@ def repeated_impacts(material, energy: float, size, n: int = 100, impacts: int =
     ids = model.add_particles(sizes, masses)
     alive = np.ones(len(ids), dtype=bool)
     broken = np.zeros(int(impacts), dtype=np.int64)
-    t10, table_t10, frag = [], [], {k: [] for k in ("diameter", "mass", "parent_size", "impact")}
+    t10, table_t10, frag = [], [], {k: [] for k in ("diameter", "mass", "parent", "parent_size",
+                                                  "impact")}
     for k in range(int(impacts)):
         hit = ids[alive]
         model.contact_begin(hit, -1)
@@ -137,6 +139,7 @@ def repeated_impacts(material, energy: float, size, n: int = 100, impacts: int =
         f = out["fragments"]
         frag["diameter"].append(f["diameter"])
         frag["mass"].append(f["mass"])
+        frag["parent"].append(f["parent"])
         frag["parent_size"].append(sizes[f["parent"]])
         frag["impact"].append(np.full(len(f["mass"]), k + 1))
     return VirtualTestResult(

@@ -59,7 +59,7 @@ void bind_families(py::module_& m) {
         return set_dict(families::generate(t10, app.passing(t10), p, count, rng));
       },
       py::arg("material"), py::arg("t10"), py::arg("count") = 100, py::arg("options") = py::none(),
-      py::arg("seed") = 0, py::arg("uid") = 1,
+      py::arg("seed") = 0, py::arg("uid") = 0,
       R"doc(The fragment families of one t10 (%), SPEC §7, drawn from the stream (seed, uid, 0).
 
 options: a dict of families parameters (ratio, classes, min_relative_size, batch_size,
