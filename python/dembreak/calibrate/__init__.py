@@ -5,8 +5,8 @@ intervals, a goodness-of-fit report and the method, and gives the result as a ma
 section (:meth:`Fit.section`, the JSON schema of the material files).
 
 - :func:`fracture_energy`: per-particle specific fracture energies at several sizes → e_inf, d0,
-  phi, sigma_inf (and d_star, theta when asked), maximum likelihood on II.1 with II.2 / II.4,
-  truncated at truncation·E50 (III.1) unless ``truncation=None``. Intervals: Wald, from the
+  phi, sigma_inf (and d_star, theta when asked), maximum likelihood on II.1 with II.2 / II.4
+  (optionally truncated at truncation·E50, III.1). Intervals: Wald, from the
   observed Fisher information (the numerical Hessian of the log-likelihood) in log e_inf, log d0,
   phi, log sigma_inf (log d_star, theta), mapped back. Goodness of fit: Kolmogorov–Smirnov test of
   the probability integral transforms F(E_i; d_i) against U(0, 1) (p-value approximate: the
@@ -135,13 +135,16 @@ def _wald(x: np.ndarray, hessian_of_nll: np.ndarray, level: float = 0.95):
 
 # --- fracture energy (II.1, II.2, II.4, III.1) ---------------------------------------------------
 
-def fracture_energy(size, e_spec, *, truncation: float | None = 4.0,
+def fracture_energy(size, e_spec, *, truncation: float | None = None,
                     size_effect_of_sigma: bool = False, min_per_size: int = 5) -> Fit:
     """Maximum-likelihood e_inf, d0, phi, sigma_inf (and d_star, theta) from fracture energies.
 
     size: particle sizes (m); e_spec: their measured specific fracture energies (J/kg), one per
     particle. At least 3 distinct sizes (5 with the σ size effect) with ``min_per_size`` particles
-    each. truncation: the III.1 truncation the data were drawn with (None: untruncated II.1).
+    each. truncation: None (default) fits II.1 as measured particles follow it; a number fits
+    data drawn with the III.1 truncation (the simulation's own samples): the likelihood's support
+    then moves with E50, its maximum lies on the support's edge (the problem is not regular) and
+    the Wald intervals are approximate (their coverage is not verified).
     """
     d = _column("size_m", size)
     e = _column("fracture_energy_J_per_kg", e_spec)
@@ -161,18 +164,18 @@ def fracture_energy(size, e_spec, *, truncation: float | None = 4.0,
     ln_e = np.log(e)
 
     def unpack(p):
-        e_inf, d0, phi, sig = math.exp(p[0]), math.exp(p[1]), p[2], math.exp(p[3])
+        e_inf, d0, phi, sig = np.exp(p[0]), np.exp(p[1]), p[2], np.exp(p[3])
         e50 = e_inf * (1.0 + (d0 / d) ** phi)
-        s = sig * (1.0 + (math.exp(p[4]) / d) ** p[5]) if size_effect_of_sigma else np.full_like(d, sig)
+        s = sig * (1.0 + (np.exp(p[4]) / d) ** p[5]) if size_effect_of_sigma else np.full_like(d, sig)
         return e50, s
 
-    def nll(p):
+    def nll(p, support=True):
         with np.errstate(all="ignore"):
             e50, s = unpack(p)
             z = (ln_e - np.log(e50)) / s
             ll = -ln_e - np.log(s) - 0.5 * z * z - 0.5 * math.log(2 * math.pi)
             if truncation is not None:
-                if np.any(e > truncation * e50):
+                if support and np.any(e > truncation * e50):
                     return np.inf
                 ll = ll - stats.norm.logcdf(math.log(truncation) / s)
             total = -float(np.sum(ll))
@@ -202,7 +205,9 @@ def fracture_energy(size, e_spec, *, truncation: float | None = 4.0,
     p = best.x
     if not math.isfinite(best.fun):
         raise DataError("fracture-energy: the likelihood has no finite maximum for these data")
-    h = _hessian(nll, p, np.full(len(p), 1e-4))
+    # With a truncation the support moves with E50: the maximum lies on it (max E_i = t·E50(d_i))
+    # and the problem is not regular; the curvature is then that of the density alone.
+    h = _hessian(lambda q: nll(q, support=False), p, np.full(len(p), 1e-4))
     try:
         low, high, _ = _wald(p, h)
     except np.linalg.LinAlgError:
@@ -210,7 +215,9 @@ def fracture_energy(size, e_spec, *, truncation: float | None = 4.0,
                         "determine all parameters)") from None
     names = ["e_inf", "d0", "phi", "sigma_inf"] + (["d_star", "theta"] if size_effect_of_sigma else [])
     logged = {"e_inf", "d0", "sigma_inf", "d_star"}
-    back = lambda name, v: math.exp(v) if name in logged else float(v)  # noqa: E731
+    def back(name, v):
+        with np.errstate(over="ignore"):
+            return float(np.exp(v)) if name in logged else float(v)
     params = {n: back(n, v) for n, v in zip(names, p)}
     ci = {n: [back(n, lo), back(n, hi)] for n, lo, hi in zip(names, low, high)}
     # Goodness of fit: PIT against U(0, 1).

@@ -65,8 +65,9 @@ def main(argv: list[str] | None = None) -> int:
                                      description="Fit dembreak material parameters from data.")
     sub = parser.add_subparsers(dest="command", required=True)
     fe = sub.add_parser("fracture-energy", help="e_inf, d0, phi, sigma_inf from fracture energies")
-    fe.add_argument("--truncation", default="4.0",
-                    help="III.1 truncation of the data's distribution, or 'none' (default 4)")
+    fe.add_argument("--truncation", default="none",
+                    help="III.1 truncation the data were drawn with, or 'none' (default: "
+                    "measured data, untruncated II.1)")
     fe.add_argument("--size-effect-of-sigma", action="store_true", help="fit d_star and theta too")
     for name in ("t10", "damage"):
         p = sub.add_parser(name, help=f"{name} parameters; needs the material's fracture energy")
