@@ -149,9 +149,41 @@ def test_appearance_recovery_and_coverage():
 
 if __name__ == "__main__":
     # The figures of docs/python.md.
+    from conftest import MATERIALS
+    copper = dembreak.Material.from_file(MATERIALS / "copper_ore.json")
+    pellet = dembreak.Material.from_file(MATERIALS / "iron_ore_pellet.json")
     for m in (MATERIAL_1, MATERIAL_2):
         fit = calibrate.fracture_energy(*fracture_energy_data(m, 1000, 0))
         true = truth(m, "fracture_energy")
         print(m["name"], "recovery (1000 per size):",
               {k: f"{fit.parameters[k] / true[k] - 1:+.1%}" for k in true})
         print(m["name"], "coverage (100 per size):", coverage_fracture_energy(m))
+    fit = calibrate.t10(*t10_data(copper, 0), copper)
+    print("t10 recovery:", {k: f"{fit.parameters[k] / v - 1:+.1%}"
+                            for k, v in (("A", 67.7), ("b_prime", 0.029))})
+    hits = {"A": 0, "b_prime": 0}
+    for r in range(REPLICATES):
+        fit = calibrate.t10(*t10_data(copper, r), copper)
+        for k, v in (("A", 67.7), ("b_prime", 0.029)):
+            hits[k] += fit.ci95[k][0] <= v <= fit.ci95[k][1]
+    print("t10 coverage:", hits)
+    res = virtual_tests.repeated_impacts(pellet, 60.0, 0.0106, n=2000, impacts=10, seed=11)
+    survivors = 2000 - np.concatenate([[0], np.cumsum(res.broken)])
+    fit = calibrate.damage(np.full(11, 0.0106), np.full(11, 60.0), np.arange(11), survivors, pellet)
+    print("damage recovery (virtual test, 2000 x 10):", f"{fit.parameters['gamma'] / 7.5 - 1:+.1%}",
+          fit.ci95)
+    hits = sum(fit.ci95["gamma"][0] <= 7.5 <= fit.ci95["gamma"][1] for fit in
+               (calibrate.damage(*damage_data(pellet, 400, 6, 60.0, r), pellet)
+                for r in range(REPLICATES)))
+    print("damage coverage (400 x 6):", hits)
+    fit = calibrate.appearance(*appearance_data(0))
+    print("appearance recovery:", {f"t{n}": [f"{a / z - 1:+.1%}", f"{b / w - 1:+.1%}"] for n, (z, w),
+                                   (a, b) in zip((2, 4, 25, 50, 75), T_N, fit.parameters.values())})
+    hits = {f"t{n}": [0, 0] for n in (2, 4, 25, 50, 75)}
+    for r in range(REPLICATES):
+        fit = calibrate.appearance(*appearance_data(r))
+        for (z, w), n in zip(T_N, (2, 4, 25, 50, 75)):
+            ci = fit.ci95[f"t{n}"]
+            hits[f"t{n}"][0] += ci["Z"][0] <= z <= ci["Z"][1]
+            hits[f"t{n}"][1] += ci["W"][0] <= w <= ci["W"][1]
+    print("appearance coverage [Z, W]:", hits)
