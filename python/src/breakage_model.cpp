@@ -261,39 +261,11 @@ public:
     store_.removed.clear();
     model_.apply_pending(store_);
     const auto log = model_.take_log();
-    const std::size_t n = store_.particles.size() - before;
-    std::vector<std::int64_t> parent(n), material(n);
-    std::vector<std::uint64_t> parent_uid(n), uid(n);
-    std::vector<double> diameter(n), mass(n), fracture_energy(n);
-    std::vector<Eigen::Vector3d> position(n), velocity(n), omega(n);
-    for (std::size_t k = 0; k < n; ++k) {
-      const auto& f = store_.particles[before + k];
-      parent[k] = f.parent;
-      parent_uid[k] = store_.particles[std::size_t(f.parent)].state.uid;
-      uid[k] = f.state.uid;
-      position[k] = f.position;
-      velocity[k] = f.velocity;
-      omega[k] = f.angular_velocity;
-      diameter[k] = f.diameter;
-      mass[k] = f.mass;
-      material[k] = static_cast<std::int64_t>(f.material);
-      fracture_energy[k] = f.state.fracture_energy;
-    }
-    std::vector<std::int64_t> ids(n);
-    for (std::size_t k = 0; k < n; ++k)
-      ids[k] = static_cast<std::int64_t>(before + k);
-    py::dict fragments;
-    fragments["id"] = array_of(ids);
-    fragments["parent"] = array_of(parent);
+    py::dict fragments = columns(before, store_.particles.size());
+    std::vector<std::uint64_t> parent_uid;
+    for (std::size_t k = before; k < store_.particles.size(); ++k)
+      parent_uid.push_back(store_.particles[std::size_t(store_.particles[k].parent)].state.uid);
     fragments["parent_uid"] = array_of(parent_uid);
-    fragments["uid"] = array_of(uid);
-    fragments["position"] = rows(position);
-    fragments["velocity"] = rows(velocity);
-    fragments["omega"] = rows(omega);
-    fragments["diameter"] = array_of(diameter);
-    fragments["mass"] = array_of(mass);
-    fragments["material"] = array_of(material);
-    fragments["fracture_energy"] = array_of(fracture_energy);
 
     const std::size_t b = log.breakages.size();
     std::vector<double> e_ef(b), t10(b), table_t10(b), mass_error(b);
@@ -330,40 +302,17 @@ public:
   }
 
   py::dict particles() const {
-    const std::size_t n = store_.particles.size();
-    std::vector<double> diameter(n), mass(n), fracture_energy(n), compression_energy(n);
-    std::vector<std::int64_t> material(n), parent(n);
-    std::vector<std::uint64_t> uid(n);
-    std::vector<std::uint8_t> alive(n), pending(n);
-    std::vector<Eigen::Vector3d> position(n), velocity(n), omega(n);
-    for (std::size_t k = 0; k < n; ++k) {
-      const auto& p = store_.particles[k];
-      diameter[k] = p.diameter;
-      mass[k] = p.mass;
-      fracture_energy[k] = p.state.fracture_energy;
-      compression_energy[k] = p.state.compression_energy;
-      material[k] = static_cast<std::int64_t>(p.material);
-      parent[k] = p.parent;
-      uid[k] = p.state.uid;
-      alive[k] = p.alive ? 1 : 0;
-      pending[k] = p.state.pending ? 1 : 0;
-      position[k] = p.position;
-      velocity[k] = p.velocity;
-      omega[k] = p.angular_velocity;
+    py::dict d = columns(0, store_.particles.size());
+    std::vector<double> compression_energy;
+    std::vector<std::uint8_t> alive, pending;
+    for (const auto& p : store_.particles) {
+      compression_energy.push_back(p.state.compression_energy);
+      alive.push_back(p.alive ? 1 : 0);
+      pending.push_back(p.state.pending ? 1 : 0);
     }
-    py::dict d;
+    d["compression_energy"] = array_of(compression_energy);
     d["alive"] = array_of(alive).attr("astype")("bool");
     d["pending"] = array_of(pending).attr("astype")("bool");
-    d["uid"] = array_of(uid);
-    d["parent"] = array_of(parent);
-    d["material"] = array_of(material);
-    d["diameter"] = array_of(diameter);
-    d["mass"] = array_of(mass);
-    d["fracture_energy"] = array_of(fracture_energy);
-    d["compression_energy"] = array_of(compression_energy);
-    d["position"] = rows(position);
-    d["velocity"] = rows(velocity);
-    d["omega"] = rows(omega);
     return d;
   }
 
@@ -413,6 +362,41 @@ public:
   }
 
 private:
+  /// The columns every particle has, for particles [first, last): id, parent (−1 for none),
+  /// uid, position, velocity, omega, diameter, mass, material, fracture_energy.
+  py::dict columns(std::size_t first, std::size_t last) const {
+    const std::size_t n = last - first;
+    std::vector<std::int64_t> id(n), parent(n), material(n);
+    std::vector<std::uint64_t> uid(n);
+    std::vector<double> diameter(n), mass(n), fracture_energy(n);
+    std::vector<Eigen::Vector3d> position(n), velocity(n), omega(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      const auto& p = store_.particles[first + k];
+      id[k] = static_cast<std::int64_t>(first + k);
+      parent[k] = p.parent;
+      material[k] = static_cast<std::int64_t>(p.material);
+      uid[k] = p.state.uid;
+      diameter[k] = p.diameter;
+      mass[k] = p.mass;
+      fracture_energy[k] = p.state.fracture_energy;
+      position[k] = p.position;
+      velocity[k] = p.velocity;
+      omega[k] = p.angular_velocity;
+    }
+    py::dict d;
+    d["id"] = array_of(id);
+    d["parent"] = array_of(parent);
+    d["uid"] = array_of(uid);
+    d["position"] = rows(position);
+    d["velocity"] = rows(velocity);
+    d["omega"] = rows(omega);
+    d["diameter"] = array_of(diameter);
+    d["mass"] = array_of(mass);
+    d["material"] = array_of(material);
+    d["fracture_energy"] = array_of(fracture_energy);
+    return d;
+  }
+
   static model_type make(std::vector<material> materials, const options_dict& o) {
     mass_balance::selectable balance;
     const auto options = model_options_from(o, balance);
