@@ -173,8 +173,9 @@ def survival_thresholds(energy: float, gamma: float, impacts: int) -> np.ndarray
     for j in range(1, int(impacts)):
         ratio = theta[j - 1] / energy
         # (1 − D)/x(D) falls from +∞ at D → 0 to 0 at D → 1; its log is well scaled for brentq.
-        d = optimize.brentq(lambda d: np.log1p(-d) - np.log(_x_of_damage(d, gamma)) -
-                            np.log(ratio), 1e-200, 1.0 - 1e-16, xtol=1e-300, rtol=1e-15)
+        with np.errstate(divide="ignore"):  # x(D) underflows to 0 near D = 0 for small γ
+            d = optimize.brentq(lambda d: np.log1p(-d) - np.log(_x_of_damage(d, gamma)) -
+                                np.log(ratio), 1e-200, 1.0 - 1e-16, xtol=1e-300, rtol=1e-15)
         theta[j] = energy / _x_of_damage(d, gamma)
     return theta
 

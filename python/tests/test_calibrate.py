@@ -5,7 +5,6 @@ standard deviations for n = 200, i.e. 181..199 of 200). Fixed seeds.
 Run as a script (``python3 test_calibrate.py``) it prints the recovery errors and coverages that
 docs/python.md quotes."""
 
-import math
 
 import numpy as np
 import pytest
@@ -99,6 +98,28 @@ def test_fracture_energy_coverage(material):
     hits = coverage_fracture_energy(material)
     for k, h in hits.items():
         assert LOW <= h <= HIGH, (k, h)
+
+
+def test_fracture_energy_with_size_effect_of_sigma():
+    """II.4: sigma(d) = sigma_inf·[1 + (d*/d)^theta], six sizes of 1000 particles."""
+    true = dict(e_inf=50.0, d0=0.01, phi=0.5, sigma_inf=0.5, d_star=0.005, theta=1.0)
+    m = {**MATERIAL_2, "fracture_energy": true}
+    d = np.repeat([1e-3, 3e-3, 1e-2, 3e-2, 1e-1, 3e-1], 1000)
+    e = dembreak.quantile(m, dembreak.uniform(3, np.arange(1, len(d) + 1)), d)
+    fit = calibrate.fracture_energy(d, e, size_effect_of_sigma=True)
+    for k, v in true.items():
+        assert fit.ci95[k][0] <= v <= fit.ci95[k][1], (k, fit.parameters[k], fit.ci95[k])
+    dembreak.Material({**m, "fracture_energy": fit.section()["fracture_energy"]})
+
+
+def test_fracture_energy_of_truncated_samples():
+    """The simulation's own samples (III.1): estimates within 5 % on 1000 per size."""
+    d = np.repeat(SIZES["material 1"], 1000)
+    e = dembreak.sample(MATERIAL_1, d, 7, np.arange(1, len(d) + 1))
+    fit = calibrate.fracture_energy(d, e, truncation=4.0)
+    assert abs(fit.parameters["sigma_inf"] / 0.5 - 1) < 0.05
+    assert abs(fit.parameters["e_inf"] / 200 - 1) < 0.05
+    assert fit.section()["fracture_energy"]["truncation"] == 4.0
 
 
 def test_t10_recovery_and_coverage(copper):
