@@ -22,6 +22,8 @@ option(DEMBREAK_BUILD_BENCHMARKS "Build dembreak's benchmarks" ${PROJECT_IS_TOP_
 option(DEMBREAK_BUILD_EXAMPLES "Build dembreak's examples (minidem, embed)" ${PROJECT_IS_TOP_LEVEL})
 option(DEMBREAK_BUILD_TOOLS "Build the dembreak-calc command-line tool" ${PROJECT_IS_TOP_LEVEL})
 option(DEMBREAK_INSTALL "Generate dembreak's install and export rules" ${PROJECT_IS_TOP_LEVEL})
+option(DEMBREAK_BUILD_PYTHON "Build the Python module dembreak (python/; skipped without pybind11)"
+  ${PROJECT_IS_TOP_LEVEL})
 option(DEMBREAK_SANITIZE "Build dembreak's own targets with ASan+UBSan" OFF)
 option(DEMBREAK_BUILD_LAMMPS
   "Build the LAMMPS plugin (integrations/lammps; needs scripts/setup-lammps first)" OFF)
@@ -94,6 +96,9 @@ if(DEMBREAK_BUILD_EXAMPLES AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/examples/CMak
 endif()
 if(DEMBREAK_BUILD_TOOLS)
   add_subdirectory(tools)
+endif()
+if(DEMBREAK_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()
 if(DEMBREAK_BUILD_LAMMPS)
   add_subdirectory(integrations/lammps)
