@@ -9,6 +9,7 @@
 #include <dembreak/concepts.hpp>
 
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -33,7 +34,6 @@ struct host_particle {
 /// Particles by index; a removed particle is only flagged, so ids stay valid.
 struct host_store {
   std::vector<host_particle> particles;
-  std::vector<std::int64_t> removed; // ids removed by the current apply
 };
 
 } // namespace
@@ -51,13 +51,10 @@ template <> struct dembreak::particle_store_traits<dembreak::python::host_store>
   }
   static std::size_t material(const store& s, id_type i) { return s.particles[i].material; }
   static particle_state& state(store& s, id_type i) { return s.particles[i].state; }
-  static void remove(store& s, id_type i) {
-    s.particles[i].alive = false;
-    s.removed.push_back(static_cast<std::int64_t>(i));
-  }
-  static id_type insert(store& s, const fragment& f) {
+  static void remove(store& s, id_type i) { s.particles[i].alive = false; }
+  static id_type insert(store& s, const planned_fragment<id_type>& f) {
     s.particles.push_back({f.position, f.velocity, f.angular_velocity, f.diameter, f.mass,
-                           f.material, f.state, true, s.removed.back()});
+                           f.material, f.state, true, static_cast<std::int64_t>(f.parent)});
     return s.particles.size() - 1;
   }
 };
@@ -239,27 +236,79 @@ public:
     });
   }
 
-  void contact_step(const array_i& first, const array_i& second, const array_d& normal_force,
-                    const array_d& overlap_change, const py::object& normal,
-                    const py::object& stiffness) {
-    const py::ssize_t n = first.size();
-    check_length("normal_force", normal_force.size(), n);
-    check_length("overlap_change", overlap_change.size(), n);
-    const auto normals = vectors("normal", normal, n, Eigen::Vector3d::UnitZ());
-    for_each_event(first, second, stiffness, [&](py::ssize_t k, contact_event<std::size_t>& e) {
-      e.normal_force = at(normal_force, k);
-      e.overlap_change = at(overlap_change, k);
-      e.normal = normals[std::size_t(k)];
-      model_.on_contact_step(store_, e);
-    });
+  /// This step's compression work per particle (SPEC §10): one call per step for the particles
+  /// the host loads (the model ignores those with fewer than 2 contacts).
+  void compression(const array_i& ids, const array_d& work) {
+    const py::ssize_t n = ids.size();
+    check_length("work", work.size(), n);
+    for (py::ssize_t k = 0; k < n; ++k) { // validate all before applying any
+      id("ids", ids, k);
+      require(std::isfinite(at(work, k)) && at(work, k) >= 0.0, "work[" + std::to_string(k) + "]",
+              at(work, k), "finite and >= 0 (J)");
+    }
+    for (py::ssize_t k = 0; k < n; ++k)
+      model_.on_compression(store_, id("ids", ids, k), at(work, k));
   }
 
-  void settle_loading() { model_.settle_loading(store_); }
+  /// δ_i/δ of each contact for its first body's compression work (0 for a sibling release).
+  py::array_t<double> compression_share(const array_i& first, const array_i& second,
+                                        const py::object& stiffness) {
+    std::vector<double> out;
+    for_each_event(first, second, stiffness, [&](py::ssize_t, contact_event<std::size_t>& e) {
+      out.push_back(model_.compression_share(store_, e.first.id, e.second));
+    });
+    return array_of(out);
+  }
 
-  py::dict apply() {
+  /// `close(ids)`, when given, ends the host's open contacts of particles `ids` and returns them
+  /// as a dict of arrays first, second (-1: geometry), e_norm, e_tang, and optionally normal,
+  /// overlap, stiffness (the model's cascade, SPEC §3, §9).
+  py::dict apply(const py::object& close) {
     const std::size_t before = store_.particles.size();
-    store_.removed.clear();
-    model_.apply_pending(store_);
+    struct python_closer {
+      host_model& host;
+      const py::object& callback;
+      bool close_ids(std::span<const std::size_t> ids, contact_sink<std::size_t> sink) {
+        if (ids.empty())
+          return false;
+        std::vector<std::int64_t> v(ids.begin(), ids.end());
+        const py::dict ended = callback(array_of(v));
+        const auto get = [&](const char* key) {
+          return ended.contains(key) ? py::object(ended[key]) : py::object(py::none());
+        };
+        const auto first = get("first").cast<array_i>(), second = get("second").cast<array_i>();
+        const auto e_norm = get("e_norm").cast<array_d>(), e_tang = get("e_tang").cast<array_d>();
+        const py::ssize_t n = first.size();
+        check_length("close(...)['e_norm']", e_norm.size(), n);
+        check_length("close(...)['e_tang']", e_tang.size(), n);
+        const auto normals =
+            vectors("close(...)['normal']", get("normal"), n, Eigen::Vector3d::UnitZ());
+        const auto overlap =
+            get("overlap").is_none() ? single(0.0) : get("overlap").cast<array_d>();
+        check_length("close(...)['overlap']", overlap.size(), n);
+        host.for_each_event(first, second, get("stiffness"),
+                            [&](py::ssize_t k, contact_event<std::size_t>& e) {
+                              e.e_norm = at(e_norm, k);
+                              e.e_tang = at(e_tang, k);
+                              e.normal = normals[std::size_t(k)];
+                              e.overlap = at(overlap, k);
+                              sink(e);
+                            });
+        return true;
+      }
+      bool close(std::span<const std::size_t> ids, contact_sink<std::size_t> sink) {
+        return close_ids(ids, sink);
+      }
+    };
+    breakage_plan<std::size_t> plan;
+    if (close.is_none()) {
+      plan = model_.break_pending(store_);
+    } else {
+      python_closer c{*this, close};
+      plan = model_.break_pending(store_, c);
+    }
+    apply_plan(store_, plan);
+    std::vector<std::int64_t> removed(plan.removals.begin(), plan.removals.end());
     const auto log = model_.take_log();
     py::dict fragments = columns(before, store_.particles.size());
     std::vector<std::uint64_t> parent_uid;
@@ -295,7 +344,7 @@ public:
     damages_ += log.damages.size();
 
     py::dict out;
-    out["removed"] = array_of(store_.removed);
+    out["removed"] = array_of(removed);
     out["fragments"] = fragments;
     out["breakages"] = breakages;
     return out;
@@ -478,14 +527,16 @@ removed and the fragments to insert, with their parents.)doc")
            py::arg("stiffness") = py::none(),
            "Contacts that end with dissipated energies e_norm, e_tang (J): energy split, breakage "
            "test, damage (SPEC §3–4). second = -1: geometry of stiffness[k] (Pa, default steel).")
-      .def("contact_step", &host_model::contact_step, py::arg("first"), py::arg("second"),
-           py::arg("normal_force"), py::arg("overlap_change"), py::arg("normal") = py::none(),
+      .def("compression", &host_model::compression, py::arg("ids"), py::arg("work"),
+           "This step's compression work (J) of particles `ids`, once per step: the sum over "
+           "each particle's contacts of F_n * max(0, share * overlap change) (SPEC §10).")
+      .def("compression_share", &host_model::compression_share, py::arg("first"), py::arg("second"),
            py::arg("stiffness") = py::none(),
-           "One step of contacts of particles with >= 2 contacts: E_comp accumulation (SPEC §10).")
-      .def("settle_loading", &host_model::settle_loading,
-           "With compression_trigger = end_of_loading: once per step after the contact steps.")
-      .def("apply", &host_model::apply,
-           "Breaks the queued particles: dict(removed=ids, fragments=dict(id, parent, parent_uid, "
+           "The share of each contact's overlap change in its first body's compression work.")
+      .def("apply", &host_model::apply, py::arg("close") = py::none(),
+           "Breaks the queued particles; close(ids), when given, ends the host's open contacts "
+           "of ids and returns them as dict(first, second, e_norm, e_tang[, normal, overlap, "
+           "stiffness]). Returns dict(removed=ids, fragments=dict(id, parent, parent_uid, "
            "uid, position, velocity, omega, diameter, mass, material, fracture_energy), "
            "breakages=dict(uid, e_ef, t10, table_t10, family, fragments, mass_error, "
            "compression)). Fragment ids are the host ids the model gives them.")

@@ -100,3 +100,42 @@ def test_errors_name_the_parameter(copper):
     with pytest.raises(dembreak.InvalidParameter, match=r"stiffness\[0\] = -5"):
         model.contact_end(ids, [-1], [1.0], [0.0], stiffness=[-5.0])
     assert len(model) == 1
+
+
+def test_compression_and_the_cascade_through_close(copper):
+    # Two particles squeezed between plates: a–b share ½ (equal materials, SPEC §10), each plate
+    # contact the whole overlap. Work past a's capacity queues it; close(ids) ends its contacts,
+    # and the energy given to b in that end breaks b in the next round.
+    model = dembreak.BreakageModel([copper], {"seed": 3})
+    (a, b), m = particles(model, copper, 2)
+    model.contact_begin([a, a, b], [-1, b, -1])
+    assert np.allclose(model.compression_share([a, a], [b, -1]), [0.5, 1.0])
+    ef = model.particles()["fracture_energy"]
+    model.compression([a, b], [0.5 * ef[a] * m, 0.1 * ef[b] * m])
+    assert model.pending == 0
+    model.compression([a], [0.6 * ef[a] * m])
+    assert model.pending == 1
+    rounds = []
+
+    open_ = {a: [(-1, 0.0), (b, 5 * 4 * dembreak.e50(copper, 0.02) * m)], b: [(-1, 0.0)]}
+
+    def close(ids):  # a: its plate and a–b (the latter breaks b); b: its plate
+        rounds.append(list(ids))
+        ended = [(i, j, e) for i in ids for j, e in open_[i]]
+        return {"first": [c[0] for c in ended], "second": [c[1] for c in ended],
+                "e_norm": [c[2] for c in ended], "e_tang": 0.0, "overlap": 1e-6}
+
+    out = model.apply(close)
+    assert rounds[0] == [a] and rounds[1] == [b]
+    assert sorted(out["removed"]) == [a, b]
+    assert list(out["breakages"]["compression"]) == [True, False]  # uid order: a, b
+    assert model.particles()["alive"].sum() == len(out["fragments"]["id"])
+
+
+def test_compression_checks_its_input(copper):
+    model = dembreak.BreakageModel([copper], {"seed": 3})
+    ids, _ = particles(model, copper, 1)
+    with pytest.raises(dembreak.InvalidParameter, match="work"):
+        model.compression(ids, [-1.0])
+    with pytest.raises(dembreak.InvalidParameter, match="ids"):
+        model.compression([7], [1.0])
