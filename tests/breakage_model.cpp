@@ -632,8 +632,9 @@ TEST_CASE("bad input from a host is rejected with a clear error and changes noth
   model.on_contact_begin(s, e);
   CHECK_THROWS_WITH_AS(model.on_compression(s, id, std::numeric_limits<double>::infinity()),
                        doctest::Contains("compression work"), invalid_parameter);
-  CHECK_THROWS_WITH_AS(model.on_compression(s, id, -1.0), doctest::Contains("compression work"),
-                       invalid_parameter);
+  CHECK_THROWS_WITH_AS(model.on_compression(s, id, std::nan("")),
+                       doctest::Contains("compression work"), invalid_parameter);
+  model.on_compression(s, id, -1e-15); // a tensile force: no work
   CHECK(s.particles[id].state.compression_energy == 0.0);
   model.on_contact_end(s, e);
   model.on_contact_end(s, e);
@@ -714,7 +715,7 @@ TEST_CASE("break_pending: the cascade of contact ends is the model's, in rounds"
   CHECK(host.rounds[1] == std::vector<std::size_t>{b});
   CHECK(host.rounds[2].empty());
   CHECK(plan.removals == std::vector<std::size_t>{b, a}); // uid order: 20, 30
-  CHECK(s.particles[c].state.fracture_energy < ef_c);      // damaged by b's contact end
+  CHECK(s.particles[c].state.fracture_energy < ef_c);     // damaged by b's contact end
   CHECK(s.particles[c].state.contacts == 0u);
   CHECK_FALSE(s.particles[c].state.pending);
   apply_plan(s, plan);

@@ -54,13 +54,13 @@ namespace dembreak {
 
 /// The roles of the model (DESIGN "Policies and the model"); derive and override one to change it.
 struct default_config {
-  using fracture_energy_model = fracture_energy::lognormal; // SPEC §2
-  using energy_split_model = energy_split::thesis;          // §3
-  using damage_model = damage::tavares;                     // §4
-  using t10_model = t10::tavares;                           // §5
-  using appearance_model = appearance::incomplete_beta;     // §6
-  using packer_model = packing::overlap;                    // §9
-  using mass_balance_model = mass_balance::fines_bank;      // §8
+  using fracture_energy_model = fracture_energy::lognormal;  // SPEC §2
+  using energy_split_model = energy_split::thesis;           // §3
+  using damage_model = damage::tavares;                      // §4
+  using t10_model = t10::tavares;                            // §5
+  using appearance_model = appearance::incomplete_beta;      // §6
+  using packer_model = packing::overlap;                     // §9
+  using mass_balance_model = mass_balance::fines_bank;       // §8
   using compression_trigger_model = compression::selectable; // §10, model_options' choice
 };
 
@@ -172,17 +172,19 @@ public:
     }
   }
 
-  /// This step's compression work of particle `id` (J, ≥ 0: Σ over its contacts of
-  /// compression::work(F_n, compression_share·Δδ), SPEC §10): accumulated while it has ≥ 2
-  /// contacts; the trigger policy decides whether it breaks. Call every step for every particle
-  /// (the model ignores those with fewer contacts). It writes only `id`'s state and, rarely, the
-  /// queue under a lock: a host may call it concurrently for distinct particles.
+  /// This step's compression work of particle `id` (J, finite; a negative sum counts as none: Σ
+  /// over its contacts of compression::work(F_n, compression_share·Δδ), SPEC §10): accumulated
+  /// while it has ≥ 2 contacts; the trigger policy decides whether it breaks. Call every step for
+  /// every particle (the model ignores those with fewer contacts). It writes only `id`'s state and,
+  /// rarely, the queue under a lock: a host may call it concurrently for distinct particles.
   void on_compression(Store& s, id_type id, double work) {
-    require(std::isfinite(work) && work >= 0.0, "compression work", work, "finite and >= 0 (J)");
+    require(std::isfinite(work), "compression work", work, "finite (J)");
     auto& st = traits::state(s, id);
     if (st.pending || st.contacts < 2)
       return;
-    const auto d = trigger_.step(st.compression_energy, work, capacity(s, id, st));
+    // A contact force may be slightly tensile at the end of unloading (SPEC §13): no work then.
+    const double w = std::max(work, 0.0);
+    const auto d = trigger_.step(st.compression_energy, w, capacity(s, id, st));
     st.compression_energy = d.compression_energy;
     if (d.breaks) {
       const std::lock_guard lock(queue_mutex_);
@@ -208,7 +210,8 @@ public:
   /// stiffness alone: fixed while both exist, so a host may keep it per pair of materials.
   [[nodiscard]] double overlap_share(const Store& s, id_type id,
                                      const contact_body<id_type>& other) const {
-    return compression::overlap_share(stiffness(s, id), stiffness_of(s, other), other.is_geometry());
+    return compression::overlap_share(stiffness(s, id), stiffness_of(s, other),
+                                      other.is_geometry());
   }
 
   /// The share to multiply a contact's Δδ by for particle `id`'s compression work: its overlap
@@ -226,7 +229,7 @@ public:
   /// insert plan.fragments. The plan stays valid until the next call. `energy(r_i, r_j, overlap,
   /// elastic)` gives the elastic energy of a sibling overlap (J), for the log.
   template <class Closer, class Energy = hertz_energy>
-    requires ContactCloser<Closer, id_type>
+  requires ContactCloser<Closer, id_type>
   const breakage_plan<id_type>& break_pending(Store& s, Closer& closer, const Energy& energy = {}) {
     plan_.clear();
     auto sink_fn = [&](const event& e) { on_contact_end(s, e); };
@@ -247,8 +250,7 @@ public:
       auto& st = traits::state(s, p.id);
       if (st.contacts != 0)
         throw std::logic_error("breakage_model::break_pending: particle uid " +
-                               std::to_string(p.uid) + " still has " +
-                               std::to_string(st.contacts) +
+                               std::to_string(p.uid) + " still has " + std::to_string(st.contacts) +
                                " open contacts after the host's closer ended them");
       break_particle(s, p, energy);
     }
@@ -266,15 +268,15 @@ public:
   /// break_pending and then the plan applied (apply_plan), for a store whose traits remove and
   /// insert one particle at a time; returns how many broke.
   template <class Energy = hertz_energy>
-    requires BatchParticleStore<Store>
-  std::size_t apply_pending(Store& s, const Energy& energy = {}) {
+  requires BatchParticleStore<Store> std::size_t apply_pending(Store& s,
+                                                               const Energy& energy = {}) {
     const auto& plan = break_pending(s, energy);
     apply_plan(s, plan);
     return plan.removals.size();
   }
   template <class Closer, class Energy = hertz_energy>
-    requires BatchParticleStore<Store> && ContactCloser<Closer, id_type>
-  std::size_t apply_pending(Store& s, Closer& closer, const Energy& energy = {}) {
+  requires BatchParticleStore<Store> && ContactCloser<Closer, id_type> std::size_t
+  apply_pending(Store& s, Closer& closer, const Energy& energy = {}) {
     const auto& plan = break_pending(s, closer, energy);
     apply_plan(s, plan);
     return plan.removals.size();
@@ -284,7 +286,7 @@ public:
   /// contacts end through `closer` and give their partners their energies; it is not damaged.
   /// The host removes it afterwards. Not for a queued particle.
   template <class Closer>
-    requires ContactCloser<Closer, id_type>
+  requires ContactCloser<Closer, id_type>
   void on_particle_removed(Store& s, id_type id, Closer& closer) {
     auto& st = traits::state(s, id);
     if (st.pending)
@@ -367,7 +369,8 @@ private:
       return traits::state(s, b.id).sibling_group;
     return b.is_remote() ? b.sibling_group : 0;
   }
-  bool are_siblings(Store& s, const contact_body<id_type>& a, const contact_body<id_type>& b) const {
+  bool are_siblings(Store& s, const contact_body<id_type>& a,
+                    const contact_body<id_type>& b) const {
     if (a.is_geometry() || b.is_geometry())
       return false;
     const auto g = sibling_group(s, a);
@@ -470,8 +473,9 @@ private:
     centres_.resize(n);
     for (std::size_t j = 0; j < n; ++j)
       radii_[j] = 0.5 * d * sizes_[j];
-    const Eigen::Vector3d normal = p.normal.squaredNorm() > 0.0 ? Eigen::Vector3d(p.normal.normalized())
-                                                                 : Eigen::Vector3d(0.0, 0.0, 1.0);
+    const Eigen::Vector3d normal = p.normal.squaredNorm() > 0.0
+                                       ? Eigen::Vector3d(p.normal.normalized())
+                                       : Eigen::Vector3d(0.0, 0.0, 1.0);
     packer_.place(c_p, 0.5 * d, normal, radii_, rng, centres_); // §9
 
     // Sibling overlaps (§9): who starts in a sibling group, from squared distances without

@@ -60,6 +60,11 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(dembreakplugin PRIVATE -fopenmp-simd -fno-math-errno -fno-trapping-math
     -ffp-contract=off)
 endif()
+# GCC 12 reports a false -Wrestrict inside std::string's operator+ once dembreak/io/options.hpp
+# is inlined at -O3 (GCC bug 105329), as for minidem.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  target_compile_options(dembreakplugin PRIVATE -Wno-restrict)
+endif()
 # Must match how LAMMPS was built (scripts/setup-lammps: exceptions on, smallbig).
 target_compile_definitions(dembreakplugin PRIVATE LAMMPS_SMALLBIG LAMMPS_EXCEPTIONS
   OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)

@@ -243,8 +243,8 @@ public:
     check_length("work", work.size(), n);
     for (py::ssize_t k = 0; k < n; ++k) { // validate all before applying any
       id("ids", ids, k);
-      require(std::isfinite(at(work, k)) && at(work, k) >= 0.0, "work[" + std::to_string(k) + "]",
-              at(work, k), "finite and >= 0 (J)");
+      require(std::isfinite(at(work, k)), "work[" + std::to_string(k) + "]", at(work, k),
+              "finite (J)");
     }
     for (py::ssize_t k = 0; k < n; ++k)
       model_.on_compression(store_, id("ids", ids, k), at(work, k));

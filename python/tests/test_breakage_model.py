@@ -136,6 +136,6 @@ def test_compression_checks_its_input(copper):
     model = dembreak.BreakageModel([copper], {"seed": 3})
     ids, _ = particles(model, copper, 1)
     with pytest.raises(dembreak.InvalidParameter, match="work"):
-        model.compression(ids, [-1.0])
+        model.compression(ids, [float("nan")])
     with pytest.raises(dembreak.InvalidParameter, match="ids"):
         model.compression([7], [1.0])

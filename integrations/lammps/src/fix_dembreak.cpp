@@ -60,41 +60,9 @@ std::size_t traits::material(const store& s, id_type i) {
   return static_cast<std::size_t>(s.fix->type_material[s.fix->atom->type[i]]);
 }
 dembreak::particle_state& traits::state(store& s, id_type i) {
-  if (i < s.fix->atom->nlocal)
-    return s.fix->states[static_cast<std::size_t>(i)];
-  // A ghost: its owner rank handles its side of every contact, so the library sees a copy that
-  // is "pending" (no impact, no compression) with the ghost's sibling group (SPEC §9).
-  s.fix->ghost_scratch = s.fix->states[static_cast<std::size_t>(i)];
-  s.fix->ghost_scratch.pending = true;
-  return s.fix->ghost_scratch;
-}
-void traits::remove(store& s, id_type i) {
-  if (i >= s.fix->atom->nlocal || !s.fix->states[static_cast<std::size_t>(i)].pending)
-    s.fix->error->one(FLERR, "fix dembreak: a queued breakage names an atom that is not queued");
-  // Deleted after apply_pending returns, so that no other index moves meanwhile.
-  s.fix->removed.push_back(i);
-  s.fix->parent = i;
-}
-traits::id_type traits::insert(store& s, const fragment& f) {
-  auto* fix = s.fix;
-  Atom* atom = fix->atom;
-  const int p = fix->parent;
-  double coord[3] = {f.position[0], f.position[1], f.position[2]};
-  atom->avec->create_atom(atom->type[p], coord); // tag 0: set by tag_extend afterwards
-  const int n = atom->nlocal - 1;
-  atom->radius[n] = 0.5 * f.diameter;
-  atom->rmass[n] = f.mass;
-  for (int k = 0; k < 3; k++) {
-    atom->v[n][k] = f.velocity[k];
-    atom->omega[n][k] = f.angular_velocity[k];
-  }
-  atom->image[n] = atom->image[p];
-  atom->mask[n] = atom->mask[p];
-  fix->modify->create_attribute(n); // other fixes' per-atom defaults (no contact history)
-  fix->states[static_cast<std::size_t>(n)] = f.state;
-  fix->birth[static_cast<std::size_t>(n)] = static_cast<double>(fix->update->ntimestep);
-  fix->inserted.push_back(n);
-  return n;
+  if (i >= s.fix->atom->nlocal) // a ghost is a remote body (FixDembreak::body)
+    s.fix->error->one(FLERR, "fix dembreak: the model asked for the state of a ghost atom");
+  return s.fix->states[static_cast<std::size_t>(i)];
 }
 
 // --- the fix ------------------------------------------------------------------------------------
@@ -108,7 +76,7 @@ double from_bits(std::uint64_t u) {
   return std::bit_cast<double>(u);
 }
 
-// buf[0..7]: the library's state; buf[8]: the birth step (written by the callers).
+// buf[0..7]: the library's state.
 void pack_state(const dembreak::particle_state& s, double* buf) {
   buf[0] = s.fracture_energy;
   buf[1] = s.compression_energy;
@@ -216,7 +184,7 @@ FixDembreak::FixDembreak(LAMMPS* lmp, int narg, char** arg) : Fix(lmp, narg, arg
   force_reneighbor = 1;
   next_reneighbor = -1;
   nevery = 1;
-  comm_forward = 2;
+  comm_forward = 1;
 
   grow_arrays(atom->nmax);
   atom->add_callback(Atom::GROW);
@@ -282,44 +250,64 @@ void FixDembreak::add_wall(FixDembreakWall* wall) {
 
 FixDembreak::body_type FixDembreak::body(int i) const {
   const int t = atom->type[i];
-  if (type_material[static_cast<std::size_t>(t)] >= 0)
+  const int m = type_material[static_cast<std::size_t>(t)];
+  if (m < 0)
+    return body_type::geometry(pair_->type_stiffness(t));
+  if (i < atom->nlocal)
     return body_type::particle(i);
-  return body_type::geometry(pair_->type_stiffness(t));
+  return body_type::remote(static_cast<std::size_t>(m),
+                           states[static_cast<std::size_t>(i)].sibling_group);
 }
 
 void FixDembreak::begin(const event& e) {
-  if (!e.first.is_particle && !e.second.is_particle)
-    return;
-  const int nlocal = atom->nlocal;
-  for (const auto* b : {&e.first, &e.second})
-    begins_ += b->is_particle && b->id < nlocal ? 1 : 0;
-  model_->on_contact_begin(store_, e);
+  if (!e.first.is_geometry() || !e.second.is_geometry())
+    events_.push_back({e, true, false});
 }
 
 void FixDembreak::end(const event& e, bool count_energy) {
+  events_.push_back({e, false, count_energy});
+}
+
+void FixDembreak::report_end(const event& e, bool count_energy,
+                             const dembreak::contact_sink<int>& sink) {
   if (count_energy)
     energy_ += e.e_norm + e.e_tang;
-  if (!e.first.is_particle && !e.second.is_particle)
+  if (e.first.is_geometry() && e.second.is_geometry())
     return;
-  const int nlocal = atom->nlocal;
   for (const auto* b : {&e.first, &e.second})
-    ends_ += b->is_particle && b->id < nlocal ? 1 : 0;
+    ends_ += b->is_particle() ? 1 : 0;
+  sink(e);
+}
+
+void FixDembreak::process_events() {
+  // In the order the pair style and the walls found them (SPEC §3–4, §9).
+  auto on_end = [&](const event& e) { model_->on_contact_end(store_, e); };
+  const dembreak::contact_sink<int> to_model(on_end);
   try {
-    model_->on_contact_end(store_, e); // SPEC §3–4
+    for (const auto& q : events_)
+      if (q.begin) {
+        for (const auto* b : {&q.e.first, &q.e.second})
+          begins_ += b->is_particle() ? 1 : 0;
+        model_->on_contact_begin(store_, q.e);
+      } else {
+        report_end(q.e, q.count_energy, to_model);
+      }
   } catch (const std::exception& ex) {
     error->one(FLERR, std::string("fix dembreak: ") + ex.what());
   }
+  events_.clear();
 }
 
-bool FixDembreak::fresh(int i) const {
-  return siblings_exist_ &&
-         birth[static_cast<std::size_t>(i)] == static_cast<double>(update->ntimestep);
+bool FixDembreak::is_sibling_contact(int i, int j) {
+  return body(i).is_particle() && model_->is_sibling_contact(store_, i, body(j));
 }
 
-double FixDembreak::sibling_scale_slow(int i, int j) {
-  if (!body(i).is_particle || !body(j).is_particle)
-    return 1.0;
-  return model_->sibling_force_scale(store_, i, j);
+double FixDembreak::sibling_scale(int i, int j) {
+  return body(i).is_particle() ? model_->sibling_force_scale(store_, i, body(j)) : 1.0;
+}
+
+double FixDembreak::compression_share(int i, int j) {
+  return body(i).is_particle() ? model_->compression_share(store_, i, body(j)) : 0.0;
 }
 
 void FixDembreak::initialise_new_atoms() {
@@ -344,9 +332,14 @@ void FixDembreak::setup_pre_force(int) {
     comm->forward_comm_fix(this);
 }
 
+void FixDembreak::setup(int) {
+  process_events(); // the contacts that began in the setup's force computation
+}
+
 void FixDembreak::pre_force(int) {
   if (neighbor->ago == 0)
     initialise_new_atoms(); // atoms other fixes inserted at this reneighbouring
+  process_events();         // any left from the setup (a wall's, computed after setup())
   // SPEC §10 for this step: no work yet, and the particles with ≥ 2 contacts at its start (as
   // minidem counts them; begins and ends within the step count from the next one).
   const int nlocal = atom->nlocal;
@@ -355,93 +348,24 @@ void FixDembreak::pre_force(int) {
     compressible_[static_cast<std::size_t>(i)] =
         states[static_cast<std::size_t>(i)].contacts >= 2 ? 1 : 0;
   if (siblings_exist_)
-    comm->forward_comm_fix(this); // ghosts' sibling groups for the force scale (SPEC §9)
+    comm->forward_comm_fix(this); // ghosts' sibling groups for the model's answers (SPEC §9)
 }
 
 void FixDembreak::end_of_step() {
-  add_compression();
-  // trigger end_of_loading: the strokes that are over break (SPEC §10). A stroke is kept by the
-  // atom's local index and uid: when LAMMPS sorts or migrates the atom, the stroke is dropped
-  // and taken up again at the atom's next loading step (E_comp stays past Ef·m_p).
-  model_->settle_loading(store_);
+  // SPEC §10: once per owned atom with ≥ 2 contacts at the start of the step, its contacts'
+  // summed work of this step, then the step's contact begins and ends (minidem's order).
+  try {
+    for (int i = 0; i < atom->nlocal; i++)
+      if (compressible_[static_cast<std::size_t>(i)] != 0)
+        model_->on_compression(store_, i, work_[static_cast<std::size_t>(i)]);
+  } catch (const std::exception& e) {
+    error->one(FLERR, std::string("fix dembreak: ") + e.what());
+  }
+  process_events();
   int mine = model_->pending() > 0 ? 1 : 0, any = 0;
   MPI_Allreduce(&mine, &any, 1, MPI_INT, MPI_MAX, world);
   if (any != 0)
     next_reneighbor = update->ntimestep + 1; // break them in the next pre_exchange
-}
-
-void FixDembreak::add_compression() {
-  // SPEC §10: once per owned atom with ≥ 2 contacts at the start of the step, its contacts'
-  // summed work of this step (the model checks the contact count again and whether the atom is
-  // queued); then, serially, those that reached Ef·m_p.
-  std::vector<int> reached;
-  try {
-    for (int i = 0; i < atom->nlocal; i++) {
-      const double w = work_[static_cast<std::size_t>(i)];
-      if (!std::isfinite(w))
-        error->one(FLERR, "fix dembreak: non-finite compression work of atom " +
-                              std::to_string(atom->tag[i]));
-      // Also with no work (as minidem): with trigger end_of_loading an atom past Ef·m_p whose
-      // stroke was dropped (sorted or migrated) is taken up again at once.
-      if (compressible_[static_cast<std::size_t>(i)] != 0 && model_->add_compression(store_, i, w))
-        reached.push_back(i);
-    }
-    if (reached.empty())
-      return;
-    std::vector<Eigen::Vector3d> normals;
-    normals_of_deepest_contacts(reached, normals);
-    for (std::size_t k = 0; k < reached.size(); k++)
-      model_->compression_reached(store_, reached[k], normals[k]);
-  } catch (const std::exception& e) {
-    error->one(FLERR, std::string("fix dembreak: ") + e.what());
-  }
-}
-
-void FixDembreak::normals_of_deepest_contacts(const std::vector<int>& atoms,
-                                              std::vector<Eigen::Vector3d>& normals) const {
-  // The normal (into the atom) of each atom's deepest open contact, δ − δ0 as in minidem; found
-  // only for the few atoms that reached Ef·m_p, by one pass over the pairs and the walls.
-  const int nlocal = atom->nlocal;
-  std::vector<int> index(static_cast<std::size_t>(nlocal), -1);
-  for (std::size_t k = 0; k < atoms.size(); k++)
-    index[static_cast<std::size_t>(atoms[k])] = static_cast<int>(k);
-  std::vector<double> deepest(atoms.size(), -std::numeric_limits<double>::infinity());
-  normals.assign(atoms.size(), Eigen::Vector3d(0.0, 0.0, 1.0));
-  const auto offer = [&](int a, double depth, const Eigen::Vector3d& n) {
-    const int k = a < nlocal ? index[static_cast<std::size_t>(a)] : -1;
-    if (k >= 0 && depth > deepest[static_cast<std::size_t>(k)]) {
-      deepest[static_cast<std::size_t>(k)] = depth;
-      normals[static_cast<std::size_t>(k)] = n;
-    }
-  };
-  NeighList* list = pair_->list;
-  FixNeighHistory* history = pair_->neigh_history();
-  double** x = atom->x;
-  if (list != nullptr && history != nullptr && history->firstflag != nullptr)
-    for (int ii = 0; ii < list->inum; ii++) {
-      const int i = list->ilist[ii];
-      const int* touch = history->firstflag[i];
-      const double* values = history->firstvalue[i];
-      for (int jj = 0; jj < list->numneigh[i]; jj++) {
-        const int j = list->firstneigh[i][jj] & NEIGHMASK;
-        if (touch[jj] == 0 || (index[static_cast<std::size_t>(i)] < 0 &&
-                               (j >= nlocal || index[static_cast<std::size_t>(j)] < 0)))
-          continue;
-        const auto h =
-            dembreak_lammps::load_history(&values[PairGranularDembreak::history_size * jj], true);
-        const Eigen::Vector3d d(x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]);
-        const Eigen::Vector3d n = d.norm() > 0.0 ? Eigen::Vector3d(d.normalized())
-                                                 : Eigen::Vector3d(0.0, 0.0, 1.0); // j → i
-        offer(i, h.overlap - h.baseline, n);
-        offer(j, h.overlap - h.baseline, -n);
-      }
-    }
-  for (const auto* w : walls_)
-    for (std::size_t k = 0; k < atoms.size(); k++)
-      if (const double depth = w->contact_depth(atoms[k]); depth > deepest[k]) {
-        deepest[k] = depth;
-        normals[k] = w->normal();
-      }
 }
 
 void FixDembreak::setup_pre_exchange() {
@@ -460,60 +384,56 @@ bool FixDembreak::break_pending_anywhere() {
   return any != 0;
 }
 
-void FixDembreak::close_contacts_of_pending() {
+bool FixDembreak::close(std::span<const int> ids, dembreak::contact_sink<int> sink) {
+  // Every rank learns which atoms go (by tag), then ends its atoms' sides of their contacts: a
+  // partner that breaks in turn is closed in the next round (the model runs the rounds).
+  const tagint* tag = atom->tag;
+  std::vector<double> tags;
+  for (const int i : ids)
+    tags.push_back(static_cast<double>(tag[i]));
+  std::vector<double> all = gather_rows(world, tags);
+  int count = static_cast<int>(all.size());
+  MPI_Bcast(&count, 1, MPI_INT, 0, world);
+  if (count == 0)
+    return false;
+  all.resize(static_cast<std::size_t>(count));
+  MPI_Bcast(all.data(), count, MPI_DOUBLE, 0, world);
+  std::vector<tagint> going(all.begin(), all.end());
+  std::sort(going.begin(), going.end());
+  const auto goes = [&](int k) { return std::binary_search(going.begin(), going.end(), tag[k]); };
+
   NeighList* list = pair_->list;
   FixNeighHistory* history = pair_->neigh_history();
   // A rank without atoms may have no per-pair history yet; it still joins every collective.
   const bool pairs = list != nullptr && history != nullptr && history->firstflag != nullptr;
-  const tagint* tag = atom->tag;
   double** x = atom->x;
   const int nlocal = atom->nlocal;
-  std::vector<char> closed(static_cast<std::size_t>(nlocal), 0);
-  // Rounds: ending a contact with a parent may break its partner too (SPEC §3), whose contacts
-  // then end in the next round. Every rank learns which atoms go, then ends its atoms' sides.
-  for (;;) {
-    std::vector<double> tags;
-    for (int i = 0; i < nlocal; i++)
-      if (states[static_cast<std::size_t>(i)].pending && closed[static_cast<std::size_t>(i)] == 0) {
-        closed[static_cast<std::size_t>(i)] = 1;
-        tags.push_back(static_cast<double>(tag[i]));
-      }
-    std::vector<double> all = gather_rows(world, tags);
-    int count = static_cast<int>(all.size());
-    MPI_Bcast(&count, 1, MPI_INT, 0, world);
-    if (count == 0)
-      break;
-    all.resize(static_cast<std::size_t>(count));
-    MPI_Bcast(all.data(), count, MPI_DOUBLE, 0, world);
-    std::vector<tagint> going(all.begin(), all.end());
-    std::sort(going.begin(), going.end());
-    const auto goes = [&](int k) { return std::binary_search(going.begin(), going.end(), tag[k]); };
-    for (int ii = 0; pairs && ii < list->inum; ii++) {
-      const int i = list->ilist[ii];
-      int* touch = history->firstflag[i];
-      double* values = history->firstvalue[i];
-      for (int jj = 0; jj < list->numneigh[i]; jj++) {
-        if (touch[jj] == 0)
-          continue;
-        const int j = list->firstneigh[i][jj] & NEIGHMASK;
-        if (!goes(i) && !goes(j))
-          continue;
-        double* slot = &values[PairGranularDembreak::history_size * jj];
-        Eigen::Vector3d n(x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]);
-        event e{.first = body(i), .second = body(j)};
-        e.e_norm = std::max(slot[9], 0.0);
-        e.e_tang = std::max(slot[10], 0.0);
-        e.normal = n.norm() > 0.0 ? Eigen::Vector3d(n.normalized()) : Eigen::Vector3d(0, 0, 1);
-        end(e, j < nlocal || tag[i] < tag[j]);
-        touch[jj] = 0; // and the slot cleared, as the pair style does at a contact's end
-        std::fill_n(slot, PairGranularDembreak::history_size, 0.0);
-      }
+  for (int ii = 0; pairs && ii < list->inum; ii++) {
+    const int i = list->ilist[ii];
+    int* touch = history->firstflag[i];
+    double* values = history->firstvalue[i];
+    for (int jj = 0; jj < list->numneigh[i]; jj++) {
+      if (touch[jj] == 0)
+        continue;
+      const int j = list->firstneigh[i][jj] & NEIGHMASK;
+      if (!goes(i) && !goes(j))
+        continue;
+      double* slot = &values[PairGranularDembreak::history_size * jj];
+      Eigen::Vector3d n(x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]);
+      event e{.first = body(i), .second = body(j)};
+      e.e_norm = std::max(slot[9], 0.0);
+      e.e_tang = std::max(slot[10], 0.0);
+      e.normal = n.norm() > 0.0 ? Eigen::Vector3d(n.normalized()) : Eigen::Vector3d(0, 0, 1);
+      e.overlap = std::max(slot[11] - slot[12], 0.0);
+      report_end(e, j < nlocal || tag[i] < tag[j], sink);
+      touch[jj] = 0; // and the slot cleared, as the pair style does at a contact's end
+      std::fill_n(slot, PairGranularDembreak::history_size, 0.0);
     }
   }
-  // What the parents still have open (walls) closes with them.
-  for (int i = 0; i < nlocal; i++)
-    if (states[static_cast<std::size_t>(i)].pending)
-      ends_ += states[static_cast<std::size_t>(i)].contacts;
+  for (const int i : ids)
+    for (auto* w : walls_)
+      w->close_contact(i, sink);
+  return true;
 }
 
 void FixDembreak::break_pending() {
@@ -524,27 +444,44 @@ void FixDembreak::break_pending() {
   if (flagged != model_->pending())
     error->one(FLERR, "fix dembreak: atoms were reordered while breakages were pending; "
                       "put `run 0` before commands such as delete_atoms between runs");
-  close_contacts_of_pending();
-  removed.clear();
-  inserted.clear();
-  std::size_t broken = 0;
+  const dembreak::breakage_plan<int>* plan = nullptr;
   try {
-    broken = model_->apply_pending(store_); // SPEC §5–9
+    plan = &model_->break_pending(store_, *this); // SPEC §5–9, the cascade through close()
   } catch (const std::exception& e) {
     error->one(FLERR, std::string("fix dembreak: ") + e.what());
   }
-  broken_ += static_cast<double>(broken);
-  fragments_ += static_cast<double>(inserted.size());
+  // The plan: fragments in (each of its parent's type, image and group), then parents out.
+  Atom* a = atom;
+  for (const auto& f : plan->fragments) {
+    const int p = f.parent;
+    double coord[3] = {f.position[0], f.position[1], f.position[2]};
+    a->avec->create_atom(a->type[p], coord); // tag 0: set by tag_extend afterwards
+    const int n = a->nlocal - 1;
+    a->radius[n] = 0.5 * f.diameter;
+    a->rmass[n] = f.mass;
+    for (int k = 0; k < 3; k++) {
+      a->v[n][k] = f.velocity[k];
+      a->omega[n][k] = f.angular_velocity[k];
+    }
+    a->image[n] = a->image[p];
+    a->mask[n] = a->mask[p];
+    modify->create_attribute(n); // other fixes' per-atom defaults (no contact history)
+    states[static_cast<std::size_t>(n)] = f.state;
+  }
+  broken_ += static_cast<double>(plan->removals.size());
+  fragments_ += static_cast<double>(plan->fragments.size());
 
   // New IDs above every ID now present (parents included, so none is reused in this step).
   atom->tag_extend();
+  std::vector<int> removed(plan->removals.begin(), plan->removals.end());
   std::sort(removed.begin(), removed.end(), std::greater<>());
   for (const int i : removed) {
     atom->avec->copy(atom->nlocal - 1, i, 1); // moves every fix's per-atom data too
     atom->nlocal--;
   }
   // natoms by the change, so that LAMMPS still notices atoms lost through open boundaries.
-  bigint change = static_cast<bigint>(inserted.size()) - static_cast<bigint>(removed.size());
+  bigint change =
+      static_cast<bigint>(plan->fragments.size()) - static_cast<bigint>(plan->removals.size());
   bigint total_change = 0;
   MPI_Allreduce(&change, &total_change, 1, MPI_LMP_BIGINT, MPI_SUM, world);
   atom->natoms += total_change;
@@ -553,7 +490,7 @@ void FixDembreak::break_pending() {
     atom->map_init();
     atom->map_set();
   }
-  long local = static_cast<long>(broken), total = 0;
+  long local = static_cast<long>(removed.size()), total = 0;
   MPI_Allreduce(&local, &total, 1, MPI_LONG, MPI_SUM, world);
   if (total > 0)
     siblings_exist_ = true;
@@ -656,37 +593,31 @@ void FixDembreak::write_files() {
 
 void FixDembreak::grow_arrays(int nmax) {
   states.resize(static_cast<std::size_t>(nmax));
-  birth.resize(static_cast<std::size_t>(nmax), -1.0);
   work_.resize(static_cast<std::size_t>(nmax), 0.0);
   compressible_.resize(static_cast<std::size_t>(nmax), 0);
 }
 
 void FixDembreak::copy_arrays(int i, int j, int) {
   states[static_cast<std::size_t>(j)] = states[static_cast<std::size_t>(i)];
-  birth[static_cast<std::size_t>(j)] = birth[static_cast<std::size_t>(i)];
 }
 
 void FixDembreak::set_arrays(int i) {
   states[static_cast<std::size_t>(i)] = {};
-  birth[static_cast<std::size_t>(i)] = -1.0;
 }
 
 int FixDembreak::pack_exchange(int i, double* buf) {
   pack_state(states[static_cast<std::size_t>(i)], buf);
-  buf[8] = birth[static_cast<std::size_t>(i)];
   return state_size;
 }
 
 int FixDembreak::unpack_exchange(int nlocal, double* buf) {
   states[static_cast<std::size_t>(nlocal)] = unpack_state(buf);
-  birth[static_cast<std::size_t>(nlocal)] = buf[8];
   return state_size;
 }
 
 int FixDembreak::pack_restart(int i, double* buf) {
   buf[0] = state_size + 1;
   pack_state(states[static_cast<std::size_t>(i)], buf + 1);
-  buf[9] = birth[static_cast<std::size_t>(i)];
   return state_size + 1;
 }
 
@@ -697,7 +628,6 @@ void FixDembreak::unpack_restart(int nlocal, int nth) {
     m += static_cast<int>(extra[nlocal][m]);
   states[static_cast<std::size_t>(nlocal)] = unpack_state(&extra[nlocal][m + 1]);
   states[static_cast<std::size_t>(nlocal)].pending = false; // the model's queue is not restored
-  birth[static_cast<std::size_t>(nlocal)] = extra[nlocal][m + 9];
 }
 
 void FixDembreak::write_restart(FILE* fp) {
@@ -724,16 +654,14 @@ void FixDembreak::restart(char* buf) {
 
 int FixDembreak::pack_forward_comm(int n, int* list, double* buf, int, int*) {
   for (int k = 0; k < n; k++) {
-    buf[2 * k] = from_bits(states[static_cast<std::size_t>(list[k])].sibling_group);
-    buf[2 * k + 1] = birth[static_cast<std::size_t>(list[k])];
+    buf[k] = from_bits(states[static_cast<std::size_t>(list[k])].sibling_group);
   }
-  return 2 * n;
+  return n;
 }
 
 void FixDembreak::unpack_forward_comm(int n, int first, double* buf) {
   for (int k = 0; k < n; k++) {
     states[static_cast<std::size_t>(first + k)].sibling_group = to_bits(buf[2 * k]);
-    birth[static_cast<std::size_t>(first + k)] = buf[2 * k + 1];
   }
 }
 

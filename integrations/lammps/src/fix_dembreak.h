@@ -23,6 +23,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -48,9 +49,7 @@ template <> struct dembreak::particle_store_traits<dembreak_lammps::store> {
   static Eigen::Vector3d velocity(const store& s, id_type i);
   static Eigen::Vector3d angular_velocity(const store& s, id_type i);
   static std::size_t material(const store& s, id_type i);
-  static particle_state& state(store& s, id_type i);
-  static void remove(store& s, id_type i);
-  static id_type insert(store& s, const fragment& f);
+  static particle_state& state(store& s, id_type i); // owned atoms only (ghosts are remote)
 };
 
 namespace LAMMPS_NS {
@@ -61,7 +60,7 @@ public:
   using model_type = dembreak::breakage_model<dembreak_lammps::store, dembreak::selectable_config>;
   using event = dembreak::contact_event<int>;
   using body_type = dembreak::contact_body<int>;
-  static constexpr int state_size = 9; // doubles per atom in exchange and restart buffers
+  static constexpr int state_size = 8; // doubles per atom in exchange and restart buffers
 
   FixDembreak(class LAMMPS*, int, char**);
   ~FixDembreak() override;
@@ -75,6 +74,7 @@ public:
   void setup_pre_force(int) override;
   void pre_force(int) override;
   void end_of_step() override;
+  void setup(int) override;
   void post_run() override;
   double compute_vector(int) override;
 
@@ -94,14 +94,21 @@ public:
   double memory_usage() override;
 
   // --- for pair granular/dembreak and fix dembreak/wall (SPEC §11) ---
-  /// A local atom as a contact body: a particle when its type breaks, else geometry.
+  /// An atom as a contact body: an owned atom of a breaking type is a particle, a ghost of one
+  /// is remote (its material and sibling group; its owner handles its side), a NULL type is
+  /// geometry of its pair stiffness.
   [[nodiscard]] body_type body(int i) const;
+  /// A contact began / ended this step: reported to the model after the step (end_of_step),
+  /// after the step's compression work, as minidem does; `count_energy` counts its energy in
+  /// the fix's total (once per pair over the ranks).
   void begin(const event& e);
   void end(const event& e, bool count_energy);
+  /// A contact ended now, for the model's cascade: the counters, then `sink`.
+  void report_end(const event& e, bool count_energy, const dembreak::contact_sink<int>& sink);
   /// SPEC §10, the per-contact part: each owned atom's compression work of this step,
   /// compression::work(F_n, δ_i share · Δδ) summed over its contacts by pair granular/dembreak
   /// and fix dembreak/wall (zeroed in pre_force); end_of_step hands each sum to the model once
-  /// (add_compression). Indices < nlocal only: a ghost's side is counted by its owner.
+  /// (on_compression). Indices < nlocal only: a ghost's side is counted by its owner.
   [[nodiscard]] double* compression_work() { return work_.data(); }
   /// δ_i/δ of an atom of type ti against one of type tj (SPEC §10, the library's compliance
   /// split; 1 against a NULL type, which is geometry; 0 for a NULL type ti, which never breaks).
@@ -117,36 +124,28 @@ public:
   [[nodiscard]] static bool placement_baseline(const FixDembreak* fix, bool setup) {
     return !setup || (fix != nullptr && fix->inserted_at_setup_);
   }
-  /// Whether any sibling group exists (then sibling_scale needs a look-up); fixed within a step.
+  /// Whether any sibling group exists (then the sibling questions need a look-up).
   [[nodiscard]] bool siblings_exist() const { return siblings_exist_; }
-  [[nodiscard]] double sibling_scale(int i, int j) {
-    return siblings_exist_ ? sibling_scale_slow(i, j) : 1.0;
-  }
-  /// True in the first step of a fragment (owned or ghost): its contacts then start from the
-  /// overlaps of placement, which are no loading (SPEC §10 counts δ(t) − δ(t − dt) only after).
-  [[nodiscard]] bool fresh(int i) const;
+  /// The model's answers for owned atom i and atom j (SPEC §9–10).
+  [[nodiscard]] bool is_sibling_contact(int i, int j);
+  [[nodiscard]] double sibling_scale(int i, int j);
+  [[nodiscard]] double compression_share(int i, int j);
   void add_wall(FixDembreakWall* wall);
+  /// The model's ContactCloser: ends, on every rank, the open contacts of the atoms queued for
+  /// breakage anywhere (SPEC §3); another round while any rank had atoms.
+  bool close(std::span<const int> ids, dembreak::contact_sink<int> sink);
 
   // --- for the store (dembreak_lammps::store) ---
   friend struct dembreak::particle_store_traits<dembreak_lammps::store>;
   std::vector<dembreak::particle_state> states;
-  std::vector<double> birth;      // step at which a fragment was inserted, −1 for others
   std::vector<int> type_material; // per type: index into the model's materials, −1: NULL
-  dembreak::particle_state ghost_scratch;
-  std::vector<int> removed;
-  int parent = -1; // local index of the particle being broken (for the fragments' type, image)
-  std::vector<int> inserted;
 
 private:
-  double sibling_scale_slow(int i, int j);
   void initialise_new_atoms();
   void break_pending();
   bool break_pending_anywhere();
-  void close_contacts_of_pending();
+  void process_events();
   void write_files();
-  void add_compression();
-  void normals_of_deepest_contacts(const std::vector<int>& atoms,
-                                   std::vector<Eigen::Vector3d>& normals) const;
 
   std::unique_ptr<model_type> model_;
   dembreak_lammps::store store_{this};
@@ -158,6 +157,12 @@ private:
   std::vector<double> work_;       // per atom: this step's compression work (J), SPEC §10
   std::vector<char> compressible_; // per atom: ≥ 2 contacts at the start of this step
   std::vector<double> shares_;     // (ntypes + 1)²: δ_i/δ by type pair, row ti
+  struct queued_event {
+    event e;
+    bool begin;
+    bool count_energy;
+  };
+  std::vector<queued_event> events_; // this step's contact begins and ends, in order
 
   // Per-rank counters, summed over ranks for output.
   double begins_ = 0, ends_ = 0, energy_ = 0, broken_ = 0, fragments_ = 0;

@@ -171,9 +171,7 @@ void FixDembreakWall::post_force(int) {
     lanes.load_body(l, constants_[atom->type[i]], n, overlap, radius[i], rmass[i],
                     vec3(v[i][0], v[i][1], v[i][2]),
                     radius[i] * vec3(omega[i][0], omega[i][1], omega[i][2]));
-    // A fragment's first step: the overlap of placement is no loading (SPEC §10).
-    const bool placed = !touching && fix_ != nullptr && fix_->fresh(i);
-    lanes.share_i[l] = work != nullptr && !placed ? fix_->wall_share(atom->type[i]) : 0.0;
+    lanes.share_i[l] = work != nullptr ? fix_->wall_share(atom->type[i]) : 0.0;
     lanes.share_j[l] = 0.0;
     lanes.load_history(l, dembreak_lammps::load_history(s, touching));
     atoms[l] = i;
@@ -194,20 +192,27 @@ long FixDembreakWall::count_overlaps() const {
   long count = 0;
   for (int i = 0; i < atom->nlocal; i++)
     if ((atom->mask[i] & groupbit) && atom->radius[i] - gap(i) > 0.0 &&
-        (fix_ == nullptr || fix_->body(i).is_particle))
+        (fix_ == nullptr || fix_->body(i).is_particle()))
       count++;
   return count;
 }
 
-double FixDembreakWall::contact_depth(int i) const {
-  const double* s = &slots_[static_cast<std::size_t>(i) * slot_size];
-  return s[slot_size - 1] != 0.0 ? s[11] - s[12] : -std::numeric_limits<double>::infinity();
-}
-
-dembreak::host::vec3 FixDembreakWall::normal() const {
+void FixDembreakWall::close_contact(int i, const dembreak::contact_sink<int>& sink) {
+  double* s = &slots_[static_cast<std::size_t>(i) * slot_size];
+  if (s[slot_size - 1] == 0.0)
+    return;
   vec3 n = vec3::Zero();
   n[axis_] = side_;
-  return n;
+  FixDembreak::event e{.first = fix_->body(i),
+                       .second =
+                           FixDembreak::body_type::geometry(youngs_ / (1.0 - poisson_ * poisson_)),
+                       .e_norm = std::max(s[9], 0.0),
+                       .e_tang = std::max(s[10], 0.0),
+                       .normal = n,
+                       .overlap = std::max(s[11] - s[12], 0.0)};
+  energy_ += e.e_norm + e.e_tang;
+  fix_->report_end(e, true, sink);
+  std::memset(s, 0, sizeof(double) * slot_size);
 }
 
 void FixDembreakWall::grow_arrays(int nmax) {

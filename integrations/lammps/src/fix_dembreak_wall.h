@@ -13,6 +13,8 @@
 
 #include "history_slots.h"
 
+#include <dembreak/concepts.hpp>
+
 #include <vector>
 
 namespace LAMMPS_NS {
@@ -48,10 +50,9 @@ public:
 
   /// Owned particles of breakable types now overlapping the plane.
   [[nodiscard]] long count_overlaps() const;
-  /// δ − δ0 of owned atom i's open contact with the plane, −∞ when there is none.
-  [[nodiscard]] double contact_depth(int i) const;
-  /// The plane's normal, from the wall into the particles.
-  [[nodiscard]] dembreak::host::vec3 normal() const;
+  /// Ends owned atom i's open contact with the plane, if any, reporting it to `sink` (the
+  /// model's cascade of a breaking particle's contacts, SPEC §3).
+  void close_contact(int i, const dembreak::contact_sink<int>& sink);
 
 private:
   [[nodiscard]] double gap(int i) const; // signed distance of atom i's centre from the plane

@@ -274,21 +274,27 @@ void PairGranularDembreak::compute(int eflag, int vflag) {
         continue; // apart and never touched: nothing to do
       const int l = loaded;
       const int tj = type[j];
-      const double scale = siblings ? fix_->sibling_scale(i, j) : 1.0; // SPEC §9
+      // SPEC §9–10, the model's answers: the sibling repulsion factor and each side's share of
+      // the overlap change in its compression work (none for a sibling release). Contacts that
+      // begin overlapped (fragments) start from that overlap (the placement baseline).
+      double scale = 1.0;
+      double share_i = work != nullptr ? shares[ti * nshares + tj] : 0.0;
+      double share_j = work != nullptr ? shares[tj * nshares + ti] : 0.0;
+      if (siblings && fix_->is_sibling_contact(i, j)) {
+        scale = fix_->sibling_scale(i, j);
+        share_i = work != nullptr ? fix_->compression_share(i, j) : 0.0;
+        share_j = work != nullptr && j < nlocal ? fix_->compression_share(j, i) : 0.0;
+      }
       lanes.load_pair(l, at(ti, tj), d, ri, rj, mi, rmass[j], vi - vec3(v[j][0], v[j][1], v[j][2]),
                       ri * wi + rj * vec3(omega[j][0], omega[j][1], omega[j][2]), scale);
-      // Contacts that begin overlapped (fragments) start from that overlap (SPEC §9, minidem);
-      // a fragment's first step is no loading (SPEC §10).
-      const bool placed = touch[jj] == 0 && fix_ != nullptr && (fix_->fresh(i) || fix_->fresh(j));
-      lanes.share_i[l] = work != nullptr && !placed ? shares[ti * nshares + tj] : 0.0;
-      lanes.share_j[l] = work != nullptr && !placed ? shares[tj * nshares + ti] : 0.0;
+      lanes.share_i[l] = share_i;
+      lanes.share_j[l] = share_j;
       lanes.load_history(
           l, dembreak_lammps::load_history(&allhistory[history_size * jj], touch[jj] != 0));
       pairs[l] = {i, j, jj};
-      // While sibling groups exist a contact end may clear one, which changes the scale of the
-      // pairs after it: then each contact is evaluated before the next is loaded, as before
-      // the batches, so that results do not depend on where a rank's batches start.
-      if (++loaded == law::batch::lanes || siblings)
+      // The contact events of the step reach the model after the step (fix dembreak), so the
+      // sibling groups are fixed within it and batches may span sibling pairs.
+      if (++loaded == law::batch::lanes)
         finish();
     }
   }
@@ -310,8 +316,8 @@ long PairGranularDembreak::count_overlaps() const {
       const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
       const double radsum = radius[i] + radius[j];
       if (dx * dx + dy * dy + dz * dz < radsum * radsum) {
-        count += fix_ == nullptr || fix_->body(i).is_particle ? 1 : 0;
-        count += j < nlocal && (fix_ == nullptr || fix_->body(j).is_particle) ? 1 : 0;
+        count += fix_ == nullptr || fix_->body(i).is_particle() ? 1 : 0;
+        count += j < nlocal && (fix_ == nullptr || fix_->body(j).is_particle()) ? 1 : 0;
       }
     }
   }

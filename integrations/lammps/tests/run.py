@@ -369,7 +369,7 @@ def pellets(args):
                           "--specific-energy", repr(energy), "--particles", str(n),
                           "--impacts", str(impacts), "--seed", "1"],
                          capture_output=True, text=True, check=True).stdout
-    ref = [int(m) for m in re.findall(r'"broken": (\d+)', emb)]
+    ref = [int(m) for m in re.findall(r'"impact": \d+, "broken": (\d+)', emb)]
     print(f"dissipated specific energy per impact {energy:.5g} J/kg "
           f"(theory (1 - 0.39^2) g h = {(1 - 0.39 ** 2) * 9.81 * 8.0:.5g})")
     references = {"embed": ref}
