@@ -21,9 +21,27 @@ find_package(nlohmann_json 3 REQUIRED)
 
 foreach(name IN ITEMS material fracture_energy energy_split damage t10 appearance random families
     concepts breakage_model packing
-    mass_balance)
+    mass_balance roles)
   dembreak_add_unit_test(${name})
 endforeach()
+
+# --- every header of include/dembreak compiles on its own: one generated TU per header --------
+# Built by the test unit.headers (the target is not part of `all`).
+file(GLOB_RECURSE _dembreak_headers RELATIVE "${PROJECT_SOURCE_DIR}/include"
+  CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/include/dembreak/*.hpp")
+set(_dembreak_header_tus)
+foreach(header IN LISTS _dembreak_headers)
+  string(MAKE_C_IDENTIFIER "${header}" _tu)
+  set(_tu "${CMAKE_CURRENT_BINARY_DIR}/headers/${_tu}.cpp")
+  file(CONFIGURE OUTPUT "${_tu}" CONTENT "#include <${header}>\n")
+  list(APPEND _dembreak_header_tus "${_tu}")
+endforeach()
+add_library(dembreak_headers OBJECT EXCLUDE_FROM_ALL ${_dembreak_header_tus})
+target_link_libraries(dembreak_headers PRIVATE
+  dembreak::dembreak dembreak_warnings nlohmann_json::nlohmann_json)
+add_test(NAME unit.headers
+  COMMAND "${CMAKE_COMMAND}" --build "${CMAKE_BINARY_DIR}" --target dembreak_headers)
+set_tests_properties(unit.headers PROPERTIES LABELS unit)
 
 # --- packaging tests: small consumer projects, label "packaging" ------------------------------
 

@@ -18,14 +18,53 @@
 #include <cmath>
 #include <memory>
 #include <string>
+#include <type_traits>
 #include <vector>
 
+#include "appearance/concept.hpp"
+#include "detail/checks.hpp"
 #include "detail/math_policy.hpp"
-#include "material.hpp"
+#include "errors.hpp"
 
 namespace dembreak::appearance {
 
-/// t10 and the five t_n of appearance_params::n, all in percent.
+/// Parameters (Z_n, W_n) of one incomplete-beta t_n curve (eq. II.5).
+struct beta_pair {
+  double z;
+  double w;
+};
+
+/// Incomplete-beta appearance function, t_n for n ∈ {2, 4, 25, 50, 75} (SPEC §6).
+struct incomplete_beta_params {
+  static constexpr bool optional_section = true; // absent: Table IV.4
+  static constexpr std::array<int, 5> n{2, 4, 25, 50, 75};
+  // Table IV.4: material-independent fit over the UFRJ drop-weight database.
+  std::array<beta_pair, 5> t_n{
+      {{0.9592, 5.7796}, {1.1048, 2.6186}, {0.9809, 0.5235}, {0.9555, 0.3389}, {0.9338, 0.2547}}};
+
+  void validate() const {
+    for (std::size_t k = 0; k < t_n.size(); ++k) {
+      const std::string name = "appearance.t" + std::to_string(n[k]);
+      require(detail::positive(t_n[k].z), name + ".Z", t_n[k].z, "finite and > 0");
+      require(detail::positive(t_n[k].w), name + ".W", t_n[k].w, "finite and > 0");
+    }
+  }
+};
+
+/// Reads the "appearance" section of a material file (io/json.hpp): "t2" ... "t75" as [Z, W].
+template <class Section>
+[[nodiscard]] incomplete_beta_params read_params(const Section& s,
+                                                 std::type_identity<incomplete_beta_params>) {
+  s.allow_only({"t2", "t4", "t25", "t50", "t75"});
+  incomplete_beta_params p;
+  for (std::size_t k = 0; k < incomplete_beta_params::n.size(); ++k) {
+    const auto [z, w] = s.pair("t" + std::to_string(incomplete_beta_params::n[k]));
+    p.t_n[k] = {z, w};
+  }
+  return p;
+}
+
+/// t10 and the five t_n of incomplete_beta_params::n, all in percent.
 struct t_values {
   double t10;
   std::array<double, 5> t_n; // t2, t4, t25, t50, t75
@@ -75,7 +114,7 @@ private:
 
 class incomplete_beta {
 public:
-  using params = appearance_params;
+  using params = incomplete_beta_params;
 
   incomplete_beta() : incomplete_beta(params{}) {}
   explicit incomplete_beta(const params& p) : p_(p) { p_.validate(); }
@@ -98,5 +137,7 @@ public:
 private:
   params p_;
 };
+
+static_assert(AppearanceModel<incomplete_beta>);
 
 } // namespace dembreak::appearance

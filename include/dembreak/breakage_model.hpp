@@ -25,6 +25,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <concepts>
 #include <cstdint>
 #include <ostream>
 #include <span>
@@ -35,6 +36,7 @@
 #include "appearance.hpp"
 #include "compression.hpp"
 #include "concepts.hpp"
+#include "config.hpp"
 #include "damage.hpp"
 #include "energy_split.hpp"
 #include "errors.hpp"
@@ -47,17 +49,6 @@
 #include "t10.hpp"
 
 namespace dembreak {
-
-/// The roles of the model (DESIGN "Policies and the model"); derive and override one to change it.
-struct default_config {
-  using fracture_energy_model = fracture_energy::lognormal; // SPEC §2
-  using energy_split_model = energy_split::thesis;          // §3
-  using damage_model = damage::tavares;                     // §4
-  using t10_model = t10::tavares;                           // §5
-  using appearance_model = appearance::incomplete_beta;     // §6
-  using packer_model = packing::overlap;                    // §9
-  using mass_balance_model = mass_balance::fines_bank;      // §8
-};
 
 /// The defaults with the mass balance chosen at run time: a mass_balance::selectable given to
 /// the constructor (how minidem and the LAMMPS plugin offer SPEC §8's three policies).
@@ -150,23 +141,25 @@ struct hertz_energy {
   }
 };
 
-template <ParticleStore Store, class Config = default_config> class breakage_model {
+template <ParticleStore Store, BreakageConfig Config = default_config> class breakage_model {
 public:
   using traits = particle_store_traits<Store>;
   using id_type = typename traits::id_type;
   using event = contact_event<id_type>;
 
   using mass_balance_type = typename Config::mass_balance_model;
+  using material_type = basic_material<Config>;
 
   /// Builds a family table per material (about 20 ms each with the defaults). `balance` is the
   /// mass-balance policy with its parameters (SPEC §8), e.g. a mass_balance::selectable.
-  breakage_model(std::vector<material> materials, const model_options& options,
+  breakage_model(std::vector<material_type> materials, const model_options& options,
                  mass_balance_type balance = {})
       : breakage_model(materials, build_tables(materials, options), options, balance) {}
 
   /// With family tables built before (e.g. read with io::read_family_table), one per material.
-  breakage_model(const std::vector<material>& materials, std::vector<families::family_table> tables,
-                 const model_options& options, mass_balance_type balance = {})
+  breakage_model(const std::vector<material_type>& materials,
+                 std::vector<families::family_table> tables, const model_options& options,
+                 mass_balance_type balance = {})
       : options_(options), split_(options.energy_split), packer_(options.packing),
         mass_balance_(balance), fines_(materials.size(), options.families.ratio, options.bank) {
     options_.validate();
@@ -333,13 +326,13 @@ public:
   [[nodiscard]] const families::family_table& table(std::size_t m) const {
     return materials_.at(m).table;
   }
-  [[nodiscard]] const material& material_of(std::size_t m) const {
+  [[nodiscard]] const material_type& material_of(std::size_t m) const {
     return materials_.at(m).parameters;
   }
 
 private:
   struct material_model {
-    material parameters;
+    material_type parameters;
     typename Config::fracture_energy_model fracture_energy;
     typename Config::damage_model damage;
     typename Config::t10_model t10;
@@ -355,14 +348,26 @@ private:
     breakage_rule rule;
   };
 
-  static std::vector<families::family_table> build_tables(const std::vector<material>& materials,
-                                                          const model_options& o) {
+  /// The family tables, one per material, by the config's appearance model, family rule and
+  /// selection; the run-time twins (selectable_*) take their choice from `o`.
+  static std::vector<families::family_table>
+  build_tables(const std::vector<material_type>& materials, const model_options& o) {
+    using rule_type = typename Config::family_rule_model;
+    using selection_type = typename Config::family_selection_model;
+    rule_type rule{};
+    if constexpr (std::constructible_from<rule_type, families::rule>)
+      rule = rule_type(o.families.rule);
+    selection_type selection{};
+    if constexpr (std::constructible_from<selection_type, families::selection>)
+      selection = selection_type(o.family_table.select);
+    families::table_params grid = o.family_table;
+    grid.select = selection.id();
     std::vector<families::family_table> tables;
     for (std::size_t k = 0; k < materials.size(); ++k) {
       materials[k].validate();
       tables.emplace_back(typename Config::appearance_model(materials[k].appearance),
-                          materials[k].t10.A, o.families, o.family_table,
-                          random::derive_uid(o.seed, k));
+                          typename Config::t10_model(materials[k].t10).max_t10(), o.families, grid,
+                          random::derive_uid(o.seed, k), rule);
     }
     return tables;
   }
@@ -370,7 +375,8 @@ private:
   const material_model& model_of(const Store& s, id_type id) const {
     return materials_[static_cast<std::size_t>(traits::material(s, id))];
   }
-  fracture_energy::at_size at_size(const Store& s, id_type id) const {
+  using distribution = fracture_energy::distribution_of<typename Config::fracture_energy_model>;
+  distribution at_size(const Store& s, id_type id) const {
     return model_of(s, id).fracture_energy.at(traits::diameter(s, id));
   }
   double stiffness(const Store& s, id_type id) const { return model_of(s, id).stiffness; }
@@ -491,7 +497,7 @@ private:
 
     traits::remove(s, p.id);
     mass_balance::exact_sum inserted;
-    fracture_energy::at_size at{};
+    distribution at{};
     std::array<std::uint64_t, 4> uids{};
     for (std::size_t j = 0; j < n; ++j) {
       fragment f{.position = centres_[j],

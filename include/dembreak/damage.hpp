@@ -9,15 +9,48 @@
 
 #include <cmath>
 #include <cstdint>
+#include <string>
 #include <tuple>
+#include <type_traits>
 
-#include "material.hpp"
+#include "detail/checks.hpp"
+#include "errors.hpp"
+#include "role.hpp"
 
 namespace dembreak::damage {
 
+/// Damage accumulation, eqs. II.7, II.8, III.5 (SPEC §4).
+struct tavares_params {
+  double gamma; // -, damage exponent γ
+
+  void validate() const {
+    require(detail::positive(gamma), "damage.gamma", gamma, "finite and > 0");
+  }
+};
+
+/// Reads the "damage" section of a material file (io/json.hpp) into tavares_params.
+template <class Section>
+[[nodiscard]] tavares_params read_params(const Section& s, std::type_identity<tavares_params>) {
+  s.allow_only({"gamma"});
+  return {.gamma = s.number("gamma")};
+}
+
+/// The damage role (SPEC §4). With m a const M&, x a double in (0, 1) (x = E_ef/(Ef·m_p)):
+// clang-format off
+// | expression      | type   | meaning                                                  |
+// |-----------------|--------|----------------------------------------------------------|
+// | M::params, M(p) |        | ParameterisedBy (role.hpp): the section "damage"         |
+// | m.solve(x)      | double | the damage D in [0, 1): Ef becomes Ef·(1 − D) (II.7)     |
+// clang-format on
+template <class M>
+concept DamageModel = ParameterisedBy<M> && std::copy_constructible<M> &&
+    requires(const M& m, double x) {
+  { m.solve(x) } -> std::same_as<double>;
+};
+
 class tavares {
 public:
-  using params = damage_params;
+  using params = tavares_params;
 
   static constexpr int digits = 44; // binary digits: relative tolerance ~1e-13
   static constexpr std::uintmax_t max_iterations = 100;
@@ -91,5 +124,7 @@ private:
   params p_;
   int integer_a_ = 0; // a when it is a small integer, else 0
 };
+
+static_assert(DamageModel<tavares>);
 
 } // namespace dembreak::damage

@@ -2,14 +2,17 @@
 #pragma once
 
 #include "appearance.hpp"
+#include "appearance/gaudin_schuhmann.hpp"
 #include "breakage_model.hpp"
 #include "compression.hpp"
 #include "concepts.hpp"
+#include "config.hpp"
 #include "damage.hpp"
 #include "energy_split.hpp"
 #include "errors.hpp"
 #include "families.hpp"
 #include "fracture_energy.hpp"
+#include "fracture_energy/vogel_peukert.hpp"
 #include "mass_balance.hpp"
 #include "material.hpp"
 #include "packing.hpp"

@@ -7,7 +7,11 @@
 // - stiffness: the stiffness factor for every pair (for equal materials ½(1 + k_p/k_steel)).
 #pragma once
 
-#include "material.hpp"
+#include <concepts>
+
+#include "detail/checks.hpp"
+#include "elastic.hpp" // the stiffness k = Y/(1 − ν²) of eq. III.4
+#include "errors.hpp"
 
 namespace dembreak::energy_split {
 
@@ -79,5 +83,25 @@ public:
     return stiffness_factor_against(k_p, other);
   }
 };
+
+/// The energy-split role (SPEC §3). Its parameters are model_options::energy_split. With s a
+/// const S&, e_norm, e_tang doubles ≥ 0 (J), k_p a double > 0 (Pa) and o a const other_body&:
+// clang-format off
+// | expression                | type   | meaning                                               |
+// |---------------------------|--------|-------------------------------------------------------|
+// | S(p), p an energy_split::params | S | validates p                                          |
+// | s.ignored(e_norm, e_tang) | bool   | the contact end is below E_min and ignored            |
+// | s.factor(k_p, o)          | double | the factor e of the particle's share (III.1, III.3)   |
+// | s.e_ef(e, e_norm, e_tang) | double | E_ef (J) given the factor                             |
+// clang-format on
+template <class S>
+concept EnergySplit = std::copy_constructible<S> && std::constructible_from<S, const params&> &&
+    requires(const S& s, double e, double k_p, const other_body& o) {
+  { s.ignored(e, e) } -> std::same_as<bool>;
+  { s.factor(k_p, o) } -> std::same_as<double>;
+  { s.e_ef(e, e, e) } -> std::same_as<double>;
+};
+
+static_assert(EnergySplit<thesis> && EnergySplit<stiffness>);
 
 } // namespace dembreak::energy_split

@@ -7,11 +7,56 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
+#include <type_traits>
 
+#include "detail/checks.hpp"
 #include "detail/math_policy.hpp"
-#include "material.hpp"
+#include "errors.hpp"
+#include "fracture_energy/concept.hpp"
 
 namespace dembreak::fracture_energy {
+
+/// Fracture-energy distribution, eqs. II.1, II.2, II.4, III.1 (SPEC §2).
+struct lognormal_params {
+  double e_inf;                   // J/kg, asymptotic median specific fracture energy E∞
+  double d0;                      // m, size-effect length
+  double phi;                     // -, size-effect exponent φ
+  double sigma_inf;               // -, lognormal standard deviation of ln Ef at large size
+  std::optional<double> d_star{}; // m, size effect of σ (II.4); absent: σ constant
+  std::optional<double> theta{};  // -, exponent of the σ size effect (II.4)
+  double truncation = 4.0;        // -, upper truncation Ef ≤ truncation·E50 (III.1)
+
+  void validate() const {
+    require(detail::positive(e_inf), "fracture_energy.e_inf", e_inf, "finite and > 0 (J/kg)");
+    require(detail::non_negative(d0), "fracture_energy.d0", d0, "finite and >= 0 (m)");
+    require(detail::non_negative(phi), "fracture_energy.phi", phi, "finite and >= 0");
+    require(detail::positive(sigma_inf), "fracture_energy.sigma_inf", sigma_inf, "finite and > 0");
+    require(d_star.has_value() == theta.has_value(), "fracture_energy.d_star", d_star.value_or(NAN),
+            "given together with fracture_energy.theta");
+    if (d_star) {
+      require(detail::non_negative(*d_star), "fracture_energy.d_star", *d_star,
+              "finite and >= 0 (m)");
+      require(detail::non_negative(*theta), "fracture_energy.theta", *theta, "finite and >= 0");
+    }
+    require(std::isfinite(truncation) && truncation > 1.0, "fracture_energy.truncation", truncation,
+            "finite and > 1");
+  }
+};
+
+/// Reads the "fracture_energy" section of a material file (io/json.hpp: a Section is an
+/// io::json_object) into lognormal_params; d_star, theta and truncation are optional.
+template <class Section>
+[[nodiscard]] lognormal_params read_params(const Section& s, std::type_identity<lognormal_params>) {
+  s.allow_only({"e_inf", "d0", "phi", "sigma_inf", "d_star", "theta", "truncation"});
+  return {.e_inf = s.number("e_inf"),
+          .d0 = s.number("d0"),
+          .phi = s.number("phi"),
+          .sigma_inf = s.number("sigma_inf"),
+          .d_star = s.optional_number("d_star"),
+          .theta = s.optional_number("theta"),
+          .truncation = s.number("truncation", 4.0)};
+}
 
 /// The distribution of Ef for one particle size: everything that depends on d, computed once.
 struct at_size {
@@ -41,7 +86,7 @@ struct at_size {
 
 class lognormal {
 public:
-  using params = fracture_energy_params;
+  using params = lognormal_params;
 
   explicit lognormal(const params& p) : p_(p) {
     p_.validate();
@@ -89,5 +134,7 @@ private:
   params p_;
   double f_max_ = 0.0; // F(e_max) when σ does not depend on size
 };
+
+static_assert(FractureEnergyModel<lognormal>);
 
 } // namespace dembreak::fracture_energy

@@ -12,14 +12,16 @@
 
 #include <algorithm>
 #include <cmath>
+#include <concepts>
 #include <cstdint>
 #include <span>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "detail/checks.hpp"
 #include "errors.hpp"
-#include "families.hpp"
+#include "families/classes.hpp"
 
 namespace dembreak::mass_balance {
 
@@ -276,6 +278,24 @@ struct selectable {
     return fines_bank{keep_surplus}.settle(b, out, fines);
   }
 };
+
+/// The mass-balance role (SPEC §8). With m a const M&, b a const breakage&, out a
+/// std::vector<double>& (relative fragment sizes are appended to it) and fines a bank&:
+// clang-format off
+// | expression               | type  | meaning                                                 |
+// |--------------------------|-------|---------------------------------------------------------|
+// | M{}                      | M     | the policy with its defaults (breakage_model's default) |
+// | m.settle(b, out, fines)  | entry | appends the fragments, banks or counts the rest; the    |
+// |                          |       | entry holds parent = fragments + banked + lost          |
+// clang-format on
+template <class M>
+concept MassBalance = std::copy_constructible<M> && std::default_initializable<M> &&
+    requires(const M& m, const breakage& b, std::vector<double>& out, bank& fines) {
+  { m.settle(b, out, fines) } -> std::same_as<entry>;
+};
+
+static_assert(MassBalance<discard> && MassBalance<to_finest> && MassBalance<fines_bank> &&
+              MassBalance<selectable>);
 
 /// The policy named `name` ("discard", "to_finest" or "fines_bank").
 inline selectable::policy policy_named(std::string_view name) {

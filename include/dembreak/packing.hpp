@@ -13,13 +13,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <concepts>
 #include <cstdint>
 #include <limits>
 #include <numbers>
 #include <span>
 
 #include "errors.hpp"
-#include "material.hpp"
 #include "random.hpp"
 
 namespace dembreak::packing {
@@ -176,5 +176,25 @@ private:
 
   params p_;
 };
+
+/// The packer role (SPEC §9). Its parameters are model_options::packing. With k a const K&,
+/// c_p, normal const Eigen::Vector3d& (normal a unit vector), r_p a double > 0 (m), radii a
+/// std::span<const double> (descending), rng a random::stream& and centres a
+/// std::span<Eigen::Vector3d> of radii.size():
+// clang-format off
+// | expression                                     | type | meaning                           |
+// |------------------------------------------------|------|-----------------------------------|
+// | K(p), p a packing::params                      | K    | validates p                       |
+// | k.place(c_p, r_p, normal, radii, rng, centres) | void | fragment centres inside the       |
+// |                                                |      | parent, mass centre at c_p        |
+// clang-format on
+template <class K>
+concept Packer = std::copy_constructible<K> && std::constructible_from<K, const params&> &&
+    requires(const K& k, const Eigen::Vector3d& c, double r, std::span<const double> radii,
+             random::stream& rng, std::span<Eigen::Vector3d> centres) {
+  { k.place(c, r, c, radii, rng, centres) } -> std::same_as<void>;
+};
+
+static_assert(Packer<overlap>);
 
 } // namespace dembreak::packing

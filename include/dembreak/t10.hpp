@@ -6,13 +6,36 @@
 #pragma once
 
 #include <cmath>
+#include <concepts>
 #include <numbers>
+#include <type_traits>
 
+#include "detail/checks.hpp"
 #include "detail/math_policy.hpp"
+#include "errors.hpp"
 #include "fracture_energy.hpp"
-#include "material.hpp"
+#include "fracture_energy/concept.hpp"
+#include "role.hpp"
 
 namespace dembreak::t10 {
+
+/// Breakage intensity, eqs. III.6, III.7 (SPEC §5).
+struct tavares_params {
+  double A;       // %, maximum t10
+  double b_prime; // -, energy coefficient b'
+
+  void validate() const {
+    require(std::isfinite(A) && A > 0.0 && A <= 100.0, "t10.A", A, "in (0, 100] (%)");
+    require(detail::positive(b_prime), "t10.b_prime", b_prime, "finite and > 0");
+  }
+};
+
+/// Reads the "t10" section of a material file (io/json.hpp) into tavares_params.
+template <class Section>
+[[nodiscard]] tavares_params read_params(const Section& s, std::type_identity<tavares_params>) {
+  s.allow_only({"A", "b_prime"});
+  return {.A = s.number("A"), .b_prime = s.number("b_prime")};
+}
 
 namespace detail {
 
@@ -51,14 +74,38 @@ namespace detail {
   return std::exp(fe.sigma * detail::half_probability_shift(z));
 }
 
+/// E_spec/E50b with E50b = F⁻¹(F(E_spec)/2) (SPEC §5) for any fracture-energy distribution.
+template <fracture_energy::FractureEnergyDistribution D>
+[[nodiscard]] double energy_ratio(double e_spec, const D& fe) {
+  return e_spec / fe.quantile(0.5 * fe.cdf(e_spec));
+}
+
 /// E50b (J/kg), eq. III.7, accurate for every E_spec > 0.
-[[nodiscard]] inline double e50b(double e_spec, const fracture_energy::at_size& fe) {
+template <fracture_energy::FractureEnergyDistribution D>
+[[nodiscard]] double e50b(double e_spec, const D& fe) {
   return e_spec / energy_ratio(e_spec, fe);
 }
 
+/// The t10 role (SPEC §5). With m a const M&, e a double > 0 (J/kg, E_spec) and fe a const D&
+/// (the config's fracture-energy distribution at the parent's size):
+///
+// clang-format off
+/// | expression      | type   | meaning                                                    |
+/// |-----------------|--------|------------------------------------------------------------|
+/// | M::params, M(p) |        | ParameterisedBy (role.hpp): the section "t10"              |
+/// | m.t10(e, fe)    | double | t10 (%) in (0, 100] of a particle broken by E_spec = e      |
+/// | m.max_t10()     | double | the largest t10 (%) it gives: the family table's top       |
+// clang-format on
+template <class M, class D>
+concept T10Model = ParameterisedBy<M> && std::copy_constructible<M> &&
+    fracture_energy::FractureEnergyDistribution<D> && requires(const M& m, double e, const D& fe) {
+  { m.t10(e, fe) } -> std::same_as<double>;
+  { m.max_t10() } -> std::same_as<double>;
+};
+
 class tavares {
 public:
-  using params = t10_params;
+  using params = tavares_params;
 
   explicit tavares(const params& p) : p_(p) { p_.validate(); }
 
@@ -66,12 +113,18 @@ public:
 
   /// t10 (%) for a particle of Ef distribution `fe` broken by the specific energy E_spec (J/kg).
   /// As E_spec → 0 it tends to A·(1 − e^(−b')), not to 0 (SPEC §5).
-  [[nodiscard]] double t10(double e_spec, const fracture_energy::at_size& fe) const {
+  template <fracture_energy::FractureEnergyDistribution D>
+  [[nodiscard]] double t10(double e_spec, const D& fe) const {
     return -p_.A * std::expm1(-p_.b_prime * energy_ratio(e_spec, fe));
   }
+
+  /// A: t10 tends to it as E_spec grows.
+  [[nodiscard]] double max_t10() const noexcept { return p_.A; }
 
 private:
   params p_;
 };
+
+static_assert(T10Model<tavares, fracture_energy::at_size>);
 
 } // namespace dembreak::t10

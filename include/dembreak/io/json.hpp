@@ -2,7 +2,8 @@
 //
 // Units are SI (m, J/kg, Pa, kg/m³). Unknown keys, missing keys and values of the wrong type are
 // parse_errors naming the file and the key; out-of-range values are invalid_parameter naming the
-// parameter (material::validate).
+// parameter (material::validate). Each role's section is read by its model's reader
+// (read_params, found from the parameter type), so a new model brings its own section.
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -13,6 +14,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <vector>
 
 #include "../errors.hpp"
@@ -135,39 +137,32 @@ private:
   }
 }
 
-/// A material from its JSON object; `source` names the file in messages.
-[[nodiscard]] inline material material_from_json(const nlohmann::json& j,
-                                                 const std::string& source) {
+/// Whether a material file may omit the section of a role's parameters P (then P{} is used).
+template <class P> inline constexpr bool optional_section = requires {
+  requires P::optional_section;
+};
+
+/// The parameters P of one role from their section `key` of a material file, by the reader that
+/// P's model brings: read_params(section, std::type_identity<P>{}), found by argument-dependent
+/// lookup in P's namespace.
+template <class P> [[nodiscard]] P read_section(const json_object& top, std::string_view key) {
+  if (optional_section<P> && !top.has(key))
+    return P{};
+  return read_params(top.object(key), std::type_identity<P>{});
+}
+
+/// A material of Config's roles from its JSON object; `source` names the file in messages.
+template <class Config = default_config>
+[[nodiscard]] basic_material<Config> basic_material_from_json(const nlohmann::json& j,
+                                                              const std::string& source) {
+  using M = basic_material<Config>;
   const json_object top(j, source, "");
   top.allow_only({"name", "fracture_energy", "damage", "t10", "appearance", "elastic", "density"});
-  material m{.name = top.string("name"), .fracture_energy = {}, .damage = {}, .t10 = {}};
-
-  const auto fe = top.object("fracture_energy");
-  fe.allow_only({"e_inf", "d0", "phi", "sigma_inf", "d_star", "theta", "truncation"});
-  m.fracture_energy = {.e_inf = fe.number("e_inf"),
-                       .d0 = fe.number("d0"),
-                       .phi = fe.number("phi"),
-                       .sigma_inf = fe.number("sigma_inf"),
-                       .d_star = fe.optional_number("d_star"),
-                       .theta = fe.optional_number("theta"),
-                       .truncation = fe.number("truncation", 4.0)};
-
-  const auto damage = top.object("damage");
-  damage.allow_only({"gamma"});
-  m.damage.gamma = damage.number("gamma");
-
-  const auto t10 = top.object("t10");
-  t10.allow_only({"A", "b_prime"});
-  m.t10 = {.A = t10.number("A"), .b_prime = t10.number("b_prime")};
-
-  if (top.has("appearance")) {
-    const auto app = top.object("appearance");
-    app.allow_only({"t2", "t4", "t25", "t50", "t75"});
-    for (std::size_t k = 0; k < appearance_params::n.size(); ++k) {
-      const auto [z, w] = app.pair("t" + std::to_string(appearance_params::n[k]));
-      m.appearance.t_n[k] = {z, w};
-    }
-  }
+  M m{.name = top.string("name"),
+      .fracture_energy = read_section<decltype(M::fracture_energy)>(top, "fracture_energy"),
+      .damage = read_section<decltype(M::damage)>(top, "damage"),
+      .t10 = read_section<decltype(M::t10)>(top, "t10"),
+      .appearance = read_section<decltype(M::appearance)>(top, "appearance")};
   if (top.has("elastic")) {
     const auto el = top.object("elastic");
     el.allow_only({"youngs_modulus", "poisson_ratio"});
@@ -182,9 +177,29 @@ private:
   return m;
 }
 
-/// Reads and validates a material file.
-[[nodiscard]] inline material read_material(const std::filesystem::path& file) {
-  return material_from_json(read_json(file), file.string());
+/// A material (default models) from its JSON object; `source` names the file in messages.
+[[nodiscard]] inline material material_from_json(const nlohmann::json& j,
+                                                 const std::string& source) {
+  return basic_material_from_json<default_config>(j, source);
+}
+
+/// A material of Config's roles from JSON text; `source` names it in messages.
+template <class Config = default_config>
+[[nodiscard]] basic_material<Config> material_from_string(std::string_view text,
+                                                          const std::string& source = "string") {
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw parse_error(source + ": not valid JSON: " + e.what());
+  }
+  return basic_material_from_json<Config>(j, source);
+}
+
+/// Reads and validates a material file of Config's roles.
+template <class Config = default_config>
+[[nodiscard]] basic_material<Config> read_material(const std::filesystem::path& file) {
+  return basic_material_from_json<Config>(read_json(file), file.string());
 }
 
 } // namespace dembreak::io
