@@ -44,27 +44,23 @@ concept FamilyRule = std::copy_constructible<R> &&
   { r.generate(t10, passing, p, count, rng) } -> std::same_as<family_set>;
 };
 
-/// SPEC §7: batches of params::batch_size within ±batch_tolerance; uniform draws.
-struct batch_rule {
-  [[nodiscard]] static constexpr families::rule id() noexcept { return rule::batch; }
+/// The rule `Id` fixed at compile time: batch_rule is SPEC §7 (batches of params::batch_size
+/// within ±batch_tolerance, uniform draws), weighted_rule single families in a mass window
+/// drawn with maximum-entropy weights (weighted.hpp).
+template <families::rule Id> struct fixed_rule {
+  [[nodiscard]] static constexpr families::rule id() noexcept { return Id; }
   template <appearance::PassingCurve Passing>
   [[nodiscard]] family_set generate(double t10, const Passing& passing, const params& p,
                                     std::size_t count, random::stream& rng) const {
     p.validate();
-    return batch_families(t10, classes(passing, p), p, count, rng);
+    if constexpr (Id == rule::weighted)
+      return weighted_families(t10, classes(passing, p), p, count, rng);
+    else
+      return batch_families(t10, classes(passing, p), p, count, rng);
   }
 };
-
-/// Single families in a mass window, drawn with maximum-entropy weights (weighted.hpp).
-struct weighted_rule {
-  [[nodiscard]] static constexpr families::rule id() noexcept { return rule::weighted; }
-  template <appearance::PassingCurve Passing>
-  [[nodiscard]] family_set generate(double t10, const Passing& passing, const params& p,
-                                    std::size_t count, random::stream& rng) const {
-    p.validate();
-    return weighted_families(t10, classes(passing, p), p, count, rng);
-  }
-};
+using batch_rule = fixed_rule<rule::batch>;
+using weighted_rule = fixed_rule<rule::weighted>;
 
 /// batch_rule or weighted_rule, chosen at run time (params::rule, or a name).
 struct selectable_rule {

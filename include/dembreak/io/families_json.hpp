@@ -42,7 +42,7 @@ inline constexpr int family_table_version = 2; // 2: "rule" and per-set "weights
           {"classes", p.classes},
           {"min_relative_size", p.min_relative_size},
           {"t10_step", g.t10_step},
-          {"selection", g.select == families::selection::nearest ? "nearest" : "stochastic"},
+          {"selection", families::selection_name(g.select)},
           {"sets", sets}};
 }
 
