@@ -5,6 +5,7 @@
 #include <dembreak/breakage_model.hpp>
 #include <dembreak/fracture_energy/vogel_peukert.hpp>
 #include <dembreak/io/json.hpp>
+#include <dembreak/t10/shi_kojovic.hpp>
 
 #include <doctest/doctest.h>
 
@@ -166,6 +167,12 @@ struct alternative_config : default_config {
   using fracture_energy_model = fracture_energy::vogel_peukert;
   using appearance_model = appearance::gaudin_schuhmann;
 };
+struct shi_kojovic_config : alternative_config {
+  using t10_model = t10::shi_kojovic;
+};
+struct shi_kojovic_on_lognormal : default_config {
+  using t10_model = t10::shi_kojovic;
+};
 struct typed_policies_config : default_config {
   using family_rule_model = families::weighted_rule;
   using family_selection_model = families::stochastic_rounding;
@@ -178,6 +185,8 @@ struct damage_as_appearance : default_config {
 };
 static_assert(BreakageConfig<default_config> && BreakageConfig<selectable_config>);
 static_assert(BreakageConfig<alternative_config> && BreakageConfig<typed_policies_config>);
+static_assert(BreakageConfig<shi_kojovic_config>);
+static_assert(!BreakageConfig<shi_kojovic_on_lognormal>); // Shi–Kojovic needs Vogel–Peukert's Ef
 static_assert(!BreakageConfig<t10_for_lognormal_only>);
 static_assert(!BreakageConfig<damage_as_appearance>);
 static_assert(!BreakageConfig<int>);
@@ -194,6 +203,7 @@ TEST_CASE("Vogel–Peukert: W_min, E50, cdf, quantile, E50b and t10 against mpma
   const fracture_energy::vogel_peukert model(
       {.f_mat = reference::vp_f_mat, .x_w_min = reference::vp_x_w_min});
   const t10::tavares t10_model({.A = reference::vp_A, .b_prime = reference::vp_b_prime});
+  const t10::shi_kojovic shi_kojovic({.M = reference::vp_A});
   for (const auto& c : reference::vogel_peukert) {
     CAPTURE(c.d);
     const auto dist = model.at(c.d);
@@ -206,9 +216,12 @@ TEST_CASE("Vogel–Peukert: W_min, E50, cdf, quantile, E50b and t10 against mpma
       CHECK(close(t10::e50b(r.e, dist), r.e50b, 1e-12));
       CHECK(close(t10_model.t10(r.e, dist), r.t10, 1e-12));
       CHECK(close(model.breakage_probability(r.e, c.d), r.cdf));
+      CHECK(close(shi_kojovic.t10(r.e, dist), r.t10_shi_kojovic, 1e-12));
     }
     CHECK(dist.cdf(0.5 * c.e_min) == 0.0);
+    CHECK(shi_kojovic.t10(0.5 * c.e_min, dist) == 0.0);
   }
+  CHECK_THROWS_WITH_AS(t10::shi_kojovic({.M = 0.0}), doctest::Contains("t10.M"), invalid_parameter);
 }
 
 TEST_CASE("Vogel–Peukert: samples follow F (Kolmogorov–Smirnov at 1 %), bad parameters named") {
@@ -358,4 +371,34 @@ TEST_CASE("a user config: Vogel–Peukert and Gaudin–Schuhmann from a material
   const auto t = model.ledger().totals();
   CHECK(std::abs(t.parent - t.fragments - t.banked - t.lost) <= 1e-12 * t.parent);
   std::filesystem::remove(file);
+}
+
+TEST_CASE("a user config with the Shi–Kojovic t10: its section read, its t10 in the log") {
+  const auto m = io::material_from_string<shi_kojovic_config>(
+      R"({"name": "vp ore", "fracture_energy": {"f_mat": 2.0, "x_w_min": 0.05},
+          "damage": {"gamma": 5.0}, "t10": {"M": 67.7},
+          "elastic": {"youngs_modulus": 7e10, "poisson_ratio": 0.25}})",
+      "shi_kojovic.json");
+  CHECK(m.t10.M == 67.7);
+  CHECK(m.appearance.top_size == 1.0); // the optional section, absent
+  CHECK_THROWS_WITH_AS((void)io::material_from_string<shi_kojovic_config>(
+                           R"({"name": "x", "fracture_energy": {"f_mat": 2.0, "x_w_min": 0.05},
+                               "damage": {"gamma": 5.0}, "t10": {"A": 67.7}})",
+                           "shi_kojovic.json"),
+                       doctest::Contains("unknown key 't10.A' (allowed: M)"), parse_error);
+
+  breakage_model<test::vector_store, shi_kojovic_config> model(
+      {m}, {.seed = 7, .family_table = {.families = 10}});
+  const auto& ref = reference::vogel_peukert[1].rows[2]; // d = 0.01 m, e = E50
+  test::vector_store s;
+  for (std::size_t i = 0; i < 200; ++i) {
+    model.on_particle_created(s, s.add(0.01, 2700.0), i + 1);
+    model.on_contact_end(s, {.first = contact_body<std::size_t>::particle(i),
+                             .second = contact_body<std::size_t>::geometry(236e9),
+                             .e_norm = ref.e * s.particles[i].mass});
+  }
+  const std::size_t broken = model.apply_pending(s);
+  CHECK(broken > 60); // P_B = 1/2: 100 expected, 60 is 5.7 binomial sd below
+  for (const auto& b : model.log().breakages)
+    CHECK(close(b.t10, ref.t10_shi_kojovic, 1e-12));
 }

@@ -18,4 +18,5 @@
 #include "packing.hpp"
 #include "random.hpp"
 #include "t10.hpp"
+#include "t10/shi_kojovic.hpp"
 #include "version.hpp"

@@ -6,6 +6,7 @@ roles_values.hpp.
 - Vogel & Peukert (2003) breakage probability as a fracture-energy distribution:
   F(E; x) = 1 - exp(-f_mat * x * (E - W_min(x))) for E >= W_min(x) = x_w_min / x, else 0.
 - E50b = F^-1(F(E)/2) and t10 = A (1 - exp(-b' E / E50b)) (SPEC §5, III.6) on that distribution.
+- Shi & Kojovic (2007) t10 = M (1 - exp(-f_mat x (E - E_min))) on the same parameters, k = 1.
 - Gaudin-Schuhmann appearance from t10: P(x) = 100 min(1, (x/k)^a), a = ln(t10/100)/ln(0.1/k).
 
 Run: /usr/bin/python3 tests/reference/roles_reference.py
@@ -55,8 +56,9 @@ lines = [
     "namespace dembreak::reference {",
     f"inline constexpr double vp_f_mat = {fmt(F_MAT)}, vp_x_w_min = {fmt(X_W_MIN)};",
     f"inline constexpr double vp_A = {fmt(A)}, vp_b_prime = {fmt(B_PRIME)};",
-    "// Vogel-Peukert at size d: W_min, E50, and per row e, F(e), p, F^-1(p), E50b(e), t10(e).",
-    "struct vp_row { double e, cdf, p, quantile, e50b, t10; };",
+    "// Vogel-Peukert at size d: W_min, E50, and per row e, F(e), p, F^-1(p), E50b(e), t10(e) of",
+    "// III.6, and Shi-Kojovic t10 = M (1 - exp(-f_mat x (e - W_min))) with M = vp_A.",
+    "struct vp_row { double e, cdf, p, quantile, e50b, t10, t10_shi_kojovic; };",
     "struct vp_case { double d, e_min, e50; vp_row rows[4]; };",
     "inline constexpr vp_case vogel_peukert[] = {",
 ]
@@ -69,7 +71,9 @@ for size in [0.001, 0.01, 0.05]:
         f = cdf(e)
         e50b = e_min - mp.log1p(-f / 2) / rate  # F^-1(F(e)/2), F(e) kept exact
         t10 = d(A) * -mp.expm1(-d(B_PRIME) * d(e) / e50b)
-        rows.append(f"{{{fmt(e)}, {fmt(f)}, {fmt(p)}, {fmt(quantile(p))}, {fmt(e50b)}, {fmt(t10)}}}")
+        t10_sk = d(A) * -mp.expm1(-rate * (d(e) - e_min))  # Shi & Kojovic (2007), k = 1
+        rows.append(f"{{{fmt(e)}, {fmt(f)}, {fmt(p)}, {fmt(quantile(p))}, {fmt(e50b)}, {fmt(t10)}, "
+                    f"{fmt(t10_sk)}}}")
     lines.append(f"    {{{fmt(size)}, {fmt(e_min)}, {fmt(e50)}, {{{', '.join(rows)}}}}},")
 lines.append("};")
 
