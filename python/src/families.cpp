@@ -4,6 +4,7 @@
 
 #include <dembreak/appearance.hpp>
 #include <dembreak/families.hpp>
+#include <dembreak/material.hpp>
 #include <dembreak/random.hpp>
 
 #include "common.hpp"

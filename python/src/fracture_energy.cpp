@@ -3,6 +3,7 @@
 #include <pybind11/numpy.h>
 
 #include <dembreak/fracture_energy.hpp>
+#include <dembreak/material.hpp>
 #include <dembreak/random.hpp>
 
 #include <cstdint>

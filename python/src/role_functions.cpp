@@ -5,6 +5,7 @@
 #include <dembreak/appearance.hpp>
 #include <dembreak/damage.hpp>
 #include <dembreak/energy_split.hpp>
+#include <dembreak/material.hpp>
 #include <dembreak/t10.hpp>
 
 #include <optional>
