@@ -38,7 +38,9 @@ foreach(header IN LISTS _dembreak_headers)
 endforeach()
 add_library(dembreak_headers OBJECT EXCLUDE_FROM_ALL ${_dembreak_header_tus})
 target_link_libraries(dembreak_headers PRIVATE
-  dembreak::dembreak dembreak_warnings nlohmann_json::nlohmann_json)
+  dembreak::host dembreak_warnings nlohmann_json::nlohmann_json)
+# Only whether each header compiles alone: no optimisation needed.
+target_compile_options(dembreak_headers PRIVATE -O0)
 add_test(NAME unit.headers
   COMMAND "${CMAKE_COMMAND}" --build "${CMAKE_BINARY_DIR}" --target dembreak_headers)
 set_tests_properties(unit.headers PROPERTIES LABELS unit)

@@ -5,8 +5,8 @@
 // parts (each thread takes the particles of its blocks throughout, a contiguous range sized to
 // the threads' measured speeds, balance.hpp; kick and drift those of the last rebuild):
 //   1. kick + drift of particles; then on one thread: free bodies kick and drift, a piston moves
-//      by its prescribed velocity, and the neighbour list is rebuilt if stale (or after
-//      insertion / deletion);
+//      by its prescribed velocity, queued particles break (below), and the neighbour list is
+//      rebuilt if stale (or after insertion / deletion);
 //   2. contact forces over blocks of particle ids (engine_options::block_size): phase 1
 //      takes the pairs (i, j) of a block's particles i in pair order and adds each force to i,
 //      and to j when j is in the same block; phase 2 adds, per particle, the pairs from earlier
@@ -19,10 +19,12 @@
 //      once per particle (on_compression);
 //   3. after the region: the bodies' second kick; contact begins and ends in pair order (ends
 //      with the contact's dissipated energies);
-//   4. between steps: the model's plan replaces broken particles by fragments (break_pending,
-//      which ends their contacts through the engine's closer), particles that left the bounds are
-//      removed (lost), and the time step follows the smallest particle (a fraction of its
-//      Rayleigh time, SPEC §9, §13).
+//   4. between steps: particles that left the bounds are removed (lost), and the time step
+//      follows the smallest particle (a fraction of its Rayleigh time, SPEC §9, §13).
+// The particles queued for breakage in a step are replaced by the model's fragments in the next,
+// right after its first kick and drift, in the serial part of 1 (break_pending, which ends their
+// contacts through the engine's closer): as a LAMMPS step does in pre_exchange, so that the
+// parent's force acts on it for that half step and the fragments start from there.
 // Before the first step that has particles, parts 1–3 run once with dt = 0 for the forces F(0)
 // of the first kick (as LAMMPS's setup does): the overlaps of that initial configuration are
 // real contacts. A particle inserted later starts with its weight as its force
@@ -236,6 +238,16 @@ public:
     time_ += dt_;
     ++steps_;
     between_steps();
+  }
+
+  /// Replaces the particles queued for breakage by the model's fragments now. Each step does it
+  /// after its first kick and drift (where a LAMMPS step does, in pre_exchange); call it between
+  /// steps to count or move particles without the queued ones.
+  void break_pending() {
+    if (model_ && model_->pending() > 0) {
+      closer c{*this};
+      apply(model_->break_pending(particles_, c));
+    }
   }
 
   void run(std::size_t steps) {
@@ -465,6 +477,7 @@ private:
       if (t == 0)
         s.guard(serial, [&] {
           move_bodies(half, dt);
+          break_pending(); // where LAMMPS breaks them too (pre_exchange): after kick and drift
           double d2 = 0.0;
           for (const auto& o : scratch_)
             d2 = std::max(d2, o.displacement2);
@@ -903,10 +916,6 @@ private:
   }
 
   void between_steps() {
-    if (model_ && model_->pending() > 0) {
-      closer c{*this};
-      apply(model_->break_pending(particles_, c));
-    }
     if (options_.bounds) {
       const auto& [lo, hi] = *options_.bounds;
       for (std::size_t k = 0; k < particles_.slots(); ++k)

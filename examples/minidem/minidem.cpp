@@ -72,6 +72,7 @@ int run(const std::string& file, const std::filesystem::path& out, int threads,
   }
   std::size_t cycle = 0;
   const auto end_cycle = [&] {
+    eng.break_pending(); // those queued in the cycle's last step
     std::size_t intact = 0;
     for (const auto& [id, init] : originals)
       intact += eng.store().alive[id] && eng.store().state[id].uid == id + 1 ? 1 : 0;

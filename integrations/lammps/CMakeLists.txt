@@ -117,4 +117,9 @@ add_test(NAME lammps.impactor_ranks_to_finest COMMAND "${RUN}" impactor --np-lis
 list(APPEND LAMMPS_TESTS lammps.impactor_ranks_to_finest)
 add_test(NAME lammps.breakage_ranks COMMAND "${RUN}" breakage --np-list 1 2 ${COMMON})
 list(APPEND LAMMPS_TESTS lammps.breakage_ranks)
+# The same physics in LAMMPS (1 and 2 ranks) and minidem: the event logs of a steel ball crushing
+# three pellets (breakage, compression, siblings).
+add_test(NAME lammps.same_physics_as_minidem
+  COMMAND "${RUN}" engines --np-list 1 2 --minidem "${MINIDEM}" ${COMMON})
+list(APPEND LAMMPS_TESTS lammps.same_physics_as_minidem)
 set_tests_properties(${LAMMPS_TESTS} PROPERTIES LABELS lammps TIMEOUT 300)

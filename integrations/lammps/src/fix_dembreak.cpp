@@ -548,13 +548,14 @@ void FixDembreak::write_files() {
                  atom->rmass[i], s.fracture_energy, atom->x[i][0], atom->x[i][1], atom->x[i][2]});
   }
   std::vector<double> all = gather_rows(world, rows);
-  constexpr int bw = 11;
+  constexpr int bw = 13;
   std::vector<double> brows;
   for (const auto& b : model_->log().breakages)
     brows.insert(brows.end(), {from_bits(b.uid), static_cast<double>(b.material), b.size, b.mass,
                                b.e_ef, b.t10, static_cast<double>(b.fragments), b.mass_error,
                                b.rule == dembreak::breakage_rule::impact ? 0.0 : 1.0,
-                               b.max_sibling_overlap, b.sibling_energy});
+                               b.max_sibling_overlap, b.sibling_energy, b.table_t10,
+                               static_cast<double>(b.family)});
   std::vector<double> ball = gather_rows(world, brows);
   if (comm->me != 0)
     return;
@@ -580,12 +581,13 @@ void FixDembreak::write_files() {
   std::ofstream b(prefix_ + ".breakages.csv");
   b.precision(17);
   b << "uid,material,size,mass,e_ef,t10,fragments,mass_error,rule,max_sibling_overlap,"
-       "sibling_energy\n";
+       "sibling_energy,table_t10,family\n";
   for (const auto r : sorted(ball, bw)) {
     const double* v = &ball[r * bw];
     b << to_bits(v[0]) << ',' << static_cast<int>(v[1]) << ',' << v[2] << ',' << v[3] << ',' << v[4]
       << ',' << v[5] << ',' << static_cast<int>(v[6]) << ',' << v[7] << ','
-      << (v[8] == 0.0 ? "impact" : "compression") << ',' << v[9] << ',' << v[10] << '\n';
+      << (v[8] == 0.0 ? "impact" : "compression") << ',' << v[9] << ',' << v[10] << ',' << v[11]
+      << ',' << static_cast<long>(v[12]) << '\n';
   }
 }
 

@@ -487,7 +487,7 @@ fix I all nve/sphere
 timestep 2.5e-7
 thermo 1000
 fix P all print 200 "RESULT step $(step) broken $(f_B[1]) begins $(f_B[6]) ends $(f_B[7]) open $(f_B[8]) live $(f_B[9]) ledger $(f_B[5])" screen yes
-run 6000
+run ${steps}
 """
 
 
@@ -504,7 +504,7 @@ def impactor(args):
             data = os.path.join(d, "impactor.data")
             with open(data, "w") as f:
                 f.write(IMPACTOR_DATA)
-            script = IMPACTOR.replace("${options}", args.options)  # keywords, not one value
+            script = IMPACTOR.replace("${options}", args.options).replace("${steps}", "6000")
             rows = [r for r in results(run_lammps(args, np, script, d, {
                 "plugin": args.plugin, "material": material, "data": data,
                 "prefix": os.path.join(d, "out")})) if "step" in r]
@@ -524,6 +524,67 @@ def impactor(args):
     for np in args.np_list[1:]:
         if finals[np] != finals[base]:
             raise SystemExit(f"FAIL: breakages differ between {base} and {np} ranks")
+    print("PASS")
+
+
+def engines(args):
+    """The same physics in both hosts (SPEC §9–11): the steel ball onto three pellets of
+    `impactor`, 3000 steps (0.75 ms), in LAMMPS on 1 and 2 ranks and in minidem
+    (examples/scenarios/impactor_pellets.json, the same bodies, material, seed, contact law and
+    time step): the same parents break, by the same rule, with the same family of the same t10,
+    and their energies E_ef agree to 1e-6 relative."""
+    material = os.path.join(args.root, "examples", "materials", "iron_ore_pellet.json")
+    steps = 3000
+    logs = {}
+    for np in args.np_list:
+        with tempfile.TemporaryDirectory() as d:
+            data = os.path.join(d, "impactor.data")
+            with open(data, "w") as f:
+                f.write(IMPACTOR_DATA)
+            # minidem's impactors translate only: the ball's spin stays 0 here too.
+            script = IMPACTOR.replace("${options}", "mass_balance fines_bank").replace(
+                "${steps}", str(steps)).replace(
+                "fix I all nve/sphere",
+                "group grains type 1\ngroup ball type 2\nfix I grains nve/sphere\nfix J ball nve")
+            run_lammps(args, np, script, d, {"plugin": args.plugin, "material": material,
+                                             "data": data, "prefix": os.path.join(d, "out")})
+            logs[f"LAMMPS {np} rank(s)"] = read_csv(os.path.join(d, "out.breakages.csv"))
+    scenario = os.path.join(args.root, "examples", "scenarios", "impactor_pellets.json")
+    with tempfile.TemporaryDirectory() as d:
+        subprocess.run([args.minidem, "run", scenario, "--out", d, "--set", f"/run/steps={steps}"],
+                       check=True, capture_output=True)
+        logs["minidem"] = read_csv(os.path.join(d, "breakages.csv"))
+
+    def rows(log):
+        return {int(b["uid"]): b for b in log}
+
+    ref = rows(logs["minidem"])
+    print(f"minidem: {len(ref)} breakages "
+          f"({sum(b['rule'] == 'compression' for b in ref.values())} by compression)")
+    if len(ref) < 3 or len({b["rule"] for b in ref.values()}) < 1:
+        raise SystemExit("FAIL: the scenario breaks too little to compare")
+    worst = 0.0
+    for name, log in logs.items():
+        if name == "minidem":
+            continue
+        got = rows(log)
+        if sorted(got) != sorted(ref):
+            raise SystemExit(f"FAIL: {name} broke {sorted(got)}, minidem {sorted(ref)}")
+        for uid, b in sorted(got.items()):
+            r = ref[uid]
+            print(f"  {name} uid {uid}: {b['rule']} t10 {float(b['t10']):.6f} family "
+                  f"{b['family']}, E_ef {float(b['e_ef']):.9g} J; minidem t10 {float(r['t10']):.6f}"
+                  f" family {r['family']}, E_ef {float(r['e_ef']):.9g} J")
+            if b["rule"] != r["rule"] or int(b["family"]) != int(r["family"]) or \
+                    float(b["table_t10"]) != float(r["table_t10"]):
+                raise SystemExit(f"FAIL: {name}, uid {uid}: rule/family/t10 {b['rule']} "
+                                 f"{b['family']} {b['table_t10']} vs minidem {r['rule']} "
+                                 f"{r['family']} {r['table_t10']}")
+            worst = max(worst, abs(float(b["e_ef"]) / float(r["e_ef"]) - 1))
+        print(f"{name}: the same {len(got)} parents, rules and families as minidem")
+    print(f"largest relative difference of E_ef: {worst:.3g} (bound 1e-6)")
+    if worst > 1e-6:
+        raise SystemExit("FAIL: energies differ")
     print("PASS")
 
 
@@ -578,7 +639,7 @@ def breakage(args):
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("case", choices=["collision", "contacts", "breakage", "cascade", "pellets",
-                                     "restart", "impactor", "overlap"])
+                                     "restart", "impactor", "overlap", "engines"])
     ap.add_argument("--lmp", required=True)
     ap.add_argument("--plugin", required=True)
     ap.add_argument("--root", required=True)
@@ -595,10 +656,10 @@ def main():
     if args.steps == 0:
         args.steps = {"collision": 0, "contacts": 20000, "breakage": 8000, "cascade": 4000,
                       "pellets": 0, "restart": 4000,
-                      "impactor": 0, "overlap": 0}[args.case]
+                      "impactor": 0, "overlap": 0, "engines": 0}[args.case]
     {"collision": collision, "contacts": contacts, "breakage": breakage,
      "cascade": cascade, "pellets": pellets, "restart": restart,
-     "impactor": impactor, "overlap": overlap}[args.case](args)
+     "impactor": impactor, "overlap": overlap, "engines": engines}[args.case](args)
 
 
 if __name__ == "__main__":
