@@ -218,8 +218,7 @@ public:
   /// fragments and records the ledger. Returns the plan the host applies: remove plan.removals,
   /// insert plan.fragments. The plan stays valid until the next call. `energy(r_i, r_j, overlap,
   /// elastic)` gives the elastic energy of a sibling overlap (J), for the log.
-  template <class Closer, class Energy = hertz_energy>
-  requires ContactCloser<Closer, id_type>
+  template <ContactCloser<id_type> Closer, class Energy = hertz_energy>
   const breakage_plan<id_type>& break_pending(Store& s, Closer& closer, const Energy& energy = {}) {
     plan_.clear();
     auto sink_fn = [&](const event& e) { on_contact_end(s, e); };
@@ -258,15 +257,15 @@ public:
   /// break_pending and then the plan applied (apply_plan), for a store whose traits remove and
   /// insert one particle at a time; returns how many broke.
   template <class Energy = hertz_energy>
-  requires BatchParticleStore<Store> std::size_t apply_pending(Store& s,
-                                                               const Energy& energy = {}) {
+  std::size_t apply_pending(Store& s, const Energy& energy = {}) {
+    static_assert(BatchParticleStore<Store>, "apply_pending needs traits::remove and ::insert");
     const auto& plan = break_pending(s, energy);
     apply_plan(s, plan);
     return plan.removals.size();
   }
-  template <class Closer, class Energy = hertz_energy>
-  requires BatchParticleStore<Store> && ContactCloser<Closer, id_type> std::size_t
-  apply_pending(Store& s, Closer& closer, const Energy& energy = {}) {
+  template <ContactCloser<id_type> Closer, class Energy = hertz_energy>
+  std::size_t apply_pending(Store& s, Closer& closer, const Energy& energy = {}) {
+    static_assert(BatchParticleStore<Store>, "apply_pending needs traits::remove and ::insert");
     const auto& plan = break_pending(s, closer, energy);
     apply_plan(s, plan);
     return plan.removals.size();
@@ -275,8 +274,7 @@ public:
   /// A particle leaves other than by breakage (removed by the host, out of bounds): its open
   /// contacts end through `closer` and give their partners their energies; it is not damaged.
   /// The host removes it afterwards. Not for a queued particle.
-  template <class Closer>
-  requires ContactCloser<Closer, id_type>
+  template <ContactCloser<id_type> Closer>
   void on_particle_removed(Store& s, id_type id, Closer& closer) {
     auto& st = traits::state(s, id);
     if (st.pending)

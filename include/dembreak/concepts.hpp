@@ -81,9 +81,7 @@ struct fragment {
 };
 
 /// A fragment with its parent's id in the host (its uid is in fragment::parent_uid).
-template <class Id> struct planned_fragment : fragment {
-  Id parent;
-};
+template <class Id> struct planned_fragment : fragment { Id parent; };
 
 /// Specialise for a host store type; see the table above.
 template <class Store> struct particle_store_traits;
@@ -102,15 +100,14 @@ concept ParticleStore = requires(S& s, const S& cs, typename particle_store_trai
 
 /// A store that can apply a breakage plan itself, one particle at a time (apply_plan).
 template <class S>
-concept BatchParticleStore =
-    ParticleStore<S> &&
+concept BatchParticleStore = ParticleStore<S> &&
     requires(S& s, typename particle_store_traits<S>::id_type id,
              const planned_fragment<typename particle_store_traits<S>::id_type>& f) {
-      { particle_store_traits<S>::remove(s, id) } -> std::same_as<void>;
-      {
-        particle_store_traits<S>::insert(s, f)
-        } -> std::same_as<typename particle_store_traits<S>::id_type>;
-    };
+  { particle_store_traits<S>::remove(s, id) } -> std::same_as<void>;
+  {
+    particle_store_traits<S>::insert(s, f)
+    } -> std::same_as<typename particle_store_traits<S>::id_type>;
+};
 
 /// One body of a contact: a particle of the store, a particle the host does not own (a ghost of
 /// a domain-decomposed host: its material and sibling group, its own side handled by its owner),
@@ -149,13 +146,14 @@ template <class Id> struct contact_event {
 /// The model's handler of the contacts a ContactCloser ends: a non-owning callable reference.
 template <class Id> class contact_sink {
 public:
-  template <class F>
-    requires std::invocable<F&, const contact_event<Id>&>
-  explicit contact_sink(F& f) noexcept
-      : object_(&f), call_([](void* o, const contact_event<Id>& e) { (*static_cast<F*>(o))(e); }) {}
+  template <std::invocable<const contact_event<Id>&> F>
+  explicit contact_sink(F& f) noexcept : object_(&f), call_(&call<F>) {}
   void operator()(const contact_event<Id>& e) const { call_(object_, e); }
 
 private:
+  template <class F> static void call(void* f, const contact_event<Id>& e) {
+    (*static_cast<F*>(f))(e);
+  }
   void* object_;
   void (*call_)(void*, const contact_event<Id>&);
 };

@@ -551,11 +551,11 @@ void FixDembreak::write_files() {
   constexpr int bw = 13;
   std::vector<double> brows;
   for (const auto& b : model_->log().breakages)
-    brows.insert(brows.end(), {from_bits(b.uid), static_cast<double>(b.material), b.size, b.mass,
-                               b.e_ef, b.t10, static_cast<double>(b.fragments), b.mass_error,
-                               b.rule == dembreak::breakage_rule::impact ? 0.0 : 1.0,
-                               b.max_sibling_overlap, b.sibling_energy, b.table_t10,
-                               static_cast<double>(b.family)});
+    brows.insert(brows.end(),
+                 {from_bits(b.uid), static_cast<double>(b.material), b.size, b.mass, b.e_ef, b.t10,
+                  static_cast<double>(b.fragments), b.mass_error,
+                  b.rule == dembreak::breakage_rule::impact ? 0.0 : 1.0, b.max_sibling_overlap,
+                  b.sibling_energy, b.table_t10, static_cast<double>(b.family)});
   std::vector<double> ball = gather_rows(world, brows);
   if (comm->me != 0)
     return;
