@@ -1,8 +1,8 @@
 // The smallest honest host of dembreak: a std::vector of particles, no DEM. First N equal
 // particles are hit K times against steel by analytic impacts of a fixed specific energy
 // (E_ef = E·m_p, the dissertation's drop test, Fig. IV.5); then the survivors, two by two, are
-// squeezed between two steel plates (Hertz contacts plate–a, a–b, b–plate) until both break.
-// Fragments leave the test. Prints {"impact": k, "broken": cumulative broken, "total": N} per
+// squeezed between two steel plates (Hertz contacts plate–a, a–b, b–plate) until one of each
+// pair breaks by compression (SPEC §10) and unloads the other. Fragments leave the test. Prints {"impact": k, "broken": cumulative broken, "total": N} per
 // impact and {"squeezed": pairs, "broken": broken, "steps": steps} at the end.
 //
 //   embed --material F --size D --specific-energy E --particles N --impacts K --seed S
@@ -98,18 +98,21 @@ int main(int argc, char** argv) {
     const auto plate_overlap = [&](double f) {
       return std::pow(0.75 * f / (e_pw * std::sqrt(r)), 2.0 / 3.0);
     };
-    std::vector<std::size_t> partner(particles, particles); // particles: none
-    std::vector<std::size_t> firsts;
-    for (std::size_t i = 0, a = particles; i < particles; ++i)
-      if (s[i].alive && a == particles)
+    std::vector<std::size_t> partner(particles, particles), firsts; // particles: none
+    for (std::size_t i = 0, a = particles; i < particles; ++i) {
+      if (!s[i].alive)
+        continue;
+      if (a == particles) {
         a = i;
-      else if (s[i].alive) {
-        partner[a] = i, partner[i] = a, firsts.push_back(a), a = particles;
-        for (const auto& [x, y] : {std::pair(body::particle(a), steel),
-                                   {body::particle(a), body::particle(i)},
-                                   {body::particle(i), steel}})
-          model.on_contact_begin(s, {.first = x, .second = y});
+        continue;
       }
+      partner[a] = i, partner[i] = a, firsts.push_back(a);
+      for (const auto& [x, y] : {std::pair(body::particle(a), steel),
+                                 {body::particle(a), body::particle(i)},
+                                 {body::particle(i), steel}})
+        model.on_contact_begin(s, {.first = x, .second = y});
+      a = particles;
+    }
     // The host's closer: ends the open contacts of the particles it is given (the model runs the
     // cascade); the partner of a broken particle is unloaded: its plate contact ends too.
     struct squeeze_closer {
@@ -129,8 +132,12 @@ int main(int argc, char** argv) {
     } closer{partner, steel};
     const double share = model.compression_share(s, 0, body::particle(1)); // δ_i/δ (SPEC §10)
     const std::size_t before = broken;
-    std::size_t steps = 0, loaded = firsts.size();
-    for (double d_pp = dd; loaded > 0 && steps < 100000; d_pp += dd, ++steps) {
+    const auto loaded = [&] {
+      return std::any_of(firsts.begin(), firsts.end(),
+                         [&](auto a) { return partner[a] != particles; });
+    };
+    std::size_t steps = 0;
+    for (double d_pp = dd; loaded() && steps < 100000; d_pp += dd, ++steps) {
       const double f = force(d_pp), plate = plate_overlap(f) - plate_overlap(force(d_pp - dd));
       for (const auto a : firsts)
         if (partner[a] != particles) // plate share 1, pair share δ_i/δ
@@ -139,8 +146,6 @@ int main(int argc, char** argv) {
                                  dembreak::compression::work(f, plate) +
                                      dembreak::compression::work(f, share * dd));
       apply(model.break_pending(s, closer));
-      loaded = std::size_t(std::count_if(firsts.begin(), firsts.end(),
-                                         [&](auto a) { return partner[a] != particles; }));
     }
     std::printf("{\"squeezed\": %zu, \"broken\": %zu, \"steps\": %zu}\n", firsts.size(),
                 broken - before, steps);
