@@ -1,5 +1,6 @@
 // The minidem engine: particles, bodies, neighbour list, contact law and integrator tied together,
-// and the host side of dembreak (SPEC §9–11, DESIGN "The reference mini-DEM").
+// and the host side of dembreak (SPEC §9–11, DESIGN "The reference mini-DEM"); the members
+// that talk to the breakage model are defined in breakage_host.hpp.
 //
 // One step (velocity Verlet, integrator.hpp), in one parallel region with barriers between the
 // parts (each thread takes the particles of its blocks throughout, a contiguous range sized to
@@ -23,8 +24,9 @@
 //      follows the smallest particle (a fraction of its Rayleigh time, SPEC §9, §13).
 // The particles queued for breakage in a step are replaced by the model's fragments in the next,
 // right after its first kick and drift, in the serial part of 1 (break_pending, which ends their
-// contacts through the engine's closer): as a LAMMPS step does in pre_exchange, so that the
-// parent's force acts on it for that half step and the fragments start from there.
+// contacts through the engine's closer, breakage_host.hpp): as a LAMMPS step does in
+// pre_exchange, so that the parent's force acts on it for that half step and the fragments start
+// from there.
 // Before the first step that has particles, parts 1–3 run once with dt = 0 for the forces F(0)
 // of the first kick (as LAMMPS's setup does): the overlaps of that initial configuration are
 // real contacts. A particle inserted later starts with its weight as its force
@@ -34,8 +36,6 @@
 #pragma once
 
 #include <dembreak/breakage_model.hpp>
-
-#include <omp.h>
 
 #include <algorithm>
 #include <array>
@@ -56,6 +56,7 @@
 #include "law.hpp"
 #include "neighbours.hpp"
 #include "particles.hpp"
+#include "schedule.hpp"
 #include "walls.hpp"
 
 namespace minidem {
@@ -144,13 +145,7 @@ public:
   /// Switches breakage on: one dembreak material per engine material, in the same order.
   /// Call before adding particles.
   void enable_breakage(std::vector<dembreak::material> m, const dembreak::model_options& o,
-                       dembreak::mass_balance::selectable balance = {}) {
-    if (m.size() != materials_.size())
-      throw std::invalid_argument("minidem: one breakage material per material");
-    if (particles_.count() > 0)
-      throw std::logic_error("minidem: enable_breakage before adding particles");
-    model_ = std::make_unique<model_type>(std::move(m), o, balance);
-  }
+                       dembreak::mass_balance::selectable balance = {});
 
   std::size_t add_body(const body& b) {
     if (b.kind == body::shape::sphere && !b.ball.fixed && !(b.ball.mass > 0.0))
@@ -191,21 +186,7 @@ public:
 
   /// Removes a particle between steps: its contacts end (its partners get their energies, it
   /// is not damaged), its mass is lost.
-  void remove_particle(std::size_t id) {
-    if (id >= particles_.slots() || !particles_.alive[id])
-      throw std::out_of_range("minidem: removing a particle that does not exist");
-    if (particles_.state[id].pending)
-      throw std::logic_error("minidem: removing a particle that breaks at the next step");
-    if (model_) {
-      closer c{*this};
-      model_->on_particle_removed(particles_, id, c);
-    } else {
-      end_contacts_of(id, [](const event&) {}); // the totals only
-    }
-    removed_mass_ += particles_.mass[id];
-    particles_.remove(id);
-    structure_changed_ = true;
-  }
+  void remove_particle(std::size_t id);
 
   /// Puts a particle somewhere else between steps, with new velocities; its contacts end first
   /// and its force is its weight until the next step evaluates it.
@@ -243,12 +224,7 @@ public:
   /// Replaces the particles queued for breakage by the model's fragments now. Each step does it
   /// after its first kick and drift (where a LAMMPS step does, in pre_exchange); call it between
   /// steps to count or move particles without the queued ones.
-  void break_pending() {
-    if (model_ && model_->pending() > 0) {
-      closer c{*this};
-      apply(model_->break_pending(particles_, c));
-    }
-  }
+  void break_pending();
 
   void run(std::size_t steps) {
     for (std::size_t k = 0; k < steps; ++k)
@@ -373,53 +349,9 @@ private:
             harmonic(p.radius[e.i], p.radius[e.j]), harmonic(p.mass[e.i], p.mass[e.j])};
   }
 
-  using clock = std::chrono::steady_clock;
+  using clock = schedule::clock;
+  using thread_scratch = schedule::thread_scratch;
   enum status : std::uint8_t { none = 0, began = 1, ended = 2 };
-  enum part : int { serial = 0, phase_1 = 1, phase_2 = 2 }; // of a step, for its errors
-
-  /// f(thread, threads) on `threads` threads.
-  template <class F> static void in_parallel(int threads, const F& f) {
-#pragma omp parallel num_threads(threads)
-    f(std::size_t(omp_get_thread_num()), std::size_t(omp_get_num_threads()));
-  }
-
-  /// A barrier of the step's threads; none on one thread, so that a host may call step() from
-  /// inside a parallel region of its own.
-  static void barrier(std::size_t threads) {
-    if (threads > 1) {
-#pragma omp barrier
-    }
-  }
-
-  /// What one thread's share of the force loop leaves for the serial part of the step.
-  struct alignas(64) thread_scratch { // a cache line of its own: written in the hot loop
-    struct change {
-      std::uint32_t pair;
-      std::uint8_t status;
-      vec3 normal;
-    };
-    std::vector<change> changes;       // contact begins and ends, in pair order
-    std::vector<std::uint32_t> active; // force_block's pairs to evaluate
-    contact_law::batch lanes{};        // force_block's contacts being evaluated
-    std::uint32_t lane_pairs[contact_law::batch::lanes];
-    double displacement2 = 0.0;  // m², largest squared move since the rebuild
-    clock::duration busy{};      // in phases 1 and 2 (balance.hpp)
-    std::exception_ptr error[3]; // of the step's parts: serial, phase_1, phase_2
-    void clear() {
-      changes.clear();
-      displacement2 = 0.0;
-      for (auto& e : error)
-        e = nullptr;
-    }
-    // No exception may leave an OpenMP region.
-    template <class F> void guard(int part, F&& f) {
-      try {
-        f();
-      } catch (...) {
-        error[part] = std::current_exception();
-      }
-    }
-  };
 
   void update_time_step() {
     if (options_.time_step > 0.0) {
@@ -473,9 +405,9 @@ private:
       integrator::kick(particles_, half, b, e);
       integrator::drift(particles_, dt, b, e);
       s.displacement2 = structure_changed_ ? 0.0 : list_.displacement2(particles_, b, e);
-      barrier(nt);
+      schedule::barrier(nt);
       if (t == 0)
-        s.guard(serial, [&] {
+        s.guard(schedule::serial, [&] {
           move_bodies(half, dt);
           break_pending(); // where LAMMPS breaks them too (pre_exchange): after kick and drift
           double d2 = 0.0;
@@ -488,22 +420,22 @@ private:
           if (nt == std::size_t(threads) && nt > 1) // the rebuild may change the blocks
             balance_.split_for(nt, block_pairs_.size() - 1);
         });
-      barrier(nt);
-      if (scratch_[0].error[serial])
+      schedule::barrier(nt);
+      if (scratch_[0].error[schedule::serial])
         return;
       const auto [first, last] = share(block_pairs_.size() - 1);
       const auto start = clock::now();
-      s.guard(phase_1, [&] {
+      s.guard(schedule::phase_1, [&] {
         for (std::size_t k = first; k < last; ++k)
           force_block(k, dt, baseline, s);
       });
       s.busy = clock::now() - start;
-      barrier(nt);
+      schedule::barrier(nt);
       if (std::any_of(scratch_.begin(), scratch_.end(),
-                      [](const auto& o) { return o.error[phase_1]; }))
+                      [](const auto& o) { return o.error[schedule::phase_1]; }))
         return;
       const auto second = clock::now();
-      s.guard(phase_2, [&] {
+      s.guard(schedule::phase_2, [&] {
         for (std::size_t k = first; k < last; ++k)
           finish_block(k, half);
       });
@@ -512,7 +444,7 @@ private:
     if (threads == 1)
       phases(0, 1);
     else
-      in_parallel(threads, phases);
+      schedule::in_parallel(threads, phases);
     for (auto& s : scratch_)
       for (const auto& error : s.error)
         if (error)
@@ -831,89 +763,14 @@ private:
     return none;
   }
 
-  event make_event(const pair_entry& e, const vec3& n) const {
-    return {.first = body_of::particle(e.i),
-            .second =
-                e.with_body ? body_of::geometry(body_stiffness_[e.j]) : body_of::particle(e.j),
-            .normal = n};
-  }
-
-  /// A contact ended: its energies go to the totals and into the event for the model (SPEC §3).
-  event end_event(const pair_entry& e, contact_law::history& h, const vec3& n) {
-    auto ev = make_event(e, n);
-    ev.e_norm = std::max(0.0, h.e_norm);
-    ev.e_tang = std::max(0.0, h.e_tang);
-    ev.overlap = std::max(0.0, h.overlap - h.baseline);
-    dissipated_.normal += ev.e_norm;
-    dissipated_.tangential += ev.e_tang;
-    h.e_norm = h.e_tang = 0.0;
-    return ev;
-  }
-  void report_end(const pair_entry& e, contact_law::history& h, const vec3& n) {
-    const auto ev = end_event(e, h, n);
-    if (model_)
-      model_->on_contact_end(particles_, ev);
-  }
-
-  /// Contact begins and ends in pair order.
-  void process_events() {
-    // In thread order, which is block order: the threads' ranges of blocks are contiguous and
-    // ascending (balance.hpp), so the events' order does not depend on the split.
-    for (const auto& s : scratch_)
-      for (const auto& ch : s.changes) {
-        const auto& e = list_.pairs[ch.pair];
-        if (ch.status == ended)
-          report_end(e, list_.history[ch.pair], ch.normal);
-        else
-          model_->on_contact_begin(particles_, make_event(e, ch.normal));
-      }
-  }
-
-  /// Ends every open contact of particle `id`, each given to `report`, and clears its pairs.
-  template <class Report> void end_contacts_of(std::size_t id, const Report& report) {
-    if (id + 1 >= list_.start.size())
-      return;
-    for (std::uint32_t q = list_.start[id]; q < list_.start[id + 1]; ++q) {
-      const std::uint32_t c = list_.incidence[q] >> 1;
-      auto& h = list_.history[c];
-      if (h.touching())
-        report(end_event(list_.pairs[c], h, contact_normal(list_.pairs[c])));
-    }
-    list_.forget(id);
-  }
-
-  /// The engine as the model's ContactCloser (dembreak/concepts.hpp).
-  struct closer {
-    engine& host;
-    bool close(std::span<const std::size_t> ids, dembreak::contact_sink<std::size_t> sink) {
-      for (const auto id : ids)
-        host.end_contacts_of(id, sink);
-      return !ids.empty();
-    }
-  };
-
-  /// The model's plan applied: parents out, fragments in with their parent's origin.
-  void apply(const dembreak::breakage_plan<std::size_t>& plan) {
-    origins_.clear();
-    for (const auto& f : plan.fragments)
-      origins_.push_back(particles_.origin[f.parent]);
-    for (const auto id : plan.removals)
-      particles_.remove(id);
-    for (std::size_t k = 0; k < plan.fragments.size(); ++k) {
-      const auto& f = plan.fragments[k];
-      const auto id = particles_.insert({.position = f.position,
-                                         .velocity = f.velocity,
-                                         .angular_velocity = f.angular_velocity,
-                                         .radius = 0.5 * f.diameter,
-                                         .density = 0.0,
-                                         .mass = f.mass,
-                                         .material = static_cast<std::uint32_t>(f.material)});
-      particles_.state[id] = f.state;
-      particles_.origin[id] = origins_[k];
-    }
-    broken_ += plan.removals.size();
-    structure_changed_ = true;
-  }
+  // --- the breakage host part (breakage_host.hpp) ---------------------------------------------
+  struct closer;
+  event make_event(const pair_entry& e, const vec3& n) const;
+  event end_event(const pair_entry& e, contact_law::history& h, const vec3& n);
+  void report_end(const pair_entry& e, contact_law::history& h, const vec3& n);
+  void process_events();
+  template <class Report> void end_contacts_of(std::size_t id, const Report& report);
+  void apply(const dembreak::breakage_plan<std::size_t>& plan);
 
   void between_steps() {
     if (options_.bounds) {
@@ -974,3 +831,6 @@ private:
 };
 
 } // namespace minidem
+
+// The engine's members that talk to the breakage model.
+#include "breakage_host.hpp"
