@@ -194,7 +194,10 @@ public:
                 const vec3& angular_velocity) {
     if (id >= particles_.slots() || !particles_.alive[id])
       throw std::out_of_range("minidem: relocating a particle that does not exist");
-    end_contacts_of(id, [&](const event& e) { model_->on_contact_end(particles_, e); });
+    end_contacts_of(id, [&](const event& e) {
+      if (model_)
+        model_->on_contact_end(particles_, e);
+    });
     particles_.position[id] = position;
     particles_.velocity[id] = velocity;
     particles_.angular_velocity[id] = angular_velocity;

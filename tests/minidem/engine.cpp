@@ -60,6 +60,19 @@ TEST_CASE("removing a particle ends its contacts; adding a smaller one shortens 
   CHECK(eng.added_mass() == doctest::Approx(m0 + eng.store().mass[c]));
 }
 
+TEST_CASE("relocating a particle ends its contacts, also without breakage") {
+  engine eng({test_material()}, options(0.5, 0.5, 0.05));
+  const auto a =
+      eng.add_particle({.position = {-radius, 0, 0}, .velocity = {0.5, 0, 0}, .radius = radius});
+  eng.add_particle({.position = {radius, 0, 0}, .velocity = {-0.5, 0, 0}, .radius = radius});
+  eng.run(20);
+  REQUIRE(eng.contacts() == 1);
+  const auto open = eng.dissipated();
+  eng.relocate(a, {-0.1, 0, 0}, vec3::Zero(), vec3::Zero());
+  CHECK(eng.contacts() == 0);
+  CHECK(eng.dissipated().normal == doctest::Approx(open.normal)); // moved from open to ended
+}
+
 TEST_CASE("a contact that begins overlapped starts from its overlap (placement, SPEC §9)") {
   // Two spheres at rest inserted between steps (as fragments are) 1 mm into each other and into
   // a plate: with the baseline no force acts, so they stay at rest; without it the overlap
