@@ -491,6 +491,17 @@ run ${steps}
 """
 
 
+def run_impactor(args, np, d, material, options, steps, integrate="fix I all nve/sphere"):
+    """The IMPACTOR case in folder d with fix dembreak keywords `options`; its output."""
+    data = os.path.join(d, "impactor.data")
+    with open(data, "w") as f:
+        f.write(IMPACTOR_DATA)
+    script = IMPACTOR.replace("${options}", options).replace("${steps}", str(steps)).replace(
+        "fix I all nve/sphere", integrate)
+    return run_lammps(args, np, script, d, {"plugin": args.plugin, "material": material,
+                                            "data": data, "prefix": os.path.join(d, "out")})
+
+
 def impactor(args):
     """A steel ball (a NULL type: geometry for the energy split) at 15 m/s onto three pellets on
     a plate, on 1 and 2 ranks (one rank starts with no atoms): contact counts consistent every
@@ -501,13 +512,8 @@ def impactor(args):
     finals = {}
     for np in args.np_list:
         with tempfile.TemporaryDirectory() as d:
-            data = os.path.join(d, "impactor.data")
-            with open(data, "w") as f:
-                f.write(IMPACTOR_DATA)
-            script = IMPACTOR.replace("${options}", args.options).replace("${steps}", "6000")
-            rows = [r for r in results(run_lammps(args, np, script, d, {
-                "plugin": args.plugin, "material": material, "data": data,
-                "prefix": os.path.join(d, "out")})) if "step" in r]
+            rows = [r for r in results(run_impactor(args, np, d, material, args.options, 6000))
+                    if "step" in r]
             breakages = read_csv(os.path.join(d, "out.breakages.csv"))
             broken = [b["uid"] for b in breakages]
             rules = sorted({b["rule"] for b in breakages})
@@ -538,16 +544,10 @@ def engines(args):
     logs = {}
     for np in args.np_list:
         with tempfile.TemporaryDirectory() as d:
-            data = os.path.join(d, "impactor.data")
-            with open(data, "w") as f:
-                f.write(IMPACTOR_DATA)
             # minidem's impactors translate only: the ball's spin stays 0 here too.
-            script = IMPACTOR.replace("${options}", "mass_balance fines_bank").replace(
-                "${steps}", str(steps)).replace(
-                "fix I all nve/sphere",
-                "group grains type 1\ngroup ball type 2\nfix I grains nve/sphere\nfix J ball nve")
-            run_lammps(args, np, script, d, {"plugin": args.plugin, "material": material,
-                                             "data": data, "prefix": os.path.join(d, "out")})
+            run_impactor(args, np, d, material, "mass_balance fines_bank", steps,
+                         integrate="group grains type 1\ngroup ball type 2\n"
+                                   "fix I grains nve/sphere\nfix J ball nve")
             logs[f"LAMMPS {np} rank(s)"] = read_csv(os.path.join(d, "out.breakages.csv"))
     scenario = os.path.join(args.root, "examples", "scenarios", "impactor_pellets.json")
     with tempfile.TemporaryDirectory() as d:
