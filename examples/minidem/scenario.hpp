@@ -44,7 +44,7 @@
 //                "compression_trigger": "threshold" | "end_of_loading",  (SPEC §10,
 //                compression.hpp)
 //                ...}  besides "enabled", any option of dembreak/io/options.hpp, by the names
-//                of README "Options" (the same as fix dembreak's keywords and dembreak-calc's
+//                of docs/embedding.md (the same as fix dembreak's keywords and dembreak-calc's
 //                flags): c_n, c_t, e_min, k_steel, ratio, classes, t10_step, selection, ...
 // }
 // With "breakage" absent or "enabled": false, minidem is a plain DEM.
