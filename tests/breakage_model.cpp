@@ -234,14 +234,18 @@ TEST_CASE("compression: breaks when ∫F dδ_i reaches Ef·m_p and not before; n
   REQUIRE(plan.removals.size() == 1);
   CHECK(plan.removals[0] == id);
   REQUIRE_FALSE(plan.fragments.empty());
-  Eigen::Vector3d spread = Eigen::Vector3d::Zero(); // of the fragments about the parent's centre
   for (const auto& f : plan.fragments) {
     CHECK(f.parent == id);
     CHECK(f.parent_uid == 77u);
-    spread += (f.position - s.particles[id].position).cwiseAbs();
   }
-  if (plan.fragments.size() <= 3) // the largest lie in the plane ⟂ the deepest contact's normal
-    CHECK(spread.y() == doctest::Approx(0.0).epsilon(1e-12));
+  // The largest fragments (the first packing.in_plane = 3 placed) lie in the plane through the
+  // parent's centre ⟂ the deepest contact's normal, (0, 1, 0), not ⟂ the other's (1, 0, 0).
+  const std::size_t in_plane = std::min<std::size_t>(plan.fragments.size(), 3);
+  for (std::size_t k = 0; k < in_plane; ++k)
+    CHECK(std::abs(plan.fragments[k].position.y() - s.particles[id].position.y()) <= 1e-12);
+  if (in_plane >= 2) // and they do not all lie in the other plane
+    CHECK(std::max(std::abs(plan.fragments[0].position.x() - s.particles[id].position.x()),
+                   std::abs(plan.fragments[1].position.x() - s.particles[id].position.x())) > 1e-6);
   apply_plan(s, plan);
   REQUIRE(model.log().breakages.size() == 1);
   CHECK(model.log().breakages[0].rule == breakage_rule::compression);
