@@ -253,6 +253,66 @@ TEST_CASE("compression: breaks when ∫F dδ_i reaches Ef·m_p and not before; n
   CHECK_FALSE(s.particles[id].alive);
 }
 
+TEST_CASE("compression, stressing_event: E_ef adds the loaders' approach; fragments get credit") {
+  // A particle between a drop weight and an anvil: at the step its E_comp reaches Ef·m_p the
+  // weight still brings K = ½ M v² (J). The default trigger breaks it then with E_ef = E_comp + K
+  // (the event's energy); threshold with E_comp alone. The fragments share K by mass as a credit
+  // that their next loading spends before any of it counts.
+  for (const auto trigger :
+       {compression::trigger::stressing_event, compression::trigger::threshold}) {
+    CAPTURE(compression::name_of(trigger));
+    model_type model({copper_ore()}, {.seed = 5, .min_size = 0.0, .compression_trigger = trigger});
+    vector_store s;
+    const auto id = s.add(20e-3, density);
+    model.on_particle_created(s, id, 31);
+    const double capacity = s.particles[id].state.fracture_energy * s.particles[id].mass;
+    const auto plate = contact_body<std::size_t>::geometry(k_steel);
+    const event e{.first = contact_body<std::size_t>::particle(id), .second = plate};
+    model.on_contact_begin(s, e);
+    model.on_contact_begin(s, e);
+    const double k = 0.5 * 2.1 * 3.0 * 3.0; // a 2.1 kg weight still at 3 m/s
+    model.on_compression(s, id, 0.6 * capacity, k);
+    CHECK(model.pending() == 0u);
+    model.on_compression(s, id, 0.6 * capacity, k);
+    REQUIRE(model.pending() == 1u);
+    struct closer {
+      contact_body<std::size_t> plate;
+      bool close(std::span<const std::size_t> ids, contact_sink<std::size_t> sink) {
+        for (const auto i : ids)
+          for (int n = 0; n < 2; ++n)
+            sink({.first = contact_body<std::size_t>::particle(i), .second = plate});
+        return !ids.empty();
+      }
+    } c{plate};
+    const auto& plan = model.break_pending(s, c);
+    const auto& r = model.log().breakages.at(0);
+    const bool event = trigger == compression::trigger::stressing_event;
+    CHECK(r.absorbed == doctest::Approx(1.2 * capacity).epsilon(1e-14));
+    CHECK(r.capacity == doctest::Approx(capacity).epsilon(1e-14));
+    CHECK(r.e_ef == doctest::Approx(1.2 * capacity + (event ? k : 0.0)).epsilon(1e-14));
+    double credit = 0.0, mass = 0.0;
+    for (const auto& f : plan.fragments)
+      credit += f.state.credit, mass += f.mass;
+    CHECK(credit ==
+          doctest::Approx((event ? k : 0.0) * mass / s.particles[id].mass).epsilon(1e-12));
+    if (!event)
+      continue;
+    // The largest fragment, loaded between two plates: its first work is the credit's.
+    apply_plan(s, plan);
+    const auto f = s.particles.size() - plan.fragments.size();
+    const double own = s.particles[f].state.credit;
+    REQUIRE(own > 0.0);
+    model.on_contact_begin(s, {.first = contact_body<std::size_t>::particle(f), .second = plate});
+    model.on_contact_begin(s, {.first = contact_body<std::size_t>::particle(f), .second = plate});
+    model.on_compression(s, f, 0.25 * own);
+    CHECK(s.particles[f].state.compression_energy == 0.0);
+    CHECK(s.particles[f].state.credit == doctest::Approx(0.75 * own).epsilon(1e-14));
+    model.on_compression(s, f, own);
+    CHECK(s.particles[f].state.credit == 0.0);
+    CHECK(s.particles[f].state.compression_energy == doctest::Approx(0.25 * own).epsilon(1e-12));
+  }
+}
+
 TEST_CASE("compression: on_compression writes one particle's state; nothing below 2 contacts") {
   // Two particles in contact, each also on a plate: the work given to one changes only its E_comp;
   // it is queued exactly when the sum reaches Ef·m_p, with E_ef the E_comp at that step.
@@ -602,7 +662,11 @@ TEST_CASE("the event log writes CSV with a header and one row per event") {
   const std::string damages = damage_csv.str();
   CHECK(breakages.rfind("uid,material,size,mass,e_ef,t10,", 0) == 0);
   CHECK(std::count(breakages.begin(), breakages.end(), '\n') == 2);
-  CHECK(breakages.find(",impact\n") != std::string::npos);
+  // An impact: e_absorbed is its E_ef, the capacity Ef·m_p before it; no time was set.
+  const auto& r = model.log().breakages.at(0);
+  CHECK(r.absorbed == r.e_ef);
+  CHECK(r.capacity <= r.e_ef);
+  CHECK(breakages.find(",impact,0,") != std::string::npos);
   CHECK(std::count(damages.begin(), damages.end(), '\n') == 2);
 
   // take_log hands the records over and starts an empty log; later events go to the new one.

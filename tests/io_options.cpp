@@ -230,7 +230,7 @@ TEST_CASE("bad numbers name the key, the value and the range") {
       {"log_events", "1", "yes", "true or false"},
       {"family_rule", "tilted", "tilted", "one of batch, weighted"},
       {"family_rule", "Batch", 0, "one of batch, weighted"},
-      {"compression_trigger", "end", "end", "one of threshold, end_of_loading"},
+      {"compression_trigger", "end", "end", "one of stressing_event, threshold, end_of_loading"},
       {"mass_balance", "finest", "finest", "one of fines_bank, to_finest, discard"},
       {"selection", "round", "round", "one of nearest, stochastic_rounding"},
   };

@@ -72,9 +72,10 @@ inline void engine::remove_particle(std::size_t id) {
 /// Replaces the particles queued for breakage by the model's fragments now. Each step does it
 /// after its first kick and drift (where a LAMMPS step does, in pre_exchange); call it between
 /// steps to count or move particles without the queued ones.
-inline void engine::break_pending() {
+inline void engine::break_pending(double at) {
   if (model_ && model_->pending() > 0) {
     closer c{*this};
+    model_->set_time(at);
     apply(model_->break_pending(particles_, c));
   }
 }

@@ -226,8 +226,9 @@ public:
 
   /// Replaces the particles queued for breakage by the model's fragments now. Each step does it
   /// after its first kick and drift (where a LAMMPS step does, in pre_exchange); call it between
-  /// steps to count or move particles without the queued ones.
-  void break_pending();
+  /// steps to count or move particles without the queued ones. The log gives them time `at`.
+  void break_pending(double at);
+  void break_pending() { break_pending(time_); }
 
   void run(std::size_t steps) {
     for (std::size_t k = 0; k < steps; ++k)
@@ -412,7 +413,7 @@ private:
       if (t == 0)
         s.guard(schedule::serial, [&] {
           move_bodies(half, dt);
-          break_pending(); // where LAMMPS breaks them too (pre_exchange): after kick and drift
+          break_pending(time_ + dt); // where LAMMPS breaks them (pre_exchange): after the drift
           double d2 = 0.0;
           for (const auto& o : scratch_)
             d2 = std::max(d2, o.displacement2);
@@ -556,6 +557,7 @@ private:
     }
     body_force_.resize(np);
     compression_work_.resize(model_ ? n : 0);
+    approach_.resize(model_ ? n : 0);
   }
 
   /// The blocks of the force loop for the list just built (block_start_, block_of_): with
@@ -633,11 +635,12 @@ private:
     const auto p = arrays_now();
     const std::size_t lo = block_start_[b], hi = block_start_[b + 1];
     double* const work = model_ ? compression_work_.data() : nullptr; // SPEC §10, with breakage
+    double* const approach = model_ ? approach_.data() : nullptr;
     for (std::size_t k = lo; k < hi; ++k) {
       p.force[k] = p.alive[k] ? vec3(p.mass[k] * options_.gravity) : vec3::Zero();
       p.torque[k].setZero();
       if (work)
-        work[k] = 0.0;
+        work[k] = 0.0, approach[k] = 0.0;
     }
     // The pairs to evaluate (see evaluated), found without branches.
     auto& active = out.active;
@@ -677,7 +680,7 @@ private:
           p.torque[e.i][k] += x.lever[k][l];
         }
         if (work) // 0 unless loading: no branch on it, it is unpredictable
-          work[e.i] += x.work_i[l];
+          work[e.i] += x.work_i[l], approach[e.i] += x.approach_i[l];
         if (e.with_body) {
           body_force_[c] = x.at(x.force, l);
         } else if (e.j < hi) {
@@ -686,9 +689,10 @@ private:
             p.torque[e.j][k] += x.lever[k][l];
           }
           if (work)
-            work[e.j] += x.work_j[l];
+            work[e.j] += x.work_j[l], approach[e.j] += x.approach_j[l];
         } else {
-          cross_[cross_slot_[c]] = {x.at(x.force, l), x.at(x.lever, l), x.work_j[l]};
+          cross_[cross_slot_[c]] = {x.at(x.force, l), x.at(x.lever, l), x.work_j[l],
+                                    x.approach_j[l]};
         }
       }
       loaded = 0;
@@ -702,19 +706,20 @@ private:
     const std::size_t lo = block_start_[b], hi = block_start_[b + 1];
     model_type* const model = model_.get();
     for (std::size_t k = lo; k < hi; ++k) {
-      double work = 0.0; // J, of the pairs from earlier blocks (SPEC §10)
+      double work = 0.0, approach = 0.0; // J, of the pairs from earlier blocks (SPEC §10)
       for (std::uint32_t q = cross_start_[k]; q < cross_start_[k + 1]; ++q) {
         auto& r = cross_[q]; // zero unless touching: cleared here for the next step
         p.force[k] -= r.force;
         p.torque[k] += r.lever;
         work += r.work;
+        approach += r.approach;
         r = {};
       }
       p.torque[k] *= -p.radius[k];
       integrator::kick(p, half, k, k + 1);
       // Every particle, also with no work: a step without loading ends a stroke (SPEC §10).
       if (model && p.alive[k])
-        model->on_compression(p, k, compression_work_[k] + work);
+        model->on_compression(p, k, compression_work_[k] + work, approach_[k] + approach);
     }
   }
 
@@ -744,7 +749,8 @@ private:
         return false;
       x.load_body(l, body_constants_[e.j * materials_.size() + p.material[i]], t.normal, t.overlap,
                   harmonic(p.radius[i], t.radius), harmonic(p.mass[i], t.mass),
-                  p.velocity[i] - b.velocity(), p.radius[i] * p.angular_velocity[i]);
+                  p.velocity[i] - b.velocity(), p.radius[i] * p.angular_velocity[i],
+                  std::isinf(t.mass) ? 0.0 : t.mass);
       x.share_i[l] = body_shares_[e.j * materials_.size() + p.material[i]], x.share_j[l] = 0.0;
     }
     x.load_history(l, p.history[c]);
@@ -812,7 +818,7 @@ private:
   // order and clears them.
   struct cross_result {
     vec3 force = vec3::Zero(), lever = vec3::Zero();
-    double work = 0.0;
+    double work = 0.0, approach = 0.0;
   };
   std::vector<std::uint32_t> cross_start_, cross_slot_;
   std::vector<cross_result> cross_;
@@ -821,6 +827,8 @@ private:
   balance::tracker balance_;             // which blocks each thread runs
   std::vector<double> busy_;             // s, per thread: its time in phases 1 and 2
   std::vector<double> compression_work_; // J, per particle this step (SPEC §10), with breakage
+  std::vector<double>
+      approach_; // J, its free loaders' kinetic energy of approach (compression.hpp)
   std::vector<std::uint32_t> body_pairs_;
   std::vector<double> body_stiffness_; // Pa, per body
   std::vector<std::uint64_t> origins_; // apply's scratch: the fragments' origins

@@ -163,24 +163,33 @@ public:
   }
 
   /// This step's compression work of particle `id` (J, finite; a negative sum counts as none: Σ
-  /// over its contacts of compression::work(F_n, compression_share·Δδ), SPEC §10): accumulated
-  /// while it has ≥ 2 contacts; the trigger policy decides whether it breaks. Call every step for
-  /// every particle (the model ignores those with fewer contacts). It writes only `id`'s state and,
-  /// rarely, the queue under a lock: a host may call it concurrently for distinct particles.
-  void on_compression(Store& s, id_type id, double work) {
+  /// over its contacts of compression::work(F_n, compression_share·Δδ), SPEC §10) and the kinetic
+  /// energy of approach of its free loaders (J, ≥ 0: Σ compression::approach_energy; 0 from a host
+  /// that has only displacement-driven loaders): accumulated while it has ≥ 2 contacts, less the
+  /// particle's credit (compression.hpp); the trigger policy decides whether it breaks. Call every
+  /// step for every particle (the model ignores those with fewer contacts). It writes only `id`'s
+  /// state and, rarely, the queue under a lock: a host may call it concurrently for distinct
+  /// particles.
+  void on_compression(Store& s, id_type id, double work, double approach = 0.0) {
     require(std::isfinite(work), "compression work", work, "finite (J)");
+    require(std::isfinite(approach) && approach >= 0.0, "approach energy", approach,
+            "finite and >= 0 (J)");
     auto& st = traits::state(s, id);
     if (st.pending || st.contacts < 2)
       return;
     // A contact force may be slightly tensile at the end of unloading (SPEC §13): no work then.
-    const double w = std::max(work, 0.0);
-    const auto d = trigger_.step(st.compression_energy, w, capacity(s, id, st));
+    const double w = spend_credit(st, std::max(work, 0.0));
+    const double cap = capacity(s, id, st);
+    const auto d = trigger_.step(st.compression_energy, w, approach, cap);
     st.compression_energy = d.compression_energy;
     if (d.breaks) {
       const std::lock_guard lock(queue_mutex_);
-      queue(st, id, d.e_ef, no_normal(), breakage_rule::compression);
+      queue(st, id, d.e_ef, d.compression_energy, cap, no_normal(), breakage_rule::compression);
     }
   }
+
+  /// The simulated time (s) the host is at, for the event log (breakage_record::time).
+  void set_time(double time) noexcept { time_ = time; }
 
   /// Whether particle `id` and `other` are siblings still overlapping (SPEC §9).
   [[nodiscard]] bool is_sibling_contact(Store& s, id_type id, const contact_body<id_type>& other) {
@@ -315,7 +324,9 @@ private:
   struct pending_break {
     std::uint64_t uid;
     id_type id;
-    double e_ef;            // J
+    double e_ef;            // J, the stressing event's energy (t10 is computed from it)
+    double absorbed;        // J, what the particle had absorbed when it was queued
+    double capacity;        // J, its Ef·m_p then
     Eigen::Vector3d normal; // of the breaking contact; zero: of the deepest contact closed
     breakage_rule rule;
     double deepest; // m, the overlap of that contact
@@ -401,9 +412,10 @@ private:
     if (st.contacts > 1)
       return;
     if (!st.pending && st.compression_energy > 0.0) {
-      const auto d = trigger_.unloaded(st.compression_energy, capacity(s, id, st));
+      const double cap = capacity(s, id, st);
+      const auto d = trigger_.unloaded(st.compression_energy, cap);
       if (d.breaks)
-        queue(st, id, d.e_ef, no_normal(), breakage_rule::compression);
+        queue(st, id, d.e_ef, st.compression_energy, cap, no_normal(), breakage_rule::compression);
     }
     st.compression_energy = 0.0;
   }
@@ -428,10 +440,10 @@ private:
     const double k_p = stiffness(s, id);
     const double factor = split_.factor(
         k_p, {.stiffness = o.stiffness, .same_material = o.is_particle && o.material == material});
-    const double e_ef = split_.e_ef(factor, e.e_norm, e.e_tang);
+    const double e_ef = spend_credit(st, split_.e_ef(factor, e.e_norm, e.e_tang));
     const double cap = capacity(s, id, st); // J
     if (e_ef >= cap) {
-      queue(st, id, e_ef, e.normal, breakage_rule::impact);
+      queue(st, id, e_ef, e_ef, cap, e.normal, breakage_rule::impact);
     } else if (e_ef > 0.0) {
       const double x = e_ef / cap;
       const double d = materials_[material].damage.solve(x);
@@ -441,10 +453,18 @@ private:
     }
   }
 
-  void queue(particle_state& st, id_type id, double e_ef, const Eigen::Vector3d& normal,
-             breakage_rule rule) {
+  void queue(particle_state& st, id_type id, double e_ef, double absorbed, double capacity,
+             const Eigen::Vector3d& normal, breakage_rule rule) {
     st.pending = true;
-    pending_.push_back({st.uid, id, e_ef, normal, rule, -std::numeric_limits<double>::infinity()});
+    pending_.push_back({st.uid, id, e_ef, absorbed, capacity, normal, rule,
+                        -std::numeric_limits<double>::infinity()});
+  }
+
+  /// Energy (J) reaching a particle, less what its credit still covers (the credit shrinks by it).
+  static double spend_credit(particle_state& st, double energy) noexcept {
+    const double used = std::min(energy, st.credit);
+    st.credit -= used;
+    return energy - used;
   }
 
   template <class Energy>
@@ -510,6 +530,9 @@ private:
     }
 
     plan_.removals.push_back(p.id);
+    // The event's energy still to arrive (E_ef − absorbed) and the parent's own credit, shared
+    // by mass: what the loaders give the fragments next is this event's (compression.hpp).
+    const double credit = std::max(p.e_ef - p.absorbed, 0.0) + parent.credit;
     mass_balance::exact_sum inserted;
     distribution at{};
     std::array<std::uint64_t, 4> uids{};
@@ -533,6 +556,7 @@ private:
       f.state.uid = uids[j % 4];
       f.state.events = 1;
       f.state.sibling_group = sibling_[j] ? p.uid : 0;
+      f.state.credit = credit * sizes_[j] * sizes_[j] * sizes_[j];
       inserted.add(f.mass);
       plan_.fragments.push_back(f);
     }
@@ -540,7 +564,7 @@ private:
     if (options_.log_events)
       log_.breakages.push_back({p.uid, mat, d, m, p.e_ef, t10, choice.set->t10(), choice.family, n,
                                 std::abs(m - inserted.value() - entry.banked - entry.lost) / m,
-                                max_overlap, stored, p.rule});
+                                max_overlap, stored, p.rule, time_, p.absorbed, p.capacity});
   }
 
   model_options options_;
@@ -554,6 +578,7 @@ private:
   std::vector<pending_break> pending_;
   typename Config::compression_trigger_model trigger_;
   std::mutex queue_mutex_; // on_compression may queue from several threads
+  double time_ = 0.0;      // s, set_time
   breakage_plan<id_type> plan_;
   std::vector<id_type> round_; // the particles whose contacts a round of break_pending ends
   // Scratch buffers of break_pending, kept so that steady state allocates nothing.

@@ -28,7 +28,7 @@
 // |-----------------------------------------|-----------------------------------------|--------------------------------------------|
 // | a particle enters                       | on_particle_created(s, id, uid)         | assigns Ef (SPEC §2)                       |
 // | a contact begins                        | on_contact_begin(s, event)              | counts contacts, sibling contacts (§9)     |
-// | each step, each particle (any thread)   | on_compression(s, id, work)             | E_comp, breaks by the trigger (§10)        |
+// | each step, each particle (any thread)   | on_compression(s, id, work, approach)   | E_comp, breaks by the trigger (§10)        |
 // | a contact ends                          | on_contact_end(s, event)                | split, break test or damage (§3–4)         |
 // | between steps                           | break_pending(s, closer) → plan         | ends the breaking particles' contacts      |
 // |                                         |                                         | (cascade), places fragments, keeps ledger  |
@@ -38,10 +38,13 @@
 // | force of a particle pair                | sibling_force_scale(s, i, other)        | the §9 coefficient, or 1                   |
 // | work of a contact (cacheable)           | compression_share(s, i, other)          | δ_i/δ of §10, 0 for a sibling release      |
 // | whether a pair is siblings              | is_sibling_contact(s, i, other)         | the §9 test                                |
+// | optional, before break_pending          | set_time(t)                             | the time of the events it logs             |
 // clang-format on
 //
-// `work` is Σ over the particle's contacts this step of compression::work(F_n, share·Δδ): the host
-// kit's contact law (host/hertz_mindlin.hpp) computes it. `closer` is the host's ContactCloser:
+// `work` is Σ over the particle's contacts this step of compression::work(F_n, share·Δδ) and
+// `approach` Σ of compression::approach_energy(m_j, v_n, share), the kinetic energy its free
+// loaders still bring (0 for bodies in prescribed motion): the host kit's contact law
+// (host/hertz_mindlin.hpp) computes both. `closer` is the host's ContactCloser:
 // it ends every open contact of the particles it is given and reports each to the model.
 // A domain-decomposed host names a particle it does not own (a ghost) as contact_body::remote.
 #pragma once
@@ -58,9 +61,10 @@ namespace dembreak {
 
 /// What the library keeps per particle (SPEC §11). A host stores it (or uses side_state_store).
 struct particle_state {
-  double fracture_energy = 0.0;       // J/kg, Ef (reduced by damage, §4)
-  double compression_energy = 0.0;    // J, E_comp accumulated under continuous compression (§10)
-  std::uint64_t uid = 0;              // unique id, keys the particle's random streams
+  double fracture_energy = 0.0;    // J/kg, Ef (reduced by damage, §4)
+  double compression_energy = 0.0; // J, E_comp accumulated under continuous compression (§10)
+  double credit = 0.0;   // J, its parent's stressing-event energy still to arrive (compression.hpp)
+  std::uint64_t uid = 0; // unique id, keys the particle's random streams
   std::uint64_t events = 0;           // random-stream counter: draws made for this particle so far
   std::uint64_t sibling_group = 0;    // parent uid while overlapping siblings (§9), else 0
   std::uint32_t contacts = 0;         // contacts now open (on_contact_begin − on_contact_end)

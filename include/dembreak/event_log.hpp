@@ -17,7 +17,7 @@ struct breakage_record {
   std::size_t material;
   double size;                // m
   double mass;                // kg
-  double e_ef;                // J, effective energy (E_comp for compression)
+  double e_ef;                // J, effective energy: the stressing event's (compression.hpp)
   double t10;                 // %, of III.6
   double table_t10;           // %, of the family set used
   std::size_t family;         // index in that set
@@ -26,6 +26,10 @@ struct breakage_record {
   double max_sibling_overlap; // m
   double sibling_energy;      // J, elastic energy stored in sibling overlaps
   breakage_rule rule;
+  double time;     // s, the host's time (breakage_model::set_time) when it was replaced
+  double absorbed; // J, what it had absorbed from its loading contacts then (E_comp, or the
+                   // contact's E_ef for an impact)
+  double capacity; // J, its Ef·m_p then
 };
 
 struct damage_record {
@@ -42,13 +46,14 @@ struct event_log {
 
   void write_breakages_csv(std::ostream& out) const {
     out << "uid,material,size,mass,e_ef,t10,table_t10,family,fragments,mass_error,"
-           "max_sibling_overlap,sibling_energy,rule\n";
+           "max_sibling_overlap,sibling_energy,rule,time,e_absorbed,capacity\n";
     out.precision(17);
     for (const auto& b : breakages)
       out << b.uid << ',' << b.material << ',' << b.size << ',' << b.mass << ',' << b.e_ef << ','
           << b.t10 << ',' << b.table_t10 << ',' << b.family << ',' << b.fragments << ','
           << b.mass_error << ',' << b.max_sibling_overlap << ',' << b.sibling_energy << ','
-          << (b.rule == breakage_rule::impact ? "impact" : "compression") << '\n';
+          << (b.rule == breakage_rule::impact ? "impact" : "compression") << ',' << b.time << ','
+          << b.absorbed << ',' << b.capacity << '\n';
   }
   void write_damages_csv(std::ostream& out) const {
     out << "uid,ratio,damage,fracture_energy\n";

@@ -26,7 +26,7 @@ struct model_options {
   // The energy of a contact between overlapping siblings is the release of their placement
   // overlap (§9): false, it neither breaks nor damages them, nor compresses them (§10).
   bool sibling_energy_breaks = false;
-  compression::trigger compression_trigger = compression::trigger::threshold; // §10
+  compression::trigger compression_trigger = compression::trigger::stressing_event; // §10
   bool log_events = true;                                                     // keep the event log
 
   void validate() const {

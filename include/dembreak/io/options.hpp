@@ -241,9 +241,11 @@ option choice(std::string_view name, Field field,
           "a sibling overlap's release breaks, damages and compresses (SPEC §9)"),
       choice<compression::trigger>(
           "compression_trigger", [](s & x) -> auto& { return x.model.compression_trigger; },
-          {{"threshold", compression::trigger::threshold},
+          {{"stressing_event", compression::trigger::stressing_event},
+           {"threshold", compression::trigger::threshold},
            {"end_of_loading", compression::trigger::end_of_loading}},
-          "break at once (SPEC §10) or when the loading stroke is over (compression.hpp)"),
+          "at Ef·m_p with the stressing event's energy, at Ef·m_p with E_comp (SPEC §10), or when "
+          "the loading stroke is over (compression.hpp)"),
       flag(
           "log_events", [](s & x) -> auto& { return x.model.log_events; },
           "keep the event log of breakages and damage"),

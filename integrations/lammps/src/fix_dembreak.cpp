@@ -76,7 +76,7 @@ double from_bits(std::uint64_t u) {
   return std::bit_cast<double>(u);
 }
 
-// buf[0..7]: the library's state.
+// buf[0..8]: the library's state.
 void pack_state(const dembreak::particle_state& s, double* buf) {
   buf[0] = s.fracture_energy;
   buf[1] = s.compression_energy;
@@ -86,6 +86,7 @@ void pack_state(const dembreak::particle_state& s, double* buf) {
   buf[5] = s.contacts;
   buf[6] = s.sibling_contacts;
   buf[7] = s.pending ? 1.0 : 0.0;
+  buf[8] = s.credit;
 }
 
 dembreak::particle_state unpack_state(const double* buf) {
@@ -98,6 +99,7 @@ dembreak::particle_state unpack_state(const double* buf) {
   s.contacts = static_cast<std::uint32_t>(buf[5]);
   s.sibling_contacts = static_cast<std::uint32_t>(buf[6]);
   s.pending = buf[7] != 0.0;
+  s.credit = buf[8];
   return s;
 }
 
@@ -344,6 +346,7 @@ void FixDembreak::pre_force(int) {
   // minidem counts them; begins and ends within the step count from the next one).
   const int nlocal = atom->nlocal;
   std::fill(work_.begin(), work_.begin() + nlocal, 0.0);
+  std::fill(approach_.begin(), approach_.begin() + nlocal, 0.0);
   for (int i = 0; i < nlocal; i++)
     compressible_[static_cast<std::size_t>(i)] =
         states[static_cast<std::size_t>(i)].contacts >= 2 ? 1 : 0;
@@ -357,7 +360,8 @@ void FixDembreak::end_of_step() {
   try {
     for (int i = 0; i < atom->nlocal; i++)
       if (compressible_[static_cast<std::size_t>(i)] != 0)
-        model_->on_compression(store_, i, work_[static_cast<std::size_t>(i)]);
+        model_->on_compression(store_, i, work_[static_cast<std::size_t>(i)],
+                               approach_[static_cast<std::size_t>(i)]);
   } catch (const std::exception& e) {
     error->one(FLERR, std::string("fix dembreak: ") + e.what());
   }
@@ -446,6 +450,8 @@ void FixDembreak::break_pending() {
                       "put `run 0` before commands such as delete_atoms between runs");
   const dembreak::breakage_plan<int>* plan = nullptr;
   try {
+    model_->set_time(update->atime +
+                     static_cast<double>(update->ntimestep - update->atimestep) * update->dt);
     plan = &model_->break_pending(store_, *this); // SPEC §5–9, the cascade through close()
   } catch (const std::exception& e) {
     error->one(FLERR, std::string("fix dembreak: ") + e.what());
@@ -548,14 +554,14 @@ void FixDembreak::write_files() {
                  atom->rmass[i], s.fracture_energy, atom->x[i][0], atom->x[i][1], atom->x[i][2]});
   }
   std::vector<double> all = gather_rows(world, rows);
-  constexpr int bw = 13;
+  constexpr int bw = 16;
   std::vector<double> brows;
   for (const auto& b : model_->log().breakages)
-    brows.insert(brows.end(),
-                 {from_bits(b.uid), static_cast<double>(b.material), b.size, b.mass, b.e_ef, b.t10,
-                  static_cast<double>(b.fragments), b.mass_error,
-                  b.rule == dembreak::breakage_rule::impact ? 0.0 : 1.0, b.max_sibling_overlap,
-                  b.sibling_energy, b.table_t10, static_cast<double>(b.family)});
+    brows.insert(brows.end(), {from_bits(b.uid), static_cast<double>(b.material), b.size, b.mass,
+                               b.e_ef, b.t10, static_cast<double>(b.fragments), b.mass_error,
+                               b.rule == dembreak::breakage_rule::impact ? 0.0 : 1.0,
+                               b.max_sibling_overlap, b.sibling_energy, b.table_t10,
+                               static_cast<double>(b.family), b.time, b.absorbed, b.capacity});
   std::vector<double> ball = gather_rows(world, brows);
   if (comm->me != 0)
     return;
@@ -581,13 +587,13 @@ void FixDembreak::write_files() {
   std::ofstream b(prefix_ + ".breakages.csv");
   b.precision(17);
   b << "uid,material,size,mass,e_ef,t10,fragments,mass_error,rule,max_sibling_overlap,"
-       "sibling_energy,table_t10,family\n";
+       "sibling_energy,table_t10,family,time,e_absorbed,capacity\n";
   for (const auto r : sorted(ball, bw)) {
     const double* v = &ball[r * bw];
     b << to_bits(v[0]) << ',' << static_cast<int>(v[1]) << ',' << v[2] << ',' << v[3] << ',' << v[4]
       << ',' << v[5] << ',' << static_cast<int>(v[6]) << ',' << v[7] << ','
       << (v[8] == 0.0 ? "impact" : "compression") << ',' << v[9] << ',' << v[10] << ',' << v[11]
-      << ',' << static_cast<long>(v[12]) << '\n';
+      << ',' << static_cast<long>(v[12]) << ',' << v[13] << ',' << v[14] << ',' << v[15] << '\n';
   }
 }
 
@@ -596,6 +602,7 @@ void FixDembreak::write_files() {
 void FixDembreak::grow_arrays(int nmax) {
   states.resize(static_cast<std::size_t>(nmax));
   work_.resize(static_cast<std::size_t>(nmax), 0.0);
+  approach_.resize(static_cast<std::size_t>(nmax), 0.0);
   compressible_.resize(static_cast<std::size_t>(nmax), 0);
 }
 

@@ -60,7 +60,7 @@ public:
   using model_type = dembreak::breakage_model<dembreak_lammps::store, dembreak::selectable_config>;
   using event = dembreak::contact_event<int>;
   using body_type = dembreak::contact_body<int>;
-  static constexpr int state_size = 8; // doubles per atom in exchange and restart buffers
+  static constexpr int state_size = 9; // doubles per atom in exchange and restart buffers
 
   FixDembreak(class LAMMPS*, int, char**);
   ~FixDembreak() override;
@@ -110,6 +110,9 @@ public:
   /// and fix dembreak/wall (zeroed in pre_force); end_of_step hands each sum to the model once
   /// (on_compression). Indices < nlocal only: a ghost's side is counted by its owner.
   [[nodiscard]] double* compression_work() { return work_.data(); }
+  /// The same sums of compression::approach_energy: the kinetic energy of approach of each owned
+  /// atom's free loaders this step (walls, in prescribed motion, bring none).
+  [[nodiscard]] double* compression_approach() { return approach_.data(); }
   /// δ_i/δ of an atom of type ti against one of type tj (SPEC §10, the library's compliance
   /// split; 1 against a NULL type, which is geometry; 0 for a NULL type ti, which never breaks).
   /// Fixed per pair of types, since the stiffness is the material's.
@@ -155,6 +158,7 @@ private:
   bool siblings_exist_ = false;
   bool inserted_at_setup_ = false; // this run's setup broke particles (placement_baseline)
   std::vector<double> work_;       // per atom: this step's compression work (J), SPEC §10
+  std::vector<double> approach_;   // per atom: its loaders' kinetic energy of approach (J)
   std::vector<char> compressible_; // per atom: ≥ 2 contacts at the start of this step
   std::vector<double> shares_;     // (ntypes + 1)²: δ_i/δ by type pair, row ti
   struct queued_event {

@@ -170,7 +170,7 @@ void FixDembreakWall::post_force(int) {
     const int l = loaded;
     lanes.load_body(l, constants_[atom->type[i]], n, overlap, radius[i], rmass[i],
                     vec3(v[i][0], v[i][1], v[i][2]),
-                    radius[i] * vec3(omega[i][0], omega[i][1], omega[i][2]));
+                    radius[i] * vec3(omega[i][0], omega[i][1], omega[i][2]), 0.0); // fixed
     lanes.share_i[l] = work != nullptr ? fix_->wall_share(atom->type[i]) : 0.0;
     lanes.share_j[l] = 0.0;
     lanes.load_history(l, dembreak_lammps::load_history(s, touching));
