@@ -61,43 +61,50 @@ if(DEMBREAK_BUILD_TESTS)
   dembreak_validation_run(fracture_energy fracture_energy)
   dembreak_validation_run(pellet_drops_8m pellet_drops_8m --set "/particles/0/counts=[50,40,1]")
   dembreak_validation_run(pellet_drops_4m2 pellet_drops_4m2 --set "/particles/0/counts=[50,40,1]")
-  # The drop-weight test with the dissertation's 60 particles per energy: its deviation from the
-  # theory (below) is far beyond the binomial noise of 60 particles, and 600 would take ~15 min.
+  # The regime matrix (docs/validation.md), with the library's defaults. The drop-weight test,
+  # 600 particles per energy; run.time 1 ms: every particle has broken by 0.62 ms at 0.25 kWh/t,
+  # and the second millisecond only moves fragments.
   set(kwh_per_t 0.25 0.5 1.0)
   set(joules_per_kg 900 1800 3600) # 1 kWh/t = 3600 J/kg
-  set(dwt_runs "")
+  set(dwt_600 --set "/particles/0/counts=[30,20,1]" --set "/bounds/max=[4.5,3.0,0.3]"
+    --set "/run/time=0.001")
   foreach(kwh joules IN ZIP_LISTS kwh_per_t joules_per_kg)
-    foreach(trigger threshold end_of_loading)
-      dembreak_validation_run(dwt_${kwh}_${trigger} dwt
-        --set "/particles/0/ball/specific_energy=${joules}"
-        --set "/breakage/compression_trigger=\"${trigger}\"")
-      list(APPEND dwt_runs dwt_${kwh}_${trigger})
+    dembreak_validation_run(dwt_${kwh} dwt
+      --set "/particles/0/ball/specific_energy=${joules}" ${dwt_600})
+    add_test(NAME validation.dwt_${kwh}
+      COMMAND ${DEMBREAK_PYTHON3} ${validate} dwt "${validation_dir}/dwt_${kwh}")
+    set_tests_properties(validation.dwt_${kwh} PROPERTIES LABELS validation
+      FIXTURES_REQUIRED validation_dwt_${kwh})
+  endforeach()
+  # Slow single-particle compression between platens: 200 particles of each size at each speed;
+  # after a 0.1 mm gap the platen travels 0.9 mm (20 mm particles) or 0.55 mm (10 mm), more than
+  # the strongest particle needs, and the run lasts that long and 5 % more.
+  set(slow_runs "")
+  set(slow_time_20_0.01 0.105)
+  set(slow_time_20_0.1 0.0105)
+  set(slow_time_10_0.01 0.0683)
+  set(slow_time_10_0.1 0.00683)
+  foreach(speed 0.01 0.1)
+    foreach(size 20 10)
+      if(size EQUAL 20)
+        set(geometry --set "/walls/1/travel=0.0009")
+      else()
+        set(geometry --set "/particles/0/radius=0.005" --set "/particles/0/spacing=0.015"
+          --set "/particles/0/origin=[0.0075,0.0075,0]" --set "/walls/1/point=[0,0,0.0101]"
+          --set "/walls/1/travel=0.00055")
+      endif()
+      set(name slow_${size}mm_${speed})
+      dembreak_validation_run(${name} slow_compression ${geometry}
+        --set "/walls/1/velocity=[0,0,-${speed}]" --set "/run/time=${slow_time_${size}_${speed}}")
+      list(APPEND slow_runs ${name})
     endforeach()
   endforeach()
-  dembreak_validation_run(dwt_1.0_fines_bank dwt --set "/breakage/mass_balance=\"fines_bank\"")
-  list(APPEND dwt_runs dwt_1.0_fines_bank)
-  # The two changes proposed to the SPEC (README): compression_trigger end_of_loading and
-  # family_rule weighted (families.hpp), 600 particles per energy: every sieve, the ledger and,
-  # with the fines bank at 1 kWh/t, the t10 within their bounds. run.time 1 ms instead of 2: every
-  # particle has broken by 0.62 ms at 0.25 kWh/t (0.36 ms at 1 kWh/t), and the second
-  # millisecond only moves fragments.
-  set(dwt_proposed --set "/particles/0/counts=[30,20,1]" --set "/bounds/max=[4.5,3.0,0.3]"
-    --set "/run/time=0.001" --set "/breakage/compression_trigger=\"end_of_loading\""
-    --set "/breakage/family_rule=\"weighted\"")
-  foreach(kwh joules IN ZIP_LISTS kwh_per_t joules_per_kg)
-    dembreak_validation_run(dwt_${kwh}_proposed dwt
-      --set "/particles/0/ball/specific_energy=${joules}" ${dwt_proposed})
-    add_test(NAME validation.dwt_${kwh}_proposed
-      COMMAND ${DEMBREAK_PYTHON3} ${validate} dwt "${validation_dir}/dwt_${kwh}_proposed")
-    set_tests_properties(validation.dwt_${kwh}_proposed PROPERTIES LABELS validation
-      FIXTURES_REQUIRED validation_dwt_${kwh}_proposed)
-  endforeach()
-  dembreak_validation_run(dwt_1.0_fines_bank_proposed dwt ${dwt_proposed}
-    --set "/breakage/mass_balance=\"fines_bank\"")
-  add_test(NAME validation.dwt_1.0_fines_bank_proposed
-    COMMAND ${DEMBREAK_PYTHON3} ${validate} dwt "${validation_dir}/dwt_1.0_fines_bank_proposed")
-  set_tests_properties(validation.dwt_1.0_fines_bank_proposed PROPERTIES LABELS validation
-    FIXTURES_REQUIRED validation_dwt_1.0_fines_bank_proposed)
+  list(TRANSFORM slow_runs PREPEND "${validation_dir}/" OUTPUT_VARIABLE slow_dirs)
+  list(TRANSFORM slow_runs PREPEND "validation_" OUTPUT_VARIABLE slow_fixtures)
+  add_test(NAME validation.slow_compression
+    COMMAND ${DEMBREAK_PYTHON3} ${validate} slow_compression ${slow_dirs})
+  set_tests_properties(validation.slow_compression PROPERTIES LABELS validation
+    FIXTURES_REQUIRED "${slow_fixtures}")
 
   dembreak_validation_run(bed_compression bed_compression)
   add_test(NAME validation.bed_compression
@@ -113,14 +120,4 @@ if(DEMBREAK_BUILD_TESTS)
     FIXTURES_REQUIRED validation_fracture_energy)
   set_tests_properties(validation.pellet_drops PROPERTIES LABELS validation
     FIXTURES_REQUIRED "validation_pellet_drops_8m;validation_pellet_drops_4m2")
-  # The drop-weight test does not meet its bounds (README, "Reproducing the dissertation"):
-  # validate.py exits with 3 when checks fail, and this test expects exactly that, so a crash
-  # still fails it and a fix shows up as a failure to update.
-  list(TRANSFORM dwt_runs PREPEND "${validation_dir}/" OUTPUT_VARIABLE dwt_dirs)
-  list(TRANSFORM dwt_runs PREPEND "validation_" OUTPUT_VARIABLE dwt_fixtures)
-  add_test(NAME validation.dwt_known_deviation
-    COMMAND sh -c "python=$0 validate=$1; shift; \"$python\" \"$validate\" dwt \"$@\"; test $? -eq 3"
-      ${DEMBREAK_PYTHON3} ${validate} ${dwt_dirs})
-  set_tests_properties(validation.dwt_known_deviation PROPERTIES LABELS validation
-    FIXTURES_REQUIRED "${dwt_fixtures}")
 endif()

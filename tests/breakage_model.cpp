@@ -253,6 +253,29 @@ TEST_CASE("compression: breaks when ∫F dδ_i reaches Ef·m_p and not before; n
   CHECK_FALSE(s.particles[id].alive);
 }
 
+TEST_CASE("compression::approach: the loaders' kinetic energy against analytic cases") {
+  // A weight M at v on a particle that moves towards the anvil at u: it closes on the particle at
+  // v − u and the particle on the anvil at u; K = ½ M v², whatever u.
+  for (const double u : {0.0, 0.7, 1.5}) {
+    compression::approach k;
+    k.add_free(2.1, compression::closing_speed(-(3.0 - u)));
+    k.add_prescribed(compression::closing_speed(-u));
+    CHECK(k.kinetic_energy() == doctest::Approx(0.5 * 2.1 * 9.0).epsilon(1e-14));
+  }
+  // Two equal free loaders closing symmetrically at a each: their kinetic energy in their centre
+  // of mass frame, 2 · ½ m a²; a receding contact (v_n > 0) brings nothing.
+  compression::approach two;
+  two.add_free(0.3, compression::closing_speed(-2.0));
+  two.add_free(0.3, compression::closing_speed(-2.0));
+  two.add_free(5.0, compression::closing_speed(+4.0));
+  CHECK(two.kinetic_energy() == doctest::Approx(0.3 * 4.0).epsilon(1e-14));
+  // Platens alone (prescribed motion): displacement-driven, K = 0.
+  compression::approach platens;
+  platens.add_prescribed(0.01);
+  platens.add_prescribed(0.0);
+  CHECK(platens.kinetic_energy() == 0.0);
+}
+
 TEST_CASE("compression, stressing_event: E_ef adds the loaders' approach; fragments get credit") {
   // A particle between a drop weight and an anvil: at the step its E_comp reaches Ef·m_p the
   // weight still brings K = ½ M v² (J). The default trigger breaks it then with E_ef = E_comp + K

@@ -107,6 +107,7 @@ public:
   using model_type = dembreak::breakage_model<particles, dembreak::selectable_config>;
   using event = model_type::event;
   using body_of = dembreak::contact_body<std::size_t>;
+  using approach_sums = dembreak::compression::approach; // a particle's loaders this step
 
   engine(std::vector<material> materials, engine_options options)
       : materials_(std::move(materials)), options_(options), list_(options.skin) {
@@ -159,6 +160,8 @@ public:
     // k = Y/(1 − ν²) of the body, as the model sees geometry (eq. III.4).
     body_stiffness_.push_back(b.elastic.youngs_modulus /
                               (1.0 - b.elastic.poisson_ratio * b.elastic.poisson_ratio));
+    // A free loader's mass for the stressing-event energy; 0: in prescribed motion.
+    body_mass_.push_back(b.kind == body::shape::sphere && !b.ball.fixed ? b.ball.mass : 0.0);
     for (const auto& m : materials_)
       body_constants_.push_back(
           contact_law::pair_constants::make(m.elastic, b.elastic, b.restitution, b.friction));
@@ -635,12 +638,12 @@ private:
     const auto p = arrays_now();
     const std::size_t lo = block_start_[b], hi = block_start_[b + 1];
     double* const work = model_ ? compression_work_.data() : nullptr; // SPEC §10, with breakage
-    double* const approach = model_ ? approach_.data() : nullptr;
+    approach_sums* const approach = model_ ? approach_.data() : nullptr;
     for (std::size_t k = lo; k < hi; ++k) {
       p.force[k] = p.alive[k] ? vec3(p.mass[k] * options_.gravity) : vec3::Zero();
       p.torque[k].setZero();
       if (work)
-        work[k] = 0.0, approach[k] = 0.0;
+        work[k] = 0.0, approach[k] = {};
     }
     // The pairs to evaluate (see evaluated), found without branches.
     auto& active = out.active;
@@ -680,7 +683,10 @@ private:
           p.torque[e.i][k] += x.lever[k][l];
         }
         if (work) // 0 unless loading: no branch on it, it is unpredictable
-          work[e.i] += x.work_i[l], approach[e.i] += x.approach_i[l];
+          work[e.i] += x.work_i[l];
+        approach_sums j_side{}; // the loaders (compression.hpp), with breakage
+        if (work && x.closing[l] > 0.0)
+          j_side = add_loaders(e, l, p, x, approach[e.i]);
         if (e.with_body) {
           body_force_[c] = x.at(x.force, l);
         } else if (e.j < hi) {
@@ -689,10 +695,9 @@ private:
             p.torque[e.j][k] += x.lever[k][l];
           }
           if (work)
-            work[e.j] += x.work_j[l], approach[e.j] += x.approach_j[l];
+            work[e.j] += x.work_j[l], approach[e.j].add(j_side);
         } else {
-          cross_[cross_slot_[c]] = {x.at(x.force, l), x.at(x.lever, l), x.work_j[l],
-                                    x.approach_j[l]};
+          cross_[cross_slot_[c]] = {x.at(x.force, l), x.at(x.lever, l), x.work_j[l], j_side};
         }
       }
       loaded = 0;
@@ -706,21 +711,43 @@ private:
     const std::size_t lo = block_start_[b], hi = block_start_[b + 1];
     model_type* const model = model_.get();
     for (std::size_t k = lo; k < hi; ++k) {
-      double work = 0.0, approach = 0.0; // J, of the pairs from earlier blocks (SPEC §10)
+      double work = 0.0; // J, of the pairs from earlier blocks (SPEC §10)
+      approach_sums loaders = model ? approach_[k] : approach_sums{};
       for (std::uint32_t q = cross_start_[k]; q < cross_start_[k + 1]; ++q) {
         auto& r = cross_[q]; // zero unless touching: cleared here for the next step
         p.force[k] -= r.force;
         p.torque[k] += r.lever;
         work += r.work;
-        approach += r.approach;
+        loaders.add(r.approach);
         r = {};
       }
       p.torque[k] *= -p.radius[k];
       integrator::kick(p, half, k, k + 1);
       // Every particle, also with no work: a step without loading ends a stroke (SPEC §10).
       if (model && p.alive[k])
-        model->on_compression(p, k, compression_work_[k] + work, approach_[k] + approach);
+        model->on_compression(p, k, compression_work_[k] + work, loaders.kinetic_energy());
     }
+  }
+
+  /// Lane l's loaders (compression::approach): i's added to `i_side`, j's returned. A body is a
+  /// free loader if it has a mass (body_mass_), else in prescribed motion.
+  [[gnu::always_inline]] approach_sums add_loaders(const pair_entry& e, int l, const arrays& p,
+                                                   const contact_law::batch& x,
+                                                   approach_sums& i_side) const {
+    const double a = x.closing[l];
+    approach_sums j_side{};
+    if (e.with_body) {
+      if (x.share_i[l] > 0.0 && body_mass_[e.j] > 0.0)
+        i_side.add_free(body_mass_[e.j], a);
+      else if (x.share_i[l] > 0.0)
+        i_side.add_prescribed(a);
+      return j_side;
+    }
+    if (x.share_i[l] > 0.0)
+      i_side.add_free(p.mass[e.j], a);
+    if (x.share_j[l] > 0.0)
+      j_side.add_free(p.mass[e.i], a);
+    return j_side;
   }
 
   /// Puts pair c's contact into lane l; false for a body it neither touches nor touched.
@@ -749,8 +776,7 @@ private:
         return false;
       x.load_body(l, body_constants_[e.j * materials_.size() + p.material[i]], t.normal, t.overlap,
                   harmonic(p.radius[i], t.radius), harmonic(p.mass[i], t.mass),
-                  p.velocity[i] - b.velocity(), p.radius[i] * p.angular_velocity[i],
-                  std::isinf(t.mass) ? 0.0 : t.mass);
+                  p.velocity[i] - b.velocity(), p.radius[i] * p.angular_velocity[i]);
       x.share_i[l] = body_shares_[e.j * materials_.size() + p.material[i]], x.share_j[l] = 0.0;
     }
     x.load_history(l, p.history[c]);
@@ -818,7 +844,8 @@ private:
   // order and clears them.
   struct cross_result {
     vec3 force = vec3::Zero(), lever = vec3::Zero();
-    double work = 0.0, approach = 0.0;
+    double work = 0.0;
+    approach_sums approach{};
   };
   std::vector<std::uint32_t> cross_start_, cross_slot_;
   std::vector<cross_result> cross_;
@@ -827,8 +854,8 @@ private:
   balance::tracker balance_;             // which blocks each thread runs
   std::vector<double> busy_;             // s, per thread: its time in phases 1 and 2
   std::vector<double> compression_work_; // J, per particle this step (SPEC §10), with breakage
-  std::vector<double>
-      approach_; // J, its free loaders' kinetic energy of approach (compression.hpp)
+  std::vector<approach_sums> approach_;  // per particle this step: its loaders (compression.hpp)
+  std::vector<double> body_mass_;        // kg, per body: a free body's mass, 0 in prescribed motion
   std::vector<std::uint32_t> body_pairs_;
   std::vector<double> body_stiffness_; // Pa, per body
   std::vector<std::uint64_t> origins_; // apply's scratch: the fragments' origins

@@ -7,6 +7,7 @@ draws their figures. Each run folder gets validation.json, a list of
   validate.py pellet_drops RUN [RUN...]   IV.2: cumulative broken per impact vs II.7-II.8
   validate.py dwt RUN [RUN...]            IV.3.2: product size distribution vs III.6 + appearance
   validate.py bed_compression RUN         a confined bed under a piston (SPEC §10)
+  validate.py slow_compression RUN [RUN...]  single particles between platens (SPEC §10)
 
 RUN is a folder written by `minidem run` (it holds scenario.json, the scenario as run). The exit
 status is 3 if a checked metric fails (other errors exit with 1 or 2). The theory is
@@ -32,6 +33,8 @@ import theory  # noqa: E402
 KS_ALPHA = 0.01
 SIGMAS = 3.0  # binomial standard deviations (IV.2)
 PSD_POINTS = 3.0  # percentage points (IV.3.2)
+ABSORBED = 1.02  # a compression breakage absorbs at most this times Ef·m_p (SPEC §10)
+HERTZ_WORK = 0.05  # relative: E_comp against the Hertz work of the platens' travel
 T10_POINTS = 2.0
 LEDGER = 1e-12
 
@@ -250,6 +253,96 @@ def dwt(runs):
     return ok
 
 
+def hertz_work(m, wall, radius, travel):
+    """The work (J) of two platens (steel unless the wall says) closing by `travel` on a sphere:
+    each contact takes half, Hertz (SPEC §13): ∫F dδ = (8/15) E* √R δ^(5/2) per contact."""
+    e, nu = m["elastic"]["youngs_modulus"], m["elastic"]["poisson_ratio"]
+    ew, nuw = wall.get("youngs_modulus", 2.1e11), wall.get("poisson_ratio", 0.3)
+    e_star = 1 / ((1 - nu ** 2) / e + (1 - nuw ** 2) / ew)
+    delta = np.maximum(np.asarray(travel, dtype=float), 0.0) / 2
+    return 2 * (8 / 15) * e_star * math.sqrt(radius) * delta ** 2.5
+
+
+def breakages_by_uid(run):
+    return {int(r["uid"]): r for r in rows(run / "breakages.csv")}
+
+
+def slow_compression(runs):
+    """SPEC §10 under displacement-driven loading: single particles on a floor under a platen
+    that moves down at a constant speed by a travel that gives each one more than its Ef·m_p.
+    Every particle whose Ef·m_p the Hertz work of the travel reaches (by 2 %) breaks; none
+    absorbs more than 1.02 Ef·m_p first; what the model summed is the Hertz work of the platen's
+    position then; the first-generation product follows the appearance curve at III.6's t10 for
+    the energy absorbed, within 3 points at every sieve at or above the minimum size."""
+    ok = True
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4.2))
+    for run in runs:
+        s = scenario(run)
+        m = s["material_data"][0]
+        platen = next(w for w in s["walls"] if "velocity" in w)
+        speed = -float(platen["velocity"][2])
+        first, last = snapshots(run)
+        radius = float(first[0]["radius"])
+        d = 2 * radius
+        gap = float(platen["point"][2]) - d
+        travel = min(float(platen["travel"]), speed * float(s["run"]["time"]))
+        cap = {int(r["uid"]): float(r["fracture_energy"]) * float(r["mass"]) for r in first}
+        mass0 = {int(r["uid"]): float(r["mass"]) for r in first}
+        reached = [u for u in cap if hertz_work(m, platen, radius, travel - gap) >= ABSORBED * cap[u]]
+        b = breakages_by_uid(run)
+        broke = [u for u in cap if u in b]
+        name = f"{d * 1e3:g} mm at {speed:g} m/s"
+        checks = [check(f"{name}: particles whose Ef·m_p the travel reaches, not broken",
+                        float(sum(u not in b for u in reached)), 0.0, all(u in b for u in reached)),
+                  check(f"{name}: particles broken (of {len(cap)}; reached {len(reached)})",
+                        float(len(broke)), None, True)]
+        ratio = np.array([float(b[u]["e_absorbed"]) / cap[u] for u in broke])
+        checks.append(check(f"{name}: max e_absorbed / (Ef·m_p)", float(ratio.max()), ABSORBED,
+                            ratio.max() <= ABSORBED))
+        checks.append(check(f"{name}: min e_absorbed / (Ef·m_p)", float(ratio.min()), 1.0,
+                            ratio.min() >= 1.0 - 1e-9))
+        hertz = np.array([hertz_work(m, platen, radius, speed * float(b[u]["time"]) - gap)
+                          for u in broke])
+        e_abs = np.array([float(b[u]["e_absorbed"]) for u in broke])
+        dev = float(np.max(np.abs(e_abs / hertz - 1)))
+        checks.append(check(f"{name}: max |e_absorbed / Hertz work at the platen's position - 1|",
+                            dev, HERTZ_WORK, dev <= HERTZ_WORK))
+        later = sum(u not in cap for u in b)
+        checks.append(check(f"{name}: later-generation breakages (fragments)", float(later), None,
+                            True))
+        # The first generation: the originals' fragments at the end (no fragment broke) against
+        # the appearance curve at III.6's t10 for each parent's absorbed specific energy.
+        x = 2 ** (-0.25 * np.arange(1, 9))  # class edges down to the minimum size, 1/4
+        minimum = s["breakage"].get("min_relative_size", 0.0)
+        x = x[x >= minimum * (1 - 1e-9)]
+        total = sum(mass0[u] for u in broke)
+        th = sum(mass0[u] * theory.passing(m, theory.t10(m, d, float(b[u]["e_absorbed"]) / mass0[u]),
+                                           x) for u in broke) / total
+        kept = np.zeros_like(x)
+        for r in last:
+            if int(r["origin"]) in b and int(r["uid"]) not in cap:
+                kept += float(r["mass"]) * (2 * float(r["radius"]) / d >= x * (1 - 1e-9))
+        sim = 100 * (1 - kept / total)
+        for xi, si, ti in zip(x, sim, th):
+            checks.append(check(f"{name}: first generation passing at {xi:.3f} d, minidem "
+                                f"{si:.2f} %, theory {ti:.2f} %; |difference| (points)",
+                                abs(si - ti), PSD_POINTS, later == 0 and abs(si - ti) <= PSD_POINTS))
+        checks.append(ledger_check(run))
+        ok &= finish(run, checks)
+        a1.hist(ratio, bins=30, histtype="step", label=name)
+        line = a2.plot(x, th, lw=1.5, label=f"theory, {name}")[0]
+        a2.plot(x, sim, "o", color=line.get_color(), label=f"minidem, {name}")
+    a1.axvline(ABSORBED, color="k", ls=":", label="bound")
+    a1.set(xlabel="e_absorbed / (Ef·m_p) at breakage", ylabel="breakages")
+    a1.legend(fontsize=7)
+    a2.set(xscale="log", yscale="log", xlabel="size / parent size",
+           ylabel="cumulative passing (%)", title="first-generation fragments")
+    a2.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(runs[0] / "slow_compression.png", dpi=110)
+    return ok
+
+
 def bed_compression(run):
     """SPEC §10 in a bed: no particle breaks before the piston force reaches a lower bound F* of
     the first-break force; nothing leaves the box; no NaN. F*: a particle's E_comp is at most the
@@ -322,14 +415,16 @@ def bed_compression(run):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
-    ap.add_argument("case", choices=["fracture_energy", "pellet_drops", "dwt", "bed_compression"])
+    ap.add_argument("case", choices=["fracture_energy", "pellet_drops", "dwt", "bed_compression",
+                                     "slow_compression"])
     ap.add_argument("runs", nargs="+", type=Path)
     a = ap.parse_args()
     if a.case in ("fracture_energy", "bed_compression"):
         case = {"fracture_energy": fracture_energy, "bed_compression": bed_compression}[a.case]
         ok = all([case(r) for r in a.runs])
     else:
-        ok = {"pellet_drops": pellet_drops, "dwt": dwt}[a.case](a.runs)
+        ok = {"pellet_drops": pellet_drops, "dwt": dwt,
+              "slow_compression": slow_compression}[a.case](a.runs)
     sys.exit(0 if ok else 3)
 
 

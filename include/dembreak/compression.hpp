@@ -6,12 +6,11 @@
 // which E_ef (the energy t10 is computed from).
 //
 // A stressing event (docs/stressing_events.md) is one loading of a particle between bodies. Its
-// energy is what the particle absorbs in it: the work done on it so far, E_comp, and — when the
-// loaders are free bodies still approaching — their kinetic energy of approach, K = Σ ½ m_j v_n,j²
-// over its loading contacts with free bodies (bodies in prescribed motion bring none: they are
-// displacement-driven, and what they deliver is absorbed as it comes). An energy-limited loader
-// (a drop weight, a mill ball) gives up K as well once the particle breaks; a displacement-driven
-// one (a platen, a jaw, a piston) has given what the particle absorbed.
+// energy is what the particle absorbs in it: the work done on it so far, E_comp, and the kinetic
+// energy K its free loaders still bring (struct approach): an energy-limited loader (a drop
+// weight, a mill ball) gives up K as well once the particle breaks; bodies in prescribed motion (a
+// platen, a jaw, a piston) are displacement-driven and bring none: what they deliver is absorbed
+// as it comes.
 //
 // The CompressionTrigger concept, with t a const T, e the particle's E_comp before this step (J),
 // w this step's work (J, ≥ 0), k the kinetic energy of approach of its free loaders this step (J,
@@ -138,13 +137,37 @@ static_assert(CompressionTrigger<stressing_event> && CompressionTrigger<threshol
   return normal_force * std::max(0.0, share_change);
 }
 
-/// A loader's kinetic energy of approach, ½ m_j v_n² (J) while it closes in (v_n < 0, v_n the
-/// normal relative velocity, negative when approaching), for a free body of mass m_j; 0 for a
-/// body in prescribed motion (give m_j = 0) and for a contact that does not compress (share 0).
-[[nodiscard]] inline double approach_energy(double loader_mass, double normal_velocity,
-                                            double share) {
-  const double v = std::min(normal_velocity, 0.0);
-  return share > 0.0 ? 0.5 * loader_mass * v * v : 0.0;
+/// K, the kinetic energy a particle's free loaders still bring (J), from its loading contacts of
+/// one step. Each contact that compresses it (share > 0) closes at a = max(0, −v_n) (m/s, v_n the
+/// normal relative velocity, negative when approaching). A free loader j (mass m_j) closes on the
+/// particle's backing — the bodies in prescribed motion it is pressed against, which it
+/// approaches at b, the largest a of those contacts — at a_j + b, so
+///   K = Σ_j ½ m_j (a_j + b)² = energy + b·momentum + ½ b²·mass,
+/// over the free loaders (mass = Σ m_j, momentum = Σ m_j a_j, energy = Σ ½ m_j a_j²). A drop
+/// weight on a particle on an anvil gives ½ M v², v its speed, however fast the particle itself
+/// moves; two equal free loaders closing symmetrically give their kinetic energy in their centre of
+/// mass frame; a particle between bodies in prescribed motion only, 0.
+struct approach {
+  double mass = 0.0, momentum = 0.0, energy = 0.0, backing = 0.0;
+
+  /// A contact with a free loader of mass m (kg) closing at a (m/s).
+  void add_free(double m, double a) noexcept {
+    mass += m, momentum += m * a, energy += 0.5 * m * a * a;
+  }
+  /// A contact with a body in prescribed motion closing at a (m/s).
+  void add_prescribed(double a) noexcept { backing = std::max(backing, a); }
+  void add(const approach& o) noexcept {
+    mass += o.mass, momentum += o.momentum, energy += o.energy;
+    backing = std::max(backing, o.backing);
+  }
+  [[nodiscard]] double kinetic_energy() const noexcept {
+    return energy + backing * momentum + 0.5 * backing * backing * mass;
+  }
+};
+
+/// A contact's closing speed a = max(0, −v_n) (m/s).
+[[nodiscard]] inline double closing_speed(double normal_velocity) noexcept {
+  return std::max(-normal_velocity, 0.0);
 }
 
 } // namespace dembreak::compression

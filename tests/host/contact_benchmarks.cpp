@@ -64,7 +64,7 @@ struct two_body {
       lanes.load_pair(0, constants, a.x - b.x, a.r, b.r, a.m, b.m, a.v - b.v, a.r * a.w + b.r * b.w,
                       1.0);
     else
-      lanes.load_body(0, constants, {0, 0, 1}, a.r - a.x.z(), a.r, a.m, a.v, a.r * a.w, 0.0);
+      lanes.load_body(0, constants, {0, 0, 1}, a.r - a.x.z(), a.r, a.m, a.v, a.r * a.w);
     lanes.load_history(0, h);
     law::evaluate(lanes, step, false);
     lanes.store_history(0, h);

@@ -72,8 +72,8 @@ static_assert(sizeof(history) == 80, "the history is what a dense bed streams: k
 struct batch {
   static constexpr int lanes = 8;
   // Geometry. A particle pair (is_pair = 1): d = x_i − x_j, the radii and masses of i and j; a
-  // body (is_pair = 0): d = the unit normal from the body to i, R* and m* in r_i and m_i, the
-  // body's own mass in m_j (0 in prescribed motion) and the overlap.
+  // body (is_pair = 0): d = the unit normal from the body to i, R* and m* in r_i and m_i, and
+  // the overlap.
   alignas(64) double dx[lanes], dy[lanes], dz[lanes], is_pair[lanes], body_overlap[lanes];
   double r_i[lanes], r_j[lanes], m_i[lanes], m_j[lanes];
   double vx[lanes], vy[lanes], vz[lanes]; // m/s, v_i − v_j (or − the body's) at t + dt/2
@@ -90,9 +90,9 @@ struct batch {
   double e_norm[lanes], e_tang[lanes], overlap[lanes], baseline[lanes], touching[lanes];
   // Out, by component: the force on i (−force on j), the lever n × F (the torque on either
   // body is −R n × F), and the unit normal from j to i; the bodies' dE_comp (SPEC §10) and the
-  // kinetic energy of approach of each one's loader (compression::approach_energy).
+  // contact's closing speed (compression::closing_speed, 0 when open: for compression::approach).
   double force[3][lanes], lever[3][lanes], normal[3][lanes], work_i[lanes], work_j[lanes];
-  double approach_i[lanes], approach_j[lanes];
+  double closing[lanes];
 
   /// Lane l: particles i and j, d = x_i − x_j, v = v_i − v_j, w = R_i ω_i + R_j ω_j, `scale` on
   /// the normal force (SPEC §9 siblings).
@@ -103,11 +103,11 @@ struct batch {
     load_common(l, c, v, w, scale_);
   }
   /// Lane l: particle i and a body, the unit normal from the body to i, the overlap, R* and m*,
-  /// v = v_i − v_body, w = R_i ω_i, the body's mass (0: in prescribed motion).
+  /// v = v_i − v_body, w = R_i ω_i.
   void load_body(int l, const pair_constants& c, const vec3& normal, double overlap_, double r_star,
-                 double m_star, const vec3& v, const vec3& w, double body_mass) {
+                 double m_star, const vec3& v, const vec3& w) {
     dx[l] = normal.x(), dy[l] = normal.y(), dz[l] = normal.z(), is_pair[l] = 0.0;
-    body_overlap[l] = overlap_, r_i[l] = r_star, m_i[l] = m_star, m_j[l] = body_mass;
+    body_overlap[l] = overlap_, r_i[l] = r_star, m_i[l] = m_star;
     load_common(l, c, v, w, 1.0);
   }
   void load_history(int l, const history& h) {
@@ -239,10 +239,7 @@ evaluate(batch& b, double dt, bool baseline) {
     // SPEC §10: dE_comp = F_n·max(0, δ_i(t) − δ_i(t − dt)), F_n + F_nd.
     b.work_i[l] = dembreak::compression::work(fnc, b.share_i[l] * change);
     b.work_j[l] = dembreak::compression::work(fnc, b.share_j[l] * change);
-    // The loaders' kinetic energy of approach: j's for i (the body's mass for a body), i's for j.
-    const double v_in = closed ? 0.0 : v_n;
-    b.approach_i[l] = dembreak::compression::approach_energy(b.m_j[l], v_in, b.share_i[l]);
-    b.approach_j[l] = dembreak::compression::approach_energy(b.m_i[l], v_in, b.share_j[l]);
+    b.closing[l] = closed ? 0.0 : dembreak::compression::closing_speed(v_n);
   }
 }
 

@@ -346,7 +346,7 @@ void FixDembreak::pre_force(int) {
   // minidem counts them; begins and ends within the step count from the next one).
   const int nlocal = atom->nlocal;
   std::fill(work_.begin(), work_.begin() + nlocal, 0.0);
-  std::fill(approach_.begin(), approach_.begin() + nlocal, 0.0);
+  std::fill(approach_.begin(), approach_.begin() + nlocal, dembreak::compression::approach{});
   for (int i = 0; i < nlocal; i++)
     compressible_[static_cast<std::size_t>(i)] =
         states[static_cast<std::size_t>(i)].contacts >= 2 ? 1 : 0;
@@ -361,7 +361,7 @@ void FixDembreak::end_of_step() {
     for (int i = 0; i < atom->nlocal; i++)
       if (compressible_[static_cast<std::size_t>(i)] != 0)
         model_->on_compression(store_, i, work_[static_cast<std::size_t>(i)],
-                               approach_[static_cast<std::size_t>(i)]);
+                               approach_[static_cast<std::size_t>(i)].kinetic_energy());
   } catch (const std::exception& e) {
     error->one(FLERR, std::string("fix dembreak: ") + e.what());
   }
@@ -602,7 +602,7 @@ void FixDembreak::write_files() {
 void FixDembreak::grow_arrays(int nmax) {
   states.resize(static_cast<std::size_t>(nmax));
   work_.resize(static_cast<std::size_t>(nmax), 0.0);
-  approach_.resize(static_cast<std::size_t>(nmax), 0.0);
+  approach_.resize(static_cast<std::size_t>(nmax));
   compressible_.resize(static_cast<std::size_t>(nmax), 0);
 }
 

@@ -110,9 +110,9 @@ public:
   /// and fix dembreak/wall (zeroed in pre_force); end_of_step hands each sum to the model once
   /// (on_compression). Indices < nlocal only: a ghost's side is counted by its owner.
   [[nodiscard]] double* compression_work() { return work_.data(); }
-  /// The same sums of compression::approach_energy: the kinetic energy of approach of each owned
-  /// atom's free loaders this step (walls, in prescribed motion, bring none).
-  [[nodiscard]] double* compression_approach() { return approach_.data(); }
+  /// The same for each owned atom's loaders (compression::approach: atoms are free loaders,
+  /// walls in prescribed motion), for the stressing event's energy.
+  [[nodiscard]] dembreak::compression::approach* compression_approach() { return approach_.data(); }
   /// δ_i/δ of an atom of type ti against one of type tj (SPEC §10, the library's compliance
   /// split; 1 against a NULL type, which is geometry; 0 for a NULL type ti, which never breaks).
   /// Fixed per pair of types, since the stiffness is the material's.
@@ -158,7 +158,7 @@ private:
   bool siblings_exist_ = false;
   bool inserted_at_setup_ = false; // this run's setup broke particles (placement_baseline)
   std::vector<double> work_;       // per atom: this step's compression work (J), SPEC §10
-  std::vector<double> approach_;   // per atom: its loaders' kinetic energy of approach (J)
+  std::vector<dembreak::compression::approach> approach_; // per atom: its loaders this step
   std::vector<char> compressible_; // per atom: ≥ 2 contacts at the start of this step
   std::vector<double> shares_;     // (ntypes + 1)²: δ_i/δ by type pair, row ti
   struct queued_event {

@@ -149,8 +149,10 @@ void FixDembreakWall::post_force(int) {
       if (!setup || !touching)
         dembreak_lammps::store_lane(lanes, l, s);
       s[slot_size - 1] = 1.0;
-      if (work != nullptr) // SPEC §10: the full overlap against geometry
+      if (work != nullptr && lanes.share_i[l] > 0.0) { // SPEC §10: the whole overlap
         work[i] += lanes.work_i[l];
+        fix_->compression_approach()[i].add_prescribed(lanes.closing[l]); // a fixed wall
+      }
       for (int k = 0; k < 3; ++k) {
         f[i][k] += lanes.force[k][l];
         torque[i][k] -= radius[i] * lanes.lever[k][l];
@@ -170,7 +172,7 @@ void FixDembreakWall::post_force(int) {
     const int l = loaded;
     lanes.load_body(l, constants_[atom->type[i]], n, overlap, radius[i], rmass[i],
                     vec3(v[i][0], v[i][1], v[i][2]),
-                    radius[i] * vec3(omega[i][0], omega[i][1], omega[i][2]), 0.0); // fixed
+                    radius[i] * vec3(omega[i][0], omega[i][1], omega[i][2]));
     lanes.share_i[l] = work != nullptr ? fix_->wall_share(atom->type[i]) : 0.0;
     lanes.share_j[l] = 0.0;
     lanes.load_history(l, dembreak_lammps::load_history(s, touching));

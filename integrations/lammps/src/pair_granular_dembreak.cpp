@@ -189,7 +189,7 @@ void PairGranularDembreak::compute(int eflag, int vflag) {
   // This step's compression work per owned atom (SPEC §10), zeroed in fix dembreak's pre_force,
   // added to by this loop and fix dembreak/wall, handed to the model at the end of the step.
   double* work = fix_ != nullptr && !setup ? fix_->compression_work() : nullptr;
-  double* approach = work != nullptr ? fix_->compression_approach() : nullptr;
+  auto* approach = work != nullptr ? fix_->compression_approach() : nullptr;
   const double* shares = fix_ != nullptr ? fix_->overlap_shares() : nullptr;
   const int nshares = atom->ntypes + 1;
   const bool siblings = fix_ != nullptr && fix_->siblings_exist(); // SPEC §9, fixed in a step
@@ -233,10 +233,16 @@ void PairGranularDembreak::compute(int eflag, int vflag) {
       // SPEC §10: each owned side's work, summed per atom (fix dembreak hands the sums to the
       // model at the end of the step). A ghost's side is counted by its owner, where the pair is
       // computed too (newton off).
+      // Each side's free loader is the other atom (compression::approach).
       if (work != nullptr) {
-        work[i] += lanes.work_i[l], approach[i] += lanes.approach_i[l];
-        if (j < nlocal)
-          work[j] += lanes.work_j[l], approach[j] += lanes.approach_j[l];
+        work[i] += lanes.work_i[l];
+        if (lanes.share_i[l] > 0.0)
+          approach[i].add_free(rmass[j], lanes.closing[l]);
+        if (j < nlocal) {
+          work[j] += lanes.work_j[l];
+          if (lanes.share_j[l] > 0.0)
+            approach[j].add_free(rmass[i], lanes.closing[l]);
+        }
       }
       // Force and torque on i (and, newton off, on j only when j is owned).
       for (int k = 0; k < 3; k++) {
