@@ -313,26 +313,33 @@ TEST_CASE("compression, stressing_event: E_ef adds the loaders' approach; fragme
     CHECK(r.absorbed == doctest::Approx(1.2 * capacity).epsilon(1e-14));
     CHECK(r.capacity == doctest::Approx(capacity).epsilon(1e-14));
     CHECK(r.e_ef == doctest::Approx(1.2 * capacity + (event ? k : 0.0)).epsilon(1e-14));
-    double credit = 0.0, mass = 0.0;
     for (const auto& f : plan.fragments)
-      credit += f.state.credit, mass += f.mass;
-    CHECK(credit ==
-          doctest::Approx((event ? k : 0.0) * mass / s.particles[id].mass).epsilon(1e-12));
+      CHECK(f.state.credit == doctest::Approx(event ? k : 0.0).epsilon(1e-14));
     if (!event)
       continue;
-    // The largest fragment, loaded between two plates: its first work is the credit's.
+    // The largest fragment, loaded between two plates: in this first stroke it breaks at
+    // Ef·m_p + credit, with E_ef less the credit; another one's credit expires with its stroke.
     apply_plan(s, plan);
     const auto f = s.particles.size() - plan.fragments.size();
-    const double own = s.particles[f].state.credit;
-    REQUIRE(own > 0.0);
-    model.on_contact_begin(s, {.first = contact_body<std::size_t>::particle(f), .second = plate});
-    model.on_contact_begin(s, {.first = contact_body<std::size_t>::particle(f), .second = plate});
-    model.on_compression(s, f, 0.25 * own);
-    CHECK(s.particles[f].state.compression_energy == 0.0);
-    CHECK(s.particles[f].state.credit == doctest::Approx(0.75 * own).epsilon(1e-14));
-    model.on_compression(s, f, own);
-    CHECK(s.particles[f].state.credit == 0.0);
-    CHECK(s.particles[f].state.compression_energy == doctest::Approx(0.25 * own).epsilon(1e-12));
+    const double cap_f = s.particles[f].state.fracture_energy * s.particles[f].mass;
+    const auto body = contact_body<std::size_t>::particle;
+    for (const auto i : {f, f + 1})
+      for (int n = 0; n < 2; ++n)
+        model.on_contact_begin(s, {.first = body(i), .second = plate});
+    model.on_compression(s, f, cap_f);
+    CHECK(model.pending() == 0u);
+    model.on_compression(s, f, 0.999 * k);
+    CHECK(model.pending() == 0u);
+    model.on_compression(s, f, 0.002 * k);
+    REQUIRE(model.pending() == 1u);
+    model.on_compression(s, f + 1, 0.5 * k);
+    for (int n = 0; n < 2; ++n)
+      model.on_contact_end(s, {.first = body(f + 1), .second = plate});
+    CHECK(s.particles[f + 1].state.credit == 0.0);
+    model.break_pending(s, c);
+    const auto& g = model.log().breakages.at(1);
+    CHECK(g.e_ef == doctest::Approx(cap_f + 0.001 * k).epsilon(1e-12));
+    CHECK(g.capacity == doctest::Approx(cap_f + k).epsilon(1e-14));
   }
 }
 

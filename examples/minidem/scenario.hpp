@@ -41,8 +41,8 @@
 //                keep the class means (families.hpp; family_batch_size not allowed)
 //                "mass_balance": "fines_bank" | "to_finest" | "discard",
 //                "keep_surplus": false,  true: a family heavier than its parent is kept (SPEC §8)
-//                "compression_trigger": "threshold" | "end_of_loading",  (SPEC §10,
-//                compression.hpp)
+//                "compression_trigger": "stressing_event" | "threshold" | "end_of_loading",
+//                (SPEC §10, docs/stressing_events.md)
 //                ...}  besides "enabled", any option of dembreak/io/options.hpp, by the names
 //                of docs/embedding.md (the same as fix dembreak's keywords and dembreak-calc's
 //                flags): c_n, c_t, e_min, k_steel, ratio, classes, t10_step, selection, ...

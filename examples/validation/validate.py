@@ -189,7 +189,11 @@ def pellet_drops(runs):
     return ok
 
 
-def dwt(runs):
+def dwt(runs, band=False):
+    """IV.3.2 against Σ m_i F(E; d_i) P(x; t10(E, d_i)) / Σ m_i at every sieve above the finest
+    class: within PSD_POINTS, or with `band` within the larger of that and 3 standard errors of
+    the mean over the particles (each particle's own passing; its missing mass — fines, lost —
+    counted as passing), for runs too small for a fixed bound."""
     ok = True
     fig, ax = plt.subplots(figsize=(6.4, 4.6))
     for run in runs:
@@ -213,9 +217,20 @@ def dwt(runs):
         product = summary["particles"] + summary["fines"]  # sieved: what is there at the end
         sim = 100 * (sim + summary["fines"]) / product  # banked fines are below the smallest sieve
         kwh = energy / 3600
+        bounds = np.full_like(x, PSD_POINTS)
+        if band:  # 3 standard errors of the mass-weighted mean of the particles' own passing
+            kept = defaultdict(lambda: np.zeros_like(x))
+            for r in last:
+                u = int(r["origin"])
+                kept[u] += float(r["mass"]) * (2 * float(r["radius"]) / size[u] >= x * (1 - 1e-9))
+            own = np.array([100 * (1 - kept[u] / mass0[u]) for u in size])
+            w = np.array([mass0[u] for u in size]) / total
+            var = (w[:, None] * (own - (w[:, None] * own).sum(0)) ** 2).sum(0)
+            se = np.sqrt(var / (1 / (w ** 2).sum()))
+            bounds = np.maximum(bounds, 3 * se)
         checks = [check(f"{kwh:g} kWh/t: passing at {xi:.3f} d, minidem {si:.2f} %, theory {ti:.2f} %;"
-                        " |difference| (points)", abs(si - ti), PSD_POINTS, abs(si - ti) <= PSD_POINTS)
-                  for xi, si, ti in zip(x[:-1], sim[:-1], th[:-1])]  # above the finest class
+                        " |difference| (points)", abs(si - ti), bi, abs(si - ti) <= bi)
+                  for xi, si, ti, bi in zip(x[:-1], sim[:-1], th[:-1], bounds[:-1])]  # above the finest class
         breaks = [r for r in rows(run / "breakages.csv") if int(r["uid"]) in size]
         rule = defaultdict(int)
         for r in breaks:
@@ -389,6 +404,18 @@ def bed_compression(run):
               abs(summary["mass"]["lost"]) <= LEDGER * summary["mass"]["initial"]),
         check("non-finite values in the last snapshot", float(not finite), 0.0, finite),
         ledger_check(run)]
+    # SPEC §10: a compression breakage replaces its particle before it absorbs more than
+    # 1.02 Ef·m_p (its capacity then, damage included: the log's); impacts break at a contact's end.
+    breaks = rows(run / "breakages.csv")
+    for rule in ("compression", "impact"):
+        ratio = [float(r["e_absorbed"]) / float(r["capacity"]) for r in breaks if r["rule"] == rule]
+        checks.append(check(f"{rule} breakages", float(len(ratio)), None, True))
+        if ratio and rule == "compression":
+            checks.append(check("max e_absorbed / (Ef·m_p) of a compression breakage", max(ratio),
+                                ABSORBED, max(ratio) <= ABSORBED))
+        elif ratio:
+            checks.append(check("max e_absorbed / (Ef·m_p) of an impact breakage (at the contact's "
+                                "end)", max(ratio), None, True))
     ok = finish(run, checks)
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4.2))
     n0 = len(first)
@@ -418,12 +445,14 @@ def main():
     ap.add_argument("case", choices=["fracture_energy", "pellet_drops", "dwt", "bed_compression",
                                      "slow_compression"])
     ap.add_argument("runs", nargs="+", type=Path)
+    ap.add_argument("--band", action="store_true",
+                    help="dwt: bound each sieve by max(3 points, 3 standard errors over the particles)")
     a = ap.parse_args()
     if a.case in ("fracture_energy", "bed_compression"):
         case = {"fracture_energy": fracture_energy, "bed_compression": bed_compression}[a.case]
         ok = all([case(r) for r in a.runs])
     else:
-        ok = {"pellet_drops": pellet_drops, "dwt": dwt,
+        ok = {"pellet_drops": pellet_drops, "dwt": lambda r: dwt(r, a.band),
               "slow_compression": slow_compression}[a.case](a.runs)
     sys.exit(0 if ok else 3)
 

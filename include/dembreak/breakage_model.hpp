@@ -165,8 +165,9 @@ public:
   /// This step's compression work of particle `id` (J, finite; a negative sum counts as none: Σ
   /// over its contacts of compression::work(F_n, compression_share·Δδ), SPEC §10) and the kinetic
   /// energy of approach of its free loaders (J, ≥ 0: Σ compression::approach_energy; 0 from a host
-  /// that has only displacement-driven loaders): accumulated while it has ≥ 2 contacts, less the
-  /// particle's credit (compression.hpp); the trigger policy decides whether it breaks. Call every
+  /// that has only displacement-driven loaders): accumulated while it has ≥ 2 contacts; the trigger
+  /// policy decides whether it breaks, at Ef·m_p plus the particle's credit (the energy of its
+  /// parent's stressing event still arriving, which its first loading spends). Call every
   /// step for every particle (the model ignores those with fewer contacts). It writes only `id`'s
   /// state and, rarely, the queue under a lock: a host may call it concurrently for distinct
   /// particles.
@@ -178,13 +179,14 @@ public:
     if (st.pending || st.contacts < 2)
       return;
     // A contact force may be slightly tensile at the end of unloading (SPEC §13): no work then.
-    const double w = spend_credit(st, std::max(work, 0.0));
-    const double cap = capacity(s, id, st);
+    const double w = std::max(work, 0.0);
+    const double cap = capacity(s, id, st) + st.credit;
     const auto d = trigger_.step(st.compression_energy, w, approach, cap);
     st.compression_energy = d.compression_energy;
     if (d.breaks) {
       const std::lock_guard lock(queue_mutex_);
-      queue(st, id, d.e_ef, d.compression_energy, cap, no_normal(), breakage_rule::compression);
+      queue(st, id, d.e_ef - st.credit, d.compression_energy, cap, d.e_ef - d.compression_energy,
+            no_normal(), breakage_rule::compression);
     }
   }
 
@@ -326,7 +328,8 @@ private:
     id_type id;
     double e_ef;            // J, the stressing event's energy (t10 is computed from it)
     double absorbed;        // J, what the particle had absorbed when it was queued
-    double capacity;        // J, its Ef·m_p then
+    double capacity;        // J, its Ef·m_p then, and its credit
+    double arriving;        // J, K: the event's energy still arriving (compression.hpp)
     Eigen::Vector3d normal; // of the breaking contact; zero: of the deepest contact closed
     breakage_rule rule;
     double deepest; // m, the overlap of that contact
@@ -412,10 +415,12 @@ private:
     if (st.contacts > 1)
       return;
     if (!st.pending && st.compression_energy > 0.0) {
-      const double cap = capacity(s, id, st);
+      const double cap = capacity(s, id, st) + st.credit;
       const auto d = trigger_.unloaded(st.compression_energy, cap);
       if (d.breaks)
-        queue(st, id, d.e_ef, st.compression_energy, cap, no_normal(), breakage_rule::compression);
+        queue(st, id, d.e_ef - st.credit, st.compression_energy, cap, 0.0, no_normal(),
+              breakage_rule::compression);
+      st.credit = 0.0; // a loading stroke is over: so is the parent's event
     }
     st.compression_energy = 0.0;
   }
@@ -443,7 +448,7 @@ private:
     const double e_ef = spend_credit(st, split_.e_ef(factor, e.e_norm, e.e_tang));
     const double cap = capacity(s, id, st); // J
     if (e_ef >= cap) {
-      queue(st, id, e_ef, e_ef, cap, e.normal, breakage_rule::impact);
+      queue(st, id, e_ef, e_ef, cap, 0.0, e.normal, breakage_rule::impact);
     } else if (e_ef > 0.0) {
       const double x = e_ef / cap;
       const double d = materials_[material].damage.solve(x);
@@ -454,9 +459,11 @@ private:
   }
 
   void queue(particle_state& st, id_type id, double e_ef, double absorbed, double capacity,
-             const Eigen::Vector3d& normal, breakage_rule rule) {
+             double arriving, const Eigen::Vector3d& normal, breakage_rule rule) {
     st.pending = true;
-    pending_.push_back({st.uid, id, e_ef, absorbed, capacity, normal, rule,
+    if (rule == breakage_rule::compression)
+      st.credit = 0.0; // spent: it was part of the capacity
+    pending_.push_back({st.uid, id, e_ef, absorbed, capacity, arriving, normal, rule,
                         -std::numeric_limits<double>::infinity()});
   }
 
@@ -530,9 +537,9 @@ private:
     }
 
     plan_.removals.push_back(p.id);
-    // The event's energy still to arrive (E_ef − absorbed) and the parent's own credit, shared
-    // by mass: what the loaders give the fragments next is this event's (compression.hpp).
-    const double credit = std::max(p.e_ef - p.absorbed, 0.0) + parent.credit;
+    // The event's energy still arriving, and what is left of the parent's own credit: each
+    // fragment's first loading spends it before it counts towards its breakage (compression.hpp).
+    const double credit = p.arriving + parent.credit;
     mass_balance::exact_sum inserted;
     distribution at{};
     std::array<std::uint64_t, 4> uids{};
@@ -556,7 +563,7 @@ private:
       f.state.uid = uids[j % 4];
       f.state.events = 1;
       f.state.sibling_group = sibling_[j] ? p.uid : 0;
-      f.state.credit = credit * sizes_[j] * sizes_[j] * sizes_[j];
+      f.state.credit = credit;
       inserted.add(f.mass);
       plan_.fragments.push_back(f);
     }

@@ -49,8 +49,9 @@ concept CompressionTrigger = requires(const T& t, double e, double w, double k, 
 /// The default: breaks at the step E_comp reaches Ef·m_p, with E_ef = the stressing event's
 /// energy E_comp + K. Under displacement-driven loading K ≈ 0 and this is SPEC §10's threshold;
 /// under an energy-limited loader E_ef is the loader's whole energy, as a drop-weight test's t10
-/// (III.6) is measured against the input energy. The fragments carry K as a credit
-/// (particle_state::credit): the energy the loaders still give them is the event's, counted once.
+/// (III.6) is measured against the input energy. Each fragment carries K as a credit
+/// (particle_state::credit), added to its capacity for its first loading stroke: the energy the
+/// loaders still give the fragments is the event's, already in its product.
 struct stressing_event {
   [[nodiscard]] decision step(double e, double w, double k, double capacity) const noexcept {
     const double next = e + w;

@@ -63,7 +63,8 @@ namespace dembreak {
 struct particle_state {
   double fracture_energy = 0.0;    // J/kg, Ef (reduced by damage, §4)
   double compression_energy = 0.0; // J, E_comp accumulated under continuous compression (§10)
-  double credit = 0.0;   // J, its parent's stressing-event energy still to arrive (compression.hpp)
+  double credit = 0.0;   // J, its parent's event's energy still arriving: added to its capacity for
+                         // its first loading stroke, spent by contact ends (compression.hpp)
   std::uint64_t uid = 0; // unique id, keys the particle's random streams
   std::uint64_t events = 0;           // random-stream counter: draws made for this particle so far
   std::uint64_t sibling_group = 0;    // parent uid while overlapping siblings (§9), else 0

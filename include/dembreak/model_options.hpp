@@ -27,7 +27,7 @@ struct model_options {
   // overlap (§9): false, it neither breaks nor damages them, nor compresses them (§10).
   bool sibling_energy_breaks = false;
   compression::trigger compression_trigger = compression::trigger::stressing_event; // §10
-  bool log_events = true;                                                     // keep the event log
+  bool log_events = true; // keep the event log
 
   void validate() const {
     energy_split.validate();
