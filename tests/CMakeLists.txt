@@ -21,7 +21,7 @@ find_package(nlohmann_json 3 REQUIRED)
 
 foreach(name IN ITEMS material fracture_energy energy_split damage t10 appearance random families
     concepts breakage_model packing
-    mass_balance io_options roles)
+    mass_balance io_options roles no_mass_made)
   dembreak_add_unit_test(${name})
 endforeach()
 

@@ -358,7 +358,7 @@ TEST_CASE("weighted: bad parameters name the parameter, its value and the range"
   CHECK_THROWS_WITH_AS(draw(5.0, 10, {.rule = static_cast<families::rule>(7)}),
                        doctest::Contains("families.rule = 7 is invalid"), invalid_parameter);
   CHECK_THROWS_WITH_AS((void)families::rule_named("tilted"),
-                       doctest::Contains("families.rule = 'tilted' (valid: batch, weighted)"),
+                       doctest::Contains("families.rule = 'tilted' (valid: batch, weighted, capped)"),
                        invalid_parameter);
   CHECK(families::rule_named("weighted") == families::rule::weighted);
   CHECK(std::string(families::rule_name(families::rule::batch)) == "batch");

@@ -157,15 +157,22 @@ TEST_CASE("each key read from JSON and from a string sets its field, and only th
   const auto defaults = fields(model_settings{});
   for (const auto& c : cases()) {
     CAPTURE(c.key);
-    const auto a = from_string(c.key, c.text);
-    const auto b = from_json(c.key, c.value);
+    // family_batch_size needs family_rule batch (the default rule is capped): both are set.
+    const bool batch = c.key == "family_batch_size";
+    const auto a =
+        batch ? dembreak::io::options_from_strings({{"family_rule", "batch"}, {c.key, c.text}})
+              : from_string(c.key, c.text);
+    const auto b =
+        batch ? dembreak::io::options_from_json(json{{"family_rule", "batch"}, {c.key, c.value}},
+                                                "case.json", "breakage")
+              : from_json(c.key, c.value);
     CHECK(c.holds(a));
     CHECK(c.holds(b));
     CHECK(fields(a) == fields(b));
     std::size_t changed = 0;
     for (std::size_t k = 0; k < defaults.size(); ++k)
       changed += fields(a)[k] != defaults[k] ? 1 : 0;
-    CHECK(changed == (c.key == "seed" ? 2u : 1u)); // the seed is two fields here
+    CHECK(changed == (c.key == "seed" || batch ? 2u : 1u)); // the seed is two fields here
   }
 }
 

@@ -37,8 +37,10 @@
 //   "breakage": {"enabled": true, "seed": 1, "min_size": 0.0, "min_relative_size": 0.0,
 //                "sibling_coefficient": 0.2, "families_per_t10": 100,
 //                "family_batch_size": 10, "family_batch_tolerance": 0.05,  (SPEC §7)
-//                "family_rule": "batch" | "weighted",  weighted: single families, weights that
-//                keep the class means (families.hpp; family_batch_size not allowed)
+//                "family_rule": "capped" | "batch" | "weighted",  capped (the default):
+//                single families at most their parent's mass, weights that keep the class
+//                means; weighted: the same without the cap; batch: SPEC §7 (docs/families.md;
+//                family_batch_size only with batch)
 //                "mass_balance": "fines_bank" | "to_finest" | "discard",
 //                "keep_surplus": false,  true: a family heavier than its parent is kept (SPEC §8)
 //                "compression_trigger": "threshold" | "end_of_loading",  (SPEC §10,

@@ -163,16 +163,16 @@ inline double keep_fragments(const breakage& b, std::vector<double>& out, int& f
 }
 
 /// Removes the finest of the fragments appended from `first` on while the surplus of `kept` over
-/// the parent's mass exceeds `fraction` of the last one's mass; returns the new kept mass. A family
-/// can weigh more than its parent (SPEC §7 accepts batches, not families, within ±5 %); a policy
-/// that fills deficits but keeps surpluses makes mass on average (the SPEC's choice:
-/// keep_surplus = true).
+/// the parent's mass exceeds `fraction` of the last one's mass (and rounding, 1e-12 of the
+/// parent); returns the new kept mass. A family can weigh more than its parent (SPEC §7 accepts
+/// batches, not families, within ±5 %); a policy that fills deficits but keeps surpluses makes
+/// mass on average (the SPEC's choice: keep_surplus = true).
 inline double trim_surplus(const breakage& b, std::vector<double>& out, std::size_t first,
                            double kept, double fraction) {
   while (out.size() > first) {
     const double d = out.back();
     const double mass = b.parent_mass * d * d * d;
-    if (kept - b.parent_mass <= fraction * mass)
+    if (kept - b.parent_mass <= fraction * mass + 1e-12 * b.parent_mass)
       break;
     kept -= mass;
     out.pop_back();
@@ -189,10 +189,11 @@ struct discard {
   }
 };
 
-/// The missing mass becomes extra fragments of the finest allowed size, as many as round to it; a
-/// surplus removes the finest fragments, as many as round to it (unless keep_surplus); the
-/// remainder (less than half a fragment, either sign) is counted as lost. A parent with no class
-/// at or above the minimum size is itself the finest allowed size: one fragment of D = 1.
+/// The missing mass becomes extra fragments of the finest allowed size, as many as fit in it (it
+/// only tops up: the fragments never weigh more than the parent, to rounding); a surplus removes
+/// the finest fragments until there is none (unless keep_surplus); the remainder (less than one
+/// finest fragment) is counted as lost. A parent with no class at or above the minimum size is
+/// itself the finest allowed size: one fragment of D = 1.
 struct to_finest {
   bool keep_surplus = false;
 
@@ -205,12 +206,14 @@ struct to_finest {
       return {b.parent_mass, b.parent_mass, 0.0, 0.0};
     }
     if (!keep_surplus)
-      kept = trim_surplus(b, out, first, kept, 0.5);
+      kept = trim_surplus(b, out, first, kept, 0.0);
     const double missing = b.parent_mass - kept;
     if (missing > 0.0) {
       const double size = b.classes->size[std::size_t(finest)];
       const double mass = b.parent_mass * size * size * size;
-      for (double extra = std::round(missing / mass); extra > 0.0; extra -= 1.0) {
+      // n·mass ≤ missing to rounding (1e-12 of the parent), so that an exact fit is not lost.
+      for (double extra = std::floor((missing + 1e-12 * b.parent_mass) / mass); extra > 0.0;
+           extra -= 1.0) {
         out.push_back(size);
         kept += mass;
       }

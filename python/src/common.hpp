@@ -46,7 +46,7 @@ private:
   std::string prefix_;
 };
 
-/// families::params from a dict (keys: the field names; "rule": "batch" or "weighted").
+/// families::params from a dict (keys: the field names; "rule": "capped", "batch" or "weighted").
 [[nodiscard]] families::params families_params(const options_dict& o);
 /// families::table_params from a dict ("selection": "nearest" or "stochastic_rounding").
 [[nodiscard]] families::table_params table_params(const options_dict& o);

@@ -64,7 +64,7 @@ void bind_families(py::module_& m) {
       R"doc(The fragment families of one t10 (%), SPEC §7, drawn from the stream (seed, uid, 0).
 
 options: a dict of families parameters (ratio, classes, min_relative_size, batch_size,
-batch_tolerance, max_batches, rule = "batch" | "weighted", weight_tolerance, weight_iterations,
+batch_tolerance, max_batches, rule = "capped" | "batch" | "weighted", weight_tolerance, weight_iterations,
 max_families, min_effective_fraction). Returns a dict: t10, relative_size (D_i), retained (w_i),
 fines, mean_count (μ_i), counts (families × classes, uint32), mass_loss, weight, weighted.)doc");
   m.def(

@@ -140,11 +140,13 @@ TEST_CASE("--set values and the mass balance are checked, naming the pointer or 
   CHECK(message("/cycles={\"count\": 2, \"period\": 1e-4}").find("run") != std::string::npos);
 }
 
-TEST_CASE("family_rule: batch or weighted; family_batch_size is not allowed with weighted") {
+TEST_CASE("family_rule: capped, batch or weighted; family_batch_size only with batch") {
   const std::filesystem::path file = MINIDEM_SOURCE_DIR "/examples/scenarios/dwt.json";
-  CHECK(scenario::read(file).model.families.rule == dembreak::families::rule::batch);
+  CHECK(scenario::read(file).model.families.rule == dembreak::families::rule::capped);
   CHECK(scenario::read(file, {"/breakage/family_rule=\"weighted\""}).model.families.rule ==
         dembreak::families::rule::weighted);
+  CHECK(scenario::read(file, {"/breakage/family_rule=\"batch\""}).model.families.rule ==
+        dembreak::families::rule::batch);
   const auto message = [&](std::vector<std::string> set) {
     try {
       (void)scenario::read(file, set);

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstddef>
+#include <initializer_list>
 #include <string>
 #include <string_view>
 
@@ -18,19 +19,34 @@ enum class rule {
             // up to its parent's mass if its largest fragment alone fills half the window:
             // within_family_window); drawn with maximum-entropy weights that make the class
             // means μ_i exact (max_entropy_weights)
+  capped, // as weighted, with every family's window capped at its parent's mass (Σ c_i D_i³ ≤ 1,
+          // within_family_window): no family weighs more than its parent
 };
 
 [[nodiscard]] constexpr const char* rule_name(rule r) noexcept {
-  return r == rule::weighted ? "weighted" : "batch";
+  switch (r) {
+  case rule::weighted:
+    return "weighted";
+  case rule::capped:
+    return "capped";
+  case rule::batch:
+    break;
+  }
+  return "batch";
 }
 
-/// The rule of a name, "batch" or "weighted"; invalid_parameter otherwise.
+/// True for the rules whose families are drawn by weight (weighted, capped).
+[[nodiscard]] constexpr bool drawn_by_weight(rule r) noexcept {
+  return r != rule::batch;
+}
+
+/// The rule of a name, "batch", "weighted" or "capped"; invalid_parameter otherwise.
 [[nodiscard]] inline rule rule_named(std::string_view name) {
-  if (name == "batch")
-    return rule::batch;
-  if (name == "weighted")
-    return rule::weighted;
-  throw invalid_parameter("families.rule = '" + std::string(name) + "' (valid: batch, weighted)");
+  for (const rule r : {rule::batch, rule::weighted, rule::capped})
+    if (name == rule_name(r))
+      return r;
+  throw invalid_parameter("families.rule = '" + std::string(name) +
+                          "' (valid: batch, weighted, capped)");
 }
 
 struct params {
@@ -38,16 +54,16 @@ struct params {
   int classes = 10;                   // -, n_c, number of size classes
   double min_relative_size = 0.0;     // -, classes with D_i below this fraction are fines (§8)
   int batch_size = 10;                // families drawn per batch (rule::batch only)
-  double batch_tolerance = 0.05;      // -, a batch (rule::weighted: a family) is kept within ±this
-                                      // of its theoretical mass
-  int max_batches = 10000;            // rejected batches per t10 (rule::weighted: rejected families
-                                      // in a row) before a convergence_error
-  families::rule rule = families::rule::batch;
-  double weight_tolerance = 1e-10;     // -, rule::weighted: |Σ_f w_f c_fi − μ_i| ≤ this·μ_i
-  int weight_iterations = 100;         // rule::weighted: Newton iterations per solve
-  std::size_t max_families = 1u << 16; // rule::weighted: a set whose weights do not converge is
-                                       // doubled up to this many families, then convergence_error
-  double min_effective_fraction = 0.25; // -, rule::weighted: the set is also doubled (up to
+  double batch_tolerance = 0.05; // -, a batch (weighted, capped: a family) is kept within ±this
+                                 // of its theoretical mass
+  int max_batches = 10000;       // rejected batches per t10 (weighted, capped: rejected
+                                 // families in a row) before a convergence_error
+  families::rule rule = families::rule::capped; // docs/families.md: the measured choice
+  double weight_tolerance = 1e-10; // -, weighted, capped: |Σ_f w_f c_fi − μ_i| ≤ this·μ_i
+  int weight_iterations = 100;     // weighted, capped: Newton iterations per solve
+  std::size_t max_families = 1u << 16;  // weighted, capped: a set whose weights do not converge is
+                                        // doubled up to this many families, then convergence_error
+  double min_effective_fraction = 0.25; // -, weighted, capped: the set is also doubled (up to
                                         // max_families) while its effective number of families
                                         // 1/Σw_f² is below this fraction of the count asked for
 
@@ -63,8 +79,10 @@ struct params {
     require(std::isfinite(batch_tolerance) && batch_tolerance > 0.0, "families.batch_tolerance",
             batch_tolerance, "finite and > 0");
     require(max_batches >= 1, "families.max_batches", max_batches, ">= 1");
-    require(rule == families::rule::batch || rule == families::rule::weighted, "families.rule",
-            double(static_cast<int>(rule)), "rule::batch (0) or rule::weighted (1)");
+    require(rule == families::rule::batch || rule == families::rule::weighted ||
+                rule == families::rule::capped,
+            "families.rule", double(static_cast<int>(rule)),
+            "rule::batch (0), rule::weighted (1) or rule::capped (2)");
     require(std::isfinite(weight_tolerance) && weight_tolerance > 0.0 && weight_tolerance < 1.0,
             "families.weight_tolerance", weight_tolerance, "in (0, 1)");
     require(weight_iterations >= 1, "families.weight_iterations", weight_iterations, ">= 1");

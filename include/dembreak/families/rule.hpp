@@ -1,9 +1,10 @@
 // The family rule as a policy (SPEC §7): how the families of one t10 are accepted and drawn.
 //
-// batch_rule is SPEC §7 (batch.hpp), weighted_rule the maximum-entropy alternative
-// (weighted.hpp), selectable_rule either of them chosen at run time by name (as
-// mass_balance::selectable is). A FamilyRule r, with t10 a double (%), passing a
-// PassingCurve, p a const params&, count a std::size_t and rng a random::stream&:
+// batch_rule is SPEC §7 (batch.hpp), weighted_rule the maximum-entropy alternative and
+// capped_rule the same with every family at most its parent's mass (weighted.hpp),
+// selectable_rule any of them chosen at run time by name (as mass_balance::selectable is). A
+// FamilyRule r, with t10 a double (%), passing a PassingCurve, p a const params&, count a
+// std::size_t and rng a random::stream&:
 //
 // clang-format off
 // | expression                              | type           | meaning                            |
@@ -46,47 +47,57 @@ concept FamilyRule = std::copy_constructible<R> &&
 
 /// The rule `Id` fixed at compile time: batch_rule is SPEC §7 (batches of params::batch_size
 /// within ±batch_tolerance, uniform draws), weighted_rule single families in a mass window
-/// drawn with maximum-entropy weights (weighted.hpp).
+/// drawn with maximum-entropy weights, capped_rule the same with the window capped at the
+/// parent's mass (weighted.hpp).
 template <families::rule Id> struct fixed_rule {
   [[nodiscard]] static constexpr families::rule id() noexcept { return Id; }
   template <appearance::PassingCurve Passing>
   [[nodiscard]] family_set generate(double t10, const Passing& passing, const params& p,
                                     std::size_t count, random::stream& rng) const {
     p.validate();
-    if constexpr (Id == rule::weighted)
-      return weighted_families(t10, classes(passing, p), p, count, rng);
+    if constexpr (Id == rule::weighted || Id == rule::capped)
+      return weighted_families(t10, classes(passing, p), p, count, rng, Id == rule::capped);
     else
       return batch_families(t10, classes(passing, p), p, count, rng);
   }
 };
 using batch_rule = fixed_rule<rule::batch>;
 using weighted_rule = fixed_rule<rule::weighted>;
+using capped_rule = fixed_rule<rule::capped>;
 
-/// batch_rule or weighted_rule, chosen at run time (params::rule, or a name).
+/// batch_rule, weighted_rule or capped_rule, chosen at run time (params::rule, or a name).
 struct selectable_rule {
   families::rule choice = rule::batch;
 
   constexpr selectable_rule() = default;
   constexpr selectable_rule(families::rule r) : choice(r) {} // NOLINT(google-explicit-constructor)
 
-  /// The rule of a name, "batch" or "weighted"; invalid_parameter listing them otherwise.
+  /// The rule of a name, "batch", "weighted" or "capped"; invalid_parameter listing them
+  /// otherwise.
   [[nodiscard]] static selectable_rule named(std::string_view name) { return rule_named(name); }
 
   [[nodiscard]] constexpr families::rule id() const noexcept { return choice; }
   template <appearance::PassingCurve Passing>
   [[nodiscard]] family_set generate(double t10, const Passing& passing, const params& p,
                                     std::size_t count, random::stream& rng) const {
-    if (choice == rule::weighted)
+    switch (choice) {
+    case rule::weighted:
       return weighted_rule{}.generate(t10, passing, p, count, rng);
+    case rule::capped:
+      return capped_rule{}.generate(t10, passing, p, count, rng);
+    case rule::batch:
+      break;
+    }
     return batch_rule{}.generate(t10, passing, p, count, rng);
   }
 };
 
-static_assert(FamilyRule<batch_rule> && FamilyRule<weighted_rule> && FamilyRule<selectable_rule>);
+static_assert(FamilyRule<batch_rule> && FamilyRule<weighted_rule> && FamilyRule<capped_rule> &&
+              FamilyRule<selectable_rule>);
 
 /// Draws `count` families for one t10 (SPEC §7) from `rng` by the rule p.rule (selectable_rule):
-/// rule::batch the SPEC's batches, rule::weighted single families with weights; a weighted set
-/// may hold more than `count` families (weighted_families).
+/// rule::batch the SPEC's batches, rule::weighted and rule::capped single families with weights;
+/// a weighted set may hold more than `count` families (weighted_families).
 template <appearance::PassingCurve Passing>
 [[nodiscard]] family_set generate(double t10, const Passing& passing, const params& p,
                                   std::size_t count, random::stream& rng) {

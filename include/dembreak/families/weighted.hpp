@@ -127,16 +127,19 @@ max_entropy_weights(std::span<const std::uint32_t> counts, std::span<const doubl
   return squares > 0.0 ? sum * sum / squares : 0.0;
 }
 
-/// rule::weighted: whether a single family of relative mass m = Σ c_i D_i³ is kept. Its window is
-/// [Σw_i − h, Σw_i + h], h = max(tol·Σw_i, D_n³) (at least one fragment of the finest class, else
-/// at large t10, where Σw_i is small, the window is narrower than the finest fragment and no
-/// sample of families can meet the means). A family whose largest fragment alone reaches the
-/// window's half (D_top³ > (Σw_i − h)/2) is kept with any mass up to its parent's, [Σw_i − h,
-/// max(1, Σw_i + h)]: in the first window it could hold little else, such families would be too
-/// rare among those drawn, and the μ_i of its class could not be met. `mass` holds D_i³.
+/// rule::weighted and rule::capped: whether a single family of relative mass m = Σ c_i D_i³ is
+/// kept. Its window is [Σw_i − h, Σw_i + h], h = max(tol·Σw_i, D_n³) (at least one fragment of
+/// the finest class, else at large t10, where Σw_i is small, the window is narrower than the
+/// finest fragment and no sample of families can meet the means). A family whose largest fragment
+/// alone reaches the window's half (D_top³ > (Σw_i − h)/2) is kept with any mass up to its
+/// parent's, [Σw_i − h, max(1, Σw_i + h)]: in the first window it could hold little else, such
+/// families would be too rare among those drawn, and the μ_i of its class could not be met.
+/// `capped` (rule::capped) caps either window at the parent's mass, m ≤ 1: at t10 ≈ 1–3 %, where
+/// Σw_i + h > 1, no family weighs more than its parent. `mass` holds D_i³.
 [[nodiscard]] inline bool within_family_window(std::span<const std::uint32_t> c,
                                                std::span<const double> mass, double m,
-                                               double theory, double tolerance) noexcept {
+                                               double theory, double tolerance,
+                                               bool capped = false) noexcept {
   double top = 0.0; // D_top³ of the largest fragment
   for (std::size_t i = 0; i < c.size(); ++i)
     if (c[i] > 0) {
@@ -145,47 +148,64 @@ max_entropy_weights(std::span<const std::uint32_t> counts, std::span<const doubl
     }
   const double half = std::max(tolerance * theory, mass.back());
   const double upper = top > 0.5 * (theory - half) ? std::max(1.0, theory + half) : theory + half;
-  return m >= theory - half && m <= upper;
+  return m >= theory - half && m <= (capped ? std::min(1.0, upper) : upper);
 }
 
-/// rule::weighted for one t10: single families in their window (within_family_window) with
-/// weights from max_entropy_weights; while those do not converge, or their effective_count is
-/// below params::min_effective_fraction·count, the set is doubled (more families from the same
-/// stream) up to params::max_families (then convergence_error if they do not converge); so a set
-/// may hold more than `count` families.
+/// rule::weighted (`capped`: rule::capped) for one t10: single families in their window
+/// (within_family_window) with weights from max_entropy_weights; while those do not converge, or
+/// their effective_count is below params::min_effective_fraction·count, the set is doubled (more
+/// families from the same stream) up to params::max_families (then convergence_error if they do
+/// not converge); so a set may hold more than `count` families.
 [[nodiscard]] inline family_set weighted_families(double t10, classes c, const params& p,
-                                                  std::size_t count, random::stream& rng) {
+                                                  std::size_t count, random::stream& rng,
+                                                  bool capped = false) {
   const std::size_t n = c.size.size();
   const detail::family_sampler sampler(c);
+  const char* rule_name = capped ? "capped" : "weighted";
   std::vector<std::uint32_t> counts;
   std::size_t target = std::min(count, p.max_families);
   counts.reserve(target * n);
   std::vector<std::uint32_t> drawn(n);
+  std::vector<double> goal(n); // shrunk class means (rule::capped)
   for (;;) {
     for (int rejected = 0; counts.size() < target * n;) {
       double mass = 0.0;
       sampler.draw(drawn.data(), rng, mass);
-      if (within_family_window(drawn, sampler.mass, mass, sampler.theory, p.batch_tolerance)) {
+      if (within_family_window(drawn, sampler.mass, mass, sampler.theory, p.batch_tolerance,
+                               capped)) {
         counts.insert(counts.end(), drawn.begin(), drawn.end());
         rejected = 0;
       } else if (++rejected == p.max_batches) {
-        throw convergence_error(
-            "families::generate (rule weighted): " + std::to_string(p.max_batches) +
-            " families in a row rejected (outside their mass window, "
-            "batch_tolerance = " +
-            std::to_string(p.batch_tolerance) + ") at t10 = " + std::to_string(t10) + " %");
+        throw convergence_error("families::generate (rule " + std::string(rule_name) +
+                                "): " + std::to_string(p.max_batches) +
+                                " families in a row rejected (outside their mass window, "
+                                "batch_tolerance = " +
+                                std::to_string(p.batch_tolerance) +
+                                ") at t10 = " + std::to_string(t10) + " %");
       }
     }
     auto w = max_entropy_weights(counts, sampler.mu, p.weight_tolerance, p.weight_iterations);
+    // rule::capped at t10 ≈ 1 %: families at most their parent's mass cannot reach every μ_i
+    // (with the copper ore's curve at most 99.82 % of them together, whatever the sample); once
+    // the set holds 16·count families the means are shrunk together, by 0.1 %, 0.2 %, 0.4 %, ...
+    // up to 3.2 %, to the first that the weights meet.
+    const bool shrinkable = capped && target >= std::min(p.max_families, 16 * count);
+    for (double shrink = 1e-3; !w && shrinkable && shrink <= 0.032; shrink *= 2.0) {
+      for (std::size_t i = 0; i < n; ++i)
+        goal[i] = (1.0 - shrink) * sampler.mu[i];
+      w = max_entropy_weights(counts, goal, p.weight_tolerance, p.weight_iterations);
+    }
     if (w && (target >= p.max_families ||
               effective_count(*w) >= p.min_effective_fraction * double(count)))
       return family_set(t10, std::move(c), std::move(counts), std::move(*w));
     if (!w && target >= p.max_families)
-      throw convergence_error(
-          "families::generate (rule weighted): max_families = " + std::to_string(p.max_families) +
-          " families do not reach the class means mu_i (weight_tolerance = " +
-          std::to_string(p.weight_tolerance) + ", weight_iterations = " +
-          std::to_string(p.weight_iterations) + ") at t10 = " + std::to_string(t10) + " %");
+      throw convergence_error("families::generate (rule " + std::string(rule_name) +
+                              "): max_families = " + std::to_string(p.max_families) +
+                              " families do not reach the class means mu_i (weight_tolerance = " +
+                              std::to_string(p.weight_tolerance) +
+                              ", weight_iterations = " + std::to_string(p.weight_iterations) +
+                              (capped ? ", nor mu_i shrunk by 3.2 %" : "") +
+                              ") at t10 = " + std::to_string(t10) + " %");
     target = std::min(2 * target, p.max_families);
   }
 }

@@ -59,14 +59,15 @@ inline constexpr int family_table_version = 2; // 2: "rule" and per-set "weights
     top.fail("version", "1 or 2");
   families::params p{.ratio = top.number("ratio"),
                      .classes = static_cast<int>(top.number("classes")),
-                     .min_relative_size = top.number("min_relative_size")};
+                     .min_relative_size = top.number("min_relative_size"),
+                     .rule = families::rule::batch}; // version 1 files are batch tables
   if (top.has("rule")) {
     if (version == 1)
       top.fail("rule", "absent in version 1");
     try {
       p.rule = families::rule_named(top.string("rule"));
     } catch (const invalid_parameter&) {
-      top.fail("rule", "\"batch\" or \"weighted\"");
+      top.fail("rule", "\"batch\", \"weighted\" or \"capped\"");
     }
   }
   const std::string select = top.string("selection");
@@ -81,9 +82,9 @@ inline constexpr int family_table_version = 2; // 2: "rule" and per-set "weights
   for (std::size_t k = 0; k < set_list.size(); ++k) {
     const json_object s(set_list[k], source, "sets[" + std::to_string(k) + "]");
     s.allow_only({"t10", "relative_sizes", "retained", "fines", "fine_tail", "counts", "weights"});
-    const bool weighted = p.rule == families::rule::weighted;
+    const bool weighted = families::drawn_by_weight(p.rule);
     if (s.has("weights") != weighted)
-      s.fail("weights", weighted ? "present (rule weighted)" : "absent (rule batch)");
+      s.fail("weights", weighted ? "present (rule weighted or capped)" : "absent (rule batch)");
     std::vector<std::uint32_t> counts;
     if (!s.member("counts").is_array())
       s.fail("counts", "an array");

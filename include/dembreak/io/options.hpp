@@ -177,8 +177,9 @@ option choice(std::string_view name, Field field,
           1, false, true, "classes below this fraction of the parent size are fines (SPEC §8)"),
       choice<f::rule>(
           "family_rule", [](s & x) -> auto& { return x.model.families.rule; },
-          {{"batch", f::rule::batch}, {"weighted", f::rule::weighted}},
-          "batch (SPEC §7) or weighted (single families, weights that keep the class means)"),
+          {{"batch", f::rule::batch}, {"weighted", f::rule::weighted}, {"capped", f::rule::capped}},
+          "batch (SPEC §7), weighted (single families, weights that keep the class means) or "
+          "capped (weighted, no family heavier than its parent)"),
       whole(
           "family_batch_size", [](s & x) -> auto& { return x.model.families.batch_size; }, 1, 1000,
           "families per accepted batch (family_rule batch; SPEC §7)"),
@@ -389,9 +390,10 @@ inline void check_options(const model_settings& s, const std::vector<std::string
                             " (at least the largest class must be kept)");
   const bool batch_size_given =
       std::find(given.begin(), given.end(), "family_batch_size") != given.end();
-  if (f.rule == families::rule::weighted && batch_size_given)
-    throw invalid_parameter("family_batch_size is invalid with family_rule = weighted: must be "
-                            "absent (single families)");
+  if (f.rule != families::rule::batch && batch_size_given)
+    throw invalid_parameter("family_batch_size is invalid with family_rule = " +
+                            std::string(families::rule_name(f.rule)) +
+                            ": must be absent (single families)");
 }
 
 /// Settings from key/value pairs (LAMMPS keywords, dembreak-calc flags), applied in order over
