@@ -15,8 +15,9 @@ using namespace dembreak;
 
 namespace {
 const appearance::incomplete_beta beta_model;
+const families::params batch{.rule = families::rule::batch}; // SPEC §7 (the default is capped)
 
-families::family_set draw(double t10, std::size_t count, const families::params& p = {},
+families::family_set draw(double t10, std::size_t count, const families::params& p = batch,
                           std::uint64_t seed = 1) {
   random::stream rng(seed, 0, 0);
   return families::generate(t10, beta_model.passing(t10), p, count, rng);
@@ -82,7 +83,7 @@ TEST_CASE("mass loss 1 − Σ c_i D_i³ reproduces Table III.1's last row (publi
   for (int f = 0; f < 10; ++f)
     for (int i = 0; i < 10; ++i)
       counts.push_back(table[i][f]);
-  const families::params p{.ratio = 0.8, .classes = 10};
+  const families::params p{.ratio = 0.8, .classes = 10, .rule = families::rule::batch};
   const families::family_set s(2.0, families::classes(beta_model.passing(2.0), p), counts);
   // Published to one decimal (±0.05), computed from sizes printed to four (a further ±0.01).
   for (std::size_t f = 0; f < 10; ++f)
@@ -93,7 +94,8 @@ TEST_CASE("r = 0.8, n_c = 10, t10 = 2 %: mean counts agree with μ_i within bino
   // Bound: |mean − μ_i| ≤ z·√(N_i p_i (1 − p_i)/F), z = 3.29 (two-sided 0.001 per class, so
   // 0.01 over the 10 classes by Bonferroni), F = 2000 families.
   constexpr std::size_t families_count = 2000;
-  const auto s = draw(2.0, families_count, {.ratio = 0.8, .classes = 10}, 7);
+  const auto s =
+      draw(2.0, families_count, {.ratio = 0.8, .classes = 10, .rule = families::rule::batch}, 7);
   for (std::size_t i = 0; i < 10; ++i) {
     const auto& ref = reference::table_iii1[i];
     const double p = ref.mu / ref.trials;
@@ -109,7 +111,7 @@ TEST_CASE("r = 0.8, n_c = 10, t10 = 2 %: mean counts agree with μ_i within bino
 TEST_CASE("IV.3.1: 1000 families reproduce the passing curve within 2 points; mass loss = fines") {
   for (const auto& ref : reference::class_passing) {
     CAPTURE(ref.t10);
-    const auto s = draw(ref.t10, 1000, {}, 2019);
+    const auto s = draw(ref.t10, 1000, batch, 2019);
     const auto psd = combined_passing(s, 1000);
     double worst = 0.0;
     for (std::size_t i = 0; i < psd.size(); ++i)
@@ -135,10 +137,11 @@ TEST_CASE("every accepted batch of ten is within ±5 % of its theoretical mass")
 }
 
 TEST_CASE("the same seed gives the same families; an impossible tolerance is a clear error") {
-  CHECK(draw(10.0, 100, {}, 5).all_counts() == draw(10.0, 100, {}, 5).all_counts());
-  CHECK(draw(10.0, 100, {}, 5).all_counts() != draw(10.0, 100, {}, 6).all_counts());
-  CHECK_THROWS_WITH_AS(draw(10.0, 10, {.batch_tolerance = 1e-9, .max_batches = 50}),
-                       doctest::Contains("50 batches rejected"), convergence_error);
+  CHECK(draw(10.0, 100, batch, 5).all_counts() == draw(10.0, 100, batch, 5).all_counts());
+  CHECK(draw(10.0, 100, batch, 5).all_counts() != draw(10.0, 100, batch, 6).all_counts());
+  CHECK_THROWS_WITH_AS(
+      draw(10.0, 10, {.batch_tolerance = 1e-9, .max_batches = 50, .rule = families::rule::batch}),
+      doctest::Contains("50 batches rejected"), convergence_error);
 }
 
 TEST_CASE("binomial inversion matches Boost's CDF") {
@@ -190,7 +193,7 @@ TEST_CASE("family table: grid 1..⌊A⌋ %, nearest and stochastic selection, JS
 }
 
 TEST_CASE("a malformed table file names the key") {
-  auto j = io::to_json(families::family_table(beta_model, 5.0, {}, {.families = 2}, 3));
+  auto j = io::to_json(families::family_table(beta_model, 5.0, batch, {.families = 2}, 3));
   j["sets"][1]["counts"][0][0] = -1;
   CHECK_THROWS_WITH_AS((void)io::family_table_from_json(j, "table.json"),
                        doctest::Contains("table.json: key 'sets[1].counts'"), parse_error);
@@ -357,9 +360,10 @@ TEST_CASE("weighted: bad parameters name the parameter, its value and the range"
       invalid_parameter);
   CHECK_THROWS_WITH_AS(draw(5.0, 10, {.rule = static_cast<families::rule>(7)}),
                        doctest::Contains("families.rule = 7 is invalid"), invalid_parameter);
-  CHECK_THROWS_WITH_AS((void)families::rule_named("tilted"),
-                       doctest::Contains("families.rule = 'tilted' (valid: batch, weighted, capped)"),
-                       invalid_parameter);
+  CHECK_THROWS_WITH_AS(
+      (void)families::rule_named("tilted"),
+      doctest::Contains("families.rule = 'tilted' (valid: batch, weighted, capped)"),
+      invalid_parameter);
   CHECK(families::rule_named("weighted") == families::rule::weighted);
   CHECK(std::string(families::rule_name(families::rule::batch)) == "batch");
   CHECK_THROWS_WITH_AS(
@@ -391,14 +395,14 @@ TEST_CASE("weighted table: JSON round trip gives the same selections; weights ar
   CHECK_THROWS_WITH_AS((void)io::family_table_from_json(unknown, "table.json"),
                        doctest::Contains("'rule'"), parse_error);
   // A version-1 file (no rule, no weights) still reads, as rule batch.
-  auto v1 = io::to_json(families::family_table(beta_model, 5.0, {}, {.families = 2}, 3));
+  auto v1 = io::to_json(families::family_table(beta_model, 5.0, batch, {.families = 2}, 3));
   v1["version"] = 1;
   v1.erase("rule");
   CHECK(io::family_table_from_json(v1, "v1.json").parameters().rule == families::rule::batch);
 }
 
 TEST_CASE("batch rule unchanged: uniform draws, no weights") {
-  const auto s = draw(10.0, 100, {}, 5);
+  const auto s = draw(10.0, 100, batch, 5);
   CHECK_FALSE(s.weighted());
   CHECK(s.weight(3) == doctest::Approx(0.01));
   CHECK(s.draw(0.999) == 99);

@@ -349,8 +349,9 @@ TEST_CASE("families: class sizes, retained mass and fines at t10 = 20 %; counts 
   const auto& ref = dembreak::reference::class_passing[2];
   REQUIRE(ref.t10 == 20.0);
   const auto run = [](const std::string& seed) {
-    return ok(calc(
-        {"families", "--material", copper_file, "--t10", "20", "--count", "100", "--seed", seed}));
+    return ok(
+        calc({"families", "--material", copper_file, "--t10", "20", "--count", "100", "--seed",
+              seed, "--family-rule", "batch"})); // SPEC §7's batches (the default rule is capped)
   };
   const json j = run("7");
   CHECK(keys(j) == std::set<std::string>{"relative_sizes", "retained", "fines", "families"});
@@ -416,8 +417,8 @@ TEST_CASE("families --family-rule weighted: each family has a weight; weighted m
 
 TEST_CASE("family-table: build, then draws from the file are reproducible and on the grid") {
   const std::string table = (scratch() / "table.json").string();
-  const json built =
-      ok(calc({"family-table", "--material", copper_file, "--seed", "11", "--out", table}));
+  const json built = ok(calc({"family-table", "--material", copper_file, "--seed", "11", "--out",
+                              table, "--family-rule", "batch"})); // 100 families per set
   CHECK(keys(built) == std::set<std::string>{"out", "sets"});
   CHECK(built["out"] == table);
   CHECK(built["sets"] == 67); // t10 = 1, 2, ..., ⌊A⌋ = 67 %
@@ -450,7 +451,8 @@ TEST_CASE("family-table: build, then draws from the file are reproducible and on
 
   // The same seed rebuilds the same table.
   const std::string again = (scratch() / "table-again.json").string();
-  ok(calc({"family-table", "--material", copper_file, "--seed", "11", "--out", again}));
+  ok(calc({"family-table", "--material", copper_file, "--seed", "11", "--out", again,
+           "--family-rule", "batch"}));
   CHECK(read_text(again) == read_text(table));
 }
 
