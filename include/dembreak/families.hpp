@@ -7,8 +7,9 @@
 // - binomial.hpp:  binomial sampling of the counts, mean μ_i = w_i/D_i³;
 // - set.hpp:       the families of one t10 and how one is drawn;
 // - batch.hpp:     SPEC §7's batch rule (batches within ±5 % of theory, uniform draws);
-// - weighted.hpp:  the weighted rule and its maximum-entropy solver;
-// - rule.hpp:      the rules as policies (batch_rule, weighted_rule, selectable_rule), generate;
+// - weighted.hpp:  the weighted and capped rules and their maximum-entropy solver;
+// - rule.hpp:      the rules as policies (batch_rule, weighted_rule, capped_rule,
+//                  selectable_rule), generate;
 // - selection.hpp: the selection of a grid value as policies (nearest, stochastic_rounding);
 // - table.hpp:     the family table.
 #pragma once

@@ -1,5 +1,6 @@
-// The weighted rule (beside SPEC §7): single families in a mass window, drawn with
-// maximum-entropy weights that make the class means μ_i exact.
+// The weighted and capped rules (beside SPEC §7): single families in a mass window, drawn with
+// maximum-entropy weights that make the class means μ_i exact; the capped rule (the default,
+// docs/families.md) also keeps every family within its parent's mass.
 //
 // Each family is accepted alone within a mass window and the accepted families get importance
 // weights (maximum entropy: w_f ∝ exp(λ·c_f), the exponential tilting of the accepted sample) with
