@@ -9,6 +9,8 @@ family counted as passing, as `discard` and `fines_bank` book it). Against P(D_i
 theory.py (numpy/scipy, independent of the library), in points:
 - bias:  the largest |mean over the tables of passing − P| over the edges;
 - worst: the largest |passing − P| over the edges and the tables (what one model sees);
+- sd:    the largest standard deviation of the passing of a product of --breakages breakages
+         (points; the sampling noise a test of that many particles adds);
 - mass:  the heaviest family, relative to its parent.
 
 Candidates: the library's rules `batch` (SPEC §7), `weighted`, `capped`, and two made here from
@@ -17,6 +19,7 @@ fragment sizes scaled by m^(-1/3) (exactly the parent's mass).
 
 Usage: /usr/bin/python3 examples/validation/family_rules.py --calc build/tools/dembreak-calc
        [--material examples/materials/copper_ore.json] [--tables 20] [--count 100]
+       [--breakages 600]
 Prints the markdown table of docs/families.md.
 """
 import argparse
@@ -55,21 +58,24 @@ def family_set(calc, material, rule, t10, minimum, count, seed):
     return sizes, counts, p / p.sum(), library
 
 
-def passing(sizes, counts, p, scale):
-    """Cumulative passing (%) at each edge D_i of the product of the set (scaled sizes if asked)."""
+def passing(sizes, counts, p, scale, breakages):
+    """Cumulative passing (%) at each edge D_i of the product of the set (scaled sizes if asked),
+    the largest standard deviation (points) of that of `breakages` draws, the heaviest family."""
     mass = counts @ sizes**3
     s = np.ones(len(mass))
     if scale:
         heavy = mass > 1.0
         s[heavy] = mass[heavy] ** (-1.0 / 3.0)
-    out = []
+    out, sd = [], 0.0
     for edge in sizes:
         # fragment sizes s_f·D_j at or above the edge are retained (to rounding)
         retained = (s[:, None] * sizes[None, :] >= edge * (1 - 1e-12)) * counts * (
             s[:, None] * sizes[None, :]) ** 3
-        out.append(100.0 * (1.0 - p @ retained.sum(axis=1)))
+        per_family = 100.0 * (1.0 - retained.sum(axis=1))
+        out.append(p @ per_family)
+        sd = max(sd, float(np.sqrt(p @ (per_family - out[-1]) ** 2 / breakages)))
     heaviest = float(np.max(np.minimum(mass, 1.0) if scale else mass))
-    return np.array(out), heaviest
+    return np.array(out), sd, heaviest
 
 
 def main():
@@ -79,6 +85,7 @@ def main():
         os.path.dirname(os.path.abspath(__file__)), "..", "materials", "copper_ore.json"))
     ap.add_argument("--tables", type=int, default=20, help="family sets (seeds) per case")
     ap.add_argument("--count", type=int, default=100, help="families per set")
+    ap.add_argument("--breakages", type=int, default=600, help="breakages of one product (sd)")
     a = ap.parse_args()
     with open(a.material) as f:
         material = json.load(f)
@@ -89,27 +96,29 @@ def main():
             cells = {}
             for candidate in CANDIDATES:
                 rule, scale = candidate.split("+")[0], candidate.endswith("+scale")
-                devs, heaviest = [], 0.0
+                devs, noise, heaviest = [], 0.0, 0.0
                 for seed in range(1, a.tables + 1):
                     sizes, counts, p, library = family_set(a.calc, a.material, rule, t10, minimum,
                                                            a.count, seed)
                     theory_p = theory.passing(material, t10, sizes)
                     assert np.max(np.abs(library - theory_p)) < 1e-9, (library, theory_p)
-                    product, m = passing(sizes, counts, p, scale)
+                    product, sd, m = passing(sizes, counts, p, scale, a.breakages)
                     devs.append(product - theory_p)
+                    noise = max(noise, sd)
                     heaviest = max(heaviest, m)
                 devs = np.array(devs)
                 cells[candidate] = (np.max(np.abs(devs.mean(axis=0))), np.max(np.abs(devs)),
-                                    heaviest)
+                                    noise, heaviest)
             rows.append((minimum, t10, cells))
 
     print(f"Copper ore, {a.tables} sets of {a.count} families per case; per candidate: bias / "
-          "worst set (points), heaviest family (parents).\n")
+          f"worst set / sd of {a.breakages} breakages (points), heaviest family (parents).\n")
     print("| min | t10 % | " + " | ".join(CANDIDATES) + " |")
     print("|---|---|" + "---|" * len(CANDIDATES))
     for minimum, t10, cells in rows:
         print(f"| {minimum:g} | {t10} | " + " | ".join(
-            f"{b:.2f} / {w:.2f}, {m:.3f}" for b, w, m in (cells[c] for c in CANDIDATES)) + " |")
+            f"{b:.2f} / {w:.2f} / {n:.2f}, {m:.3f}" for b, w, n, m in (cells[c] for c in CANDIDATES))
+            + " |")
     worst = {c: max(cells[c][1] for _, _, cells in rows) for c in CANDIDATES}
     high = {c: max(cells[c][1] for _, t, cells in rows if t >= 10) for c in CANDIDATES}
     print("| **all** | worst | " + " | ".join(f"{worst[c]:.2f}" for c in CANDIDATES) + " |")
