@@ -53,12 +53,16 @@ def main():
     parser.add_argument("--calc", default="build/tools/dembreak-calc", help="dembreak-calc")
     parser.add_argument("--count", type=int, default=100, help="number of families")
     parser.add_argument("--seed", type=int, default=2019)
+    parser.add_argument("--family-rule", default="batch",
+                        help="batch (default: the first n families are a uniform sample), "
+                             "weighted or capped (docs/families.md; their weights are not "
+                             "used here)")
     parser.add_argument("--out", help="PNG to write (default out/families_t10_<t10>.png)")
     args = parser.parse_args()
     out = args.out or f"out/families_t10_{args.t10:g}.png"
 
     fam = calc(args.calc, "families", "--material", args.material, "--t10", repr(args.t10),
-               "--count", args.count, "--seed", args.seed)
+               "--count", args.count, "--seed", args.seed, "--family-rule", args.family_rule)
     sizes, families = fam["relative_sizes"], fam["families"]
 
     # Target curve on a log grid from below the finest class up to the parent size.
