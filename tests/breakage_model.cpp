@@ -859,3 +859,30 @@ TEST_CASE("on_particle_removed: the partners get their energies, the leaving par
   CHECK(s.particles[b].state.contacts == 0u);
   CHECK(model.pending() == 0u);
 }
+
+TEST_CASE("a contact that ends while the particle stays compressed does not damage it") {
+  // Three contacts: the end of one leaves two, the particle still under compression (SPEC §10,
+  // "no damage during continuous contact"): no damage, unless damage_under_compression, which
+  // gives III.5's D for x = 0.3; the end that leaves one contact damages as §3–4 say.
+  for (const bool literal : {false, true}) {
+    CAPTURE(literal);
+    model_type model(
+        {copper_ore()},
+        {.seed = 3, .family_table = {.families = 10}, .damage_under_compression = literal});
+    vector_store s;
+    const auto id = s.add(20e-3, density);
+    model.on_particle_created(s, id, 79);
+    const double ef = s.particles[id].state.fracture_energy;
+    event e = against_steel(id, 0.0);
+    for (int n = 0; n < 3; ++n)
+      model.on_contact_begin(s, e);
+    e.e_norm = 0.3 * ef * s.particles[id].mass;
+    model.on_contact_end(s, e);
+    const double d = damage::tavares({.gamma = 5.0}).solve(0.3);
+    const double after = literal ? ef * (1 - d) : ef;
+    CHECK(s.particles[id].state.fracture_energy == doctest::Approx(after).epsilon(1e-14));
+    e.e_norm = 0.3 * after * s.particles[id].mass;
+    model.on_contact_end(s, e); // one contact left: §3–4
+    CHECK(s.particles[id].state.fracture_energy == doctest::Approx(after * (1 - d)).epsilon(1e-14));
+  }
+}

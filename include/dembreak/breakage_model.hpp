@@ -137,7 +137,8 @@ public:
   }
 
   /// A contact ends with dissipated energies e.e_norm, e.e_tang (J): energy split, breakage
-  /// test, damage (SPEC §3–4), for each particle side that is not queued already. The energy of a
+  /// test, damage (SPEC §3–4), for each particle side that is not queued already nor stays under
+  /// compression (model_options::damage_under_compression). The energy of a
   /// contact between siblings is the release of their placement overlap (§9), not an impact,
   /// unless model_options::sibling_energy_breaks. Non-finite or negative energies throw and
   /// change nothing.
@@ -154,9 +155,10 @@ public:
       if (!b->is_particle())
         continue;
       auto& st = traits::state(s, b->id);
+      const bool compressed = st.contacts > 2 && !options_.damage_under_compression;
       if (st.pending)
         note_closed_contact(st, e, b == &e.first);
-      else if (!ignored)
+      else if (!ignored && !compressed)
         impact(s, b->id, other(s, b == &e.first ? e.second : e.first), e);
       close_contact(s, b->id, st, siblings);
     }

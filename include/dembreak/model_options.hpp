@@ -26,6 +26,11 @@ struct model_options {
   // The energy of a contact between overlapping siblings is the release of their placement
   // overlap (§9): false, it neither breaks nor damages them, nor compresses them (§10).
   bool sibling_energy_breaks = false;
+  // A contact that ends while the particle stays under compression (≥ 2 other contacts): false,
+  // its energy neither damages nor breaks it — its work is in E_comp already (§10, "no damage
+  // during continuous contact"); true, §3–4 apply to it as to any contact's end (SPEC §10's
+  // literal reading: a damage drop mid-stroke then breaks particles past 1.02 Ef·m_p).
+  bool damage_under_compression = false;
   compression::trigger compression_trigger = compression::trigger::stressing_event; // §10
   bool log_events = true; // keep the event log
 

@@ -238,6 +238,10 @@ option choice(std::string_view name, Field field,
           "sibling_coefficient", [](s & x) -> auto& { return x.model.sibling_coefficient; }, 0, 1,
           true, false, "sibling repulsion factor (SPEC §9)"),
       flag(
+          "damage_under_compression",
+          [](s & x) -> auto& { return x.model.damage_under_compression; },
+          "a contact's end damages a particle that stays under compression (SPEC §10)"),
+      flag(
           "sibling_energy_breaks", [](s & x) -> auto& { return x.model.sibling_energy_breaks; },
           "a sibling overlap's release breaks, damages and compresses (SPEC §9)"),
       choice<compression::trigger>(
