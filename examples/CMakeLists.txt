@@ -106,11 +106,17 @@ if(DEMBREAK_BUILD_TESTS)
   set_tests_properties(validation.slow_compression PROPERTIES LABELS validation
     FIXTURES_REQUIRED "${slow_fixtures}")
 
+  # The confined bed under the piston at 0.5 m/s (the scenario) and at 0.05 m/s from just above
+  # the bed, 22 mm of travel (the first breakage comes after about 15 mm of compaction).
   dembreak_validation_run(bed_compression bed_compression)
-  add_test(NAME validation.bed_compression
-    COMMAND ${DEMBREAK_PYTHON3} ${validate} bed_compression "${validation_dir}/bed_compression")
-  set_tests_properties(validation.bed_compression PROPERTIES LABELS validation
-    FIXTURES_REQUIRED validation_bed_compression)
+  dembreak_validation_run(bed_compression_slow bed_compression --set "/walls/5/point=[0,0,0.0675]"
+    --set "/walls/5/velocity=[0,0,-0.05]" --set "/walls/5/travel=0.022" --set "/run/time=0.44")
+  foreach(bed bed_compression bed_compression_slow)
+    add_test(NAME validation.${bed}
+      COMMAND ${DEMBREAK_PYTHON3} ${validate} bed_compression "${validation_dir}/${bed}")
+    set_tests_properties(validation.${bed} PROPERTIES LABELS validation
+      FIXTURES_REQUIRED validation_${bed})
+  endforeach()
   add_test(NAME validation.fracture_energy
     COMMAND ${DEMBREAK_PYTHON3} ${validate} fracture_energy "${validation_dir}/fracture_energy")
   add_test(NAME validation.pellet_drops
