@@ -6,12 +6,15 @@ target_link_libraries(embed PRIVATE
   dembreak::dembreak dembreak_warnings CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 if(DEMBREAK_BUILD_TESTS)
-  # The embedding example runs: 200 pellets dropped from 8 m, ten impacts.
+  # The embedding example: 200 pellets dropped from 8 m, ten impacts; broken after the tenth in
+  # [63, 118], the binomial range at two-sided 1e-4 of the exact fraction (tests/reference/
+  # embed_bounds.py); then every squeezed column breaks ("loaded": 0).
   add_test(NAME examples.embed
     COMMAND embed --material "${CMAKE_CURRENT_SOURCE_DIR}/materials/iron_ore_pellet.json"
       --size 0.0106 --specific-energy 66.543192 --particles 200 --impacts 10 --seed 1)
+  set(_tenth "\"impact\": 10, \"broken\": (6[3-9]|[7-9][0-9]|10[0-9]|11[0-8]), \"total\": 200}")
   set_tests_properties(examples.embed PROPERTIES LABELS examples
-    PASS_REGULAR_EXPRESSION "\"impact\": 10, \"broken\": [0-9]+, \"total\": 200")
+    PASS_REGULAR_EXPRESSION "${_tenth}.*\"loaded\": 0}")
 endif()
 
 # --- minidem: the reference DEM engine (examples/minidem, issue 5) ---------------------------
