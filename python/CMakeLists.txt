@@ -59,6 +59,10 @@ if(DEMBREAK_BUILD_TESTS AND DEMBREAK_PYTHON3)
   if(DEMBREAK_BUILD_TOOLS)
     list(APPEND _dembreak_pytest_env "DEMBREAK_CALC=$<TARGET_FILE:dembreak-calc>")
   endif()
+  if(TARGET minidem)
+    list(APPEND _dembreak_pytest_env "DEMBREAK_MINIDEM=$<TARGET_FILE:minidem>"
+      "DEMBREAK_SCENARIOS=${PROJECT_SOURCE_DIR}/examples/scenarios")
+  endif()
   foreach(name IN ITEMS module breakage_model virtual_tests calibrate cli)
     add_test(NAME python.${name}
       COMMAND "${DEMBREAK_PYTHON3}" -m pytest -q -p no:cacheprovider

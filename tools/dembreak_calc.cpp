@@ -66,18 +66,6 @@ void add_model_options(CLI::App* sub, given_options& given,
   }
 }
 
-const std::vector<std::string_view> family_option_names = {"ratio",
-                                                           "classes",
-                                                           "min_relative_size",
-                                                           "family_rule",
-                                                           "family_batch_size",
-                                                           "family_batch_tolerance",
-                                                           "family_max_batches",
-                                                           "family_weight_tolerance",
-                                                           "family_weight_iterations",
-                                                           "family_max_families",
-                                                           "family_min_effective_fraction"};
-
 bool given_option(const given_options& given, std::string_view name) {
   return std::any_of(given.begin(), given.end(), [name](const auto& g) { return g.first == name; });
 }
@@ -243,7 +231,7 @@ subcommand families_command(CLI::App& app, options& o) {
       ->required()
       ->check(CLI::Range(1, 10000000));
   add_seed(sub, o.seed);
-  add_model_options(sub, o.model, family_option_names);
+  add_model_options(sub, o.model, io::family_option_names());
   return {sub, [&o] {
             const auto family = io::options_from_strings(o.model).model.families;
             const appearance::incomplete_beta model(load(o.material).appearance);
@@ -267,8 +255,8 @@ subcommand family_table_command(CLI::App& app, options& o) {
   auto* out = sub->add_option("--out", o.out, "table file to write");
   auto* in = sub->add_option("--in", o.in, "table file to read");
   add_seed(sub, o.seed);
-  add_model_options(sub, o.model, family_option_names);
-  add_model_options(sub, o.model, {"t10_step", "t10_max", "families_per_t10", "selection"});
+  add_model_options(sub, o.model, io::family_option_names());
+  add_model_options(sub, o.model, io::family_table_option_names());
   auto* t10 = sub->add_option("--t10", o.t10, "t10 (%) to draw families for")
                   ->check(CLI::Range(0.0, 100.0).description("in (0, 100]"));
   auto* draw = sub->add_option("--draw", o.draws, "number of families to draw")

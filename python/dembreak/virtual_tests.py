@@ -92,19 +92,12 @@ def _sizes(size, n: int) -> np.ndarray:
     return np.geomspace(low, high, n)  # evenly in log size, as between two sieves
 
 
-def _merged(defaults: dict, options: dict | None) -> dict:
-    out = {k: (dict(v) if isinstance(v, dict) else v) for k, v in defaults.items()}
-    for k, v in (options or {}).items():
-        out[k] = {**out[k], **v} if isinstance(v, dict) and isinstance(out.get(k), dict) else v
-    return out
-
-
 def repeated_impacts(material, energy: float, size, n: int = 100, impacts: int = 1, *,
                      seed: int = 0, options: dict | None = None) -> VirtualTestResult:
     """N particles hit k times against steel with specific energy ``energy`` (J/kg) each time.
 
     size: a diameter (m) or a (low, high) range, spaced evenly in log size. options: as for
-    :class:`BreakageModel`; by default families rule "weighted", keep_surplus True and a fines
+    :class:`BreakageModel`; by default family_rule "weighted", keep_surplus True and a fines
     bank whose top class starts at the largest size (so that its classes line up with the
     families' D_i = r^i of a single-size test). Needs the material's density and elastic
     constants. Particle i has uid i + 1, so its Ef is ``sample(material, size, seed, i + 1)``.
@@ -118,8 +111,8 @@ def repeated_impacts(material, energy: float, size, n: int = 100, impacts: int =
         raise ValueError(f"n = {n}, impacts = {impacts} are invalid: must be >= 1")
     sizes = _sizes(size, int(n))
     masses = material.density * np.pi / 6.0 * sizes**3
-    opts = _merged({"seed": seed, "families": {"rule": "weighted"}, "keep_surplus": True,
-                    "bank": {"top_size": float(sizes.max())}}, options)
+    opts = {"seed": seed, "family_rule": "weighted", "keep_surplus": True,
+            "bank_top_size": float(sizes.max()), **(options or {})}
     model = BreakageModel([material], opts)
     ids = model.add_particles(sizes, masses)
     alive = np.ones(len(ids), dtype=bool)

@@ -68,46 +68,6 @@ using body = contact_body<std::size_t>;
 using array_d = py::array_t<double, py::array::c_style | py::array::forcecast>;
 using array_i = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>;
 
-model_options model_options_from(const options_dict& o, mass_balance::selectable& balance) {
-  o.allow_only({"seed", "mass_balance", "keep_surplus", "energy_split", "families", "family_table",
-                "bank", "packing", "min_size", "sibling_coefficient", "compression_trigger"});
-  model_options m;
-  const auto seed = o.integer("seed", 0);
-  require(seed >= 0, o.name("seed"), double(seed), "an integer >= 0");
-  m.seed = static_cast<std::uint64_t>(seed);
-  balance.choice = mass_balance::policy_named(o.text("mass_balance", "fines_bank"));
-  balance.keep_surplus = o.boolean("keep_surplus", false);
-  const auto es = o.sub("energy_split");
-  es.allow_only({"c_n", "c_t", "e_min", "k_steel"});
-  m.energy_split = {.c_n = es.number("c_n", 1.0),
-                    .c_t = es.number("c_t", 1.0),
-                    .e_min = es.number("e_min", 0.0),
-                    .k_steel = es.number("k_steel", 236e9)};
-  m.families = families_params(o.sub("families"));
-  m.family_table = table_params(o.sub("family_table"));
-  const auto bank = o.sub("bank");
-  bank.allow_only({"top_size", "classes"});
-  m.bank.top_size = bank.number("top_size", m.bank.top_size);
-  m.bank.classes = static_cast<int>(bank.integer("classes", m.bank.classes));
-  const auto packing = o.sub("packing");
-  packing.allow_only({"candidates", "in_plane"});
-  m.packing.candidates = static_cast<int>(packing.integer("candidates", m.packing.candidates));
-  m.packing.in_plane = static_cast<int>(packing.integer("in_plane", m.packing.in_plane));
-  m.min_size = o.number("min_size", 0.0);
-  m.sibling_coefficient = o.number("sibling_coefficient", m.sibling_coefficient);
-  const auto trigger = o.text("compression_trigger", "threshold");
-  if (trigger == "threshold")
-    m.compression_trigger = compression::trigger::threshold;
-  else if (trigger == "end_of_loading")
-    m.compression_trigger = compression::trigger::end_of_loading;
-  else
-    throw invalid_parameter(o.name("compression_trigger") + " = '" + trigger +
-                            "' is invalid: must be threshold or end_of_loading");
-  m.log_events = true;
-  m.validate();
-  return m;
-}
-
 std::vector<material> materials_from(const py::iterable& list) {
   std::vector<material> out;
   for (const auto& item : list)
@@ -168,7 +128,7 @@ class host_model {
 public:
   host_model(const py::iterable& materials, const py::object& options)
       : materials_(static_cast<std::int64_t>(py::len(materials))),
-        model_(make(materials_from(materials), options_dict(options, ""))) {}
+        model_(make(materials_from(materials), options)) {}
 
   py::array_t<std::int64_t> add_particles(const array_d& diameter, const array_d& mass,
                                           const py::object& position, const py::object& velocity,
@@ -446,10 +406,11 @@ private:
     return d;
   }
 
-  static model_type make(std::vector<material> materials, const options_dict& o) {
-    mass_balance::selectable balance;
-    const auto options = model_options_from(o, balance);
-    return model_type(std::move(materials), options, balance);
+  /// The model of a dict of options by name; log_events is not one (apply() reads the log).
+  static model_type make(std::vector<material> materials, const py::object& options) {
+    static const auto names = option_names_except({"log_events"});
+    const auto settings = settings_from(options, names);
+    return model_type(std::move(materials), settings.model, settings.mass_balance);
   }
 
   std::size_t id(const char* name, const array_i& a, py::ssize_t k) const {
@@ -502,10 +463,10 @@ The breakage model over a particle store kept in C++ (SPEC §3–11), for a Pyth
 written in Python, LAMMPS's or Chrono's Python interface.
 
 ``BreakageModel(materials, options=None)``: materials a list of Material (or dicts; each needs
-``elastic``); options a dict with seed, mass_balance ("fines_bank" | "to_finest" | "discard"),
-keep_surplus, energy_split {c_n, c_t, e_min, k_steel}, families {...}, family_table {...},
-bank {top_size, classes}, packing {candidates, in_plane}, min_size (m), sibling_coefficient,
-compression_trigger ("threshold" | "end_of_loading"). The energy split is the thesis policy.
+``elastic``); options a dict {name: value} of the options by name of scenario files, LAMMPS's
+``fix dembreak`` and dembreak-calc (io/options.hpp; e.g. seed, mass_balance, family_rule,
+bank_top_size, sibling_coefficient, compression_trigger), all but log_events, with the same
+valid values and messages. The energy split is the thesis policy.
 
 A host adds particles (each gets its Ef from the stream (seed, uid, 0)), reports contact events
 in batches of arrays (an id of -1 as the second body is geometry of the given stiffness, by

@@ -4,6 +4,7 @@
 
 #include <dembreak/appearance.hpp>
 #include <dembreak/families.hpp>
+#include <dembreak/io/options.hpp>
 #include <dembreak/material.hpp>
 #include <dembreak/random.hpp>
 
@@ -54,7 +55,7 @@ void bind_families(py::module_& m) {
       "family_set",
       [](const material& x, double t10, std::size_t count, const py::object& options,
          std::uint64_t seed, std::uint64_t uid) {
-        const auto p = families_params(options_dict(options, "families"));
+        const auto p = settings_from(options, io::family_option_names()).model.families;
         const appearance::incomplete_beta app(x.appearance);
         random::stream rng(seed, uid, 0);
         return set_dict(families::generate(t10, app.passing(t10), p, count, rng));
@@ -63,29 +64,35 @@ void bind_families(py::module_& m) {
       py::arg("seed") = 0, py::arg("uid") = 0,
       R"doc(The fragment families of one t10 (%), SPEC §7, drawn from the stream (seed, uid, 0).
 
-options: a dict of families parameters (ratio, classes, min_relative_size, batch_size,
-batch_tolerance, max_batches, rule = "batch" | "weighted", weight_tolerance, weight_iterations,
-max_families, min_effective_fraction). Returns a dict: t10, relative_size (D_i), retained (w_i),
-fines, mean_count (μ_i), counts (families × classes, uint32), mass_loss, weight, weighted.)doc");
+options: a dict of the family options by name, as dembreak-calc families takes them (ratio,
+classes, min_relative_size, family_rule = "batch" | "weighted", family_batch_size,
+family_batch_tolerance, family_max_batches, family_weight_tolerance, family_weight_iterations,
+family_max_families, family_min_effective_fraction). Returns a dict: t10, relative_size (D_i),
+retained (w_i), fines, mean_count (μ_i), counts (families × classes, uint32), mass_loss, weight, weighted.)doc");
   m.def(
       "family_table",
-      [](const material& x, const py::object& options, const py::object& table,
-         std::uint64_t seed) {
+      [](const material& x, const py::object& options, std::uint64_t seed) {
+        static const auto names = [] {
+          auto all = io::family_option_names();
+          const auto& grid = io::family_table_option_names();
+          all.insert(all.end(), grid.begin(), grid.end());
+          return all;
+        }();
+        const auto o = settings_from(options, names).model;
         const families::family_table t(appearance::incomplete_beta(x.appearance), x.t10.A,
-                                       families_params(options_dict(options, "families")),
-                                       table_params(options_dict(table, "family_table")), seed);
+                                       o.families, o.family_table, seed);
         py::list sets;
         for (const auto& s : t.sets())
           sets.append(set_dict(s));
         return sets;
       },
-      py::arg("material"), py::arg("options") = py::none(), py::arg("table") = py::none(),
-      py::arg("seed") = 0,
+      py::arg("material"), py::arg("options") = py::none(), py::arg("seed") = 0,
       R"doc(The family table of a material (SPEC §7): one family set (a dict as family_set
 returns) per t10 grid value step, 2·step, ... ≤ t10_max (⌊A⌋ when 0); grid value k is drawn from
 the stream (seed, k, 0), as breakage_model does with seed = derive_uid(model seed, material).
 
-table: a dict with t10_step, t10_max, families, selection = "nearest" | "stochastic_rounding".)doc");
+options: the family options of family_set and the grid's, as dembreak-calc family-table takes
+them: t10_step, t10_max, families_per_t10, selection = "nearest" | "stochastic_rounding".)doc");
 }
 
 } // namespace dembreak::python

@@ -34,3 +34,17 @@ def calc():
         out = subprocess.run([exe, *map(str, args)], check=True, capture_output=True, text=True)
         return json.loads(out.stdout)
     return run
+
+
+@pytest.fixture(scope="session")
+def failure():
+    """Runs an executable named by an environment variable (DEMBREAK_CALC, DEMBREAK_MINIDEM) with
+    arguments, expects exit status 2 and returns its message on stderr."""
+    def run(variable, *args):
+        exe = os.environ.get(variable)
+        if not exe:
+            pytest.skip(f"{variable} (an executable of the build) is not set")
+        out = subprocess.run([exe, *map(str, args)], capture_output=True, text=True)
+        assert out.returncode == 2, out.stderr
+        return out.stderr.strip()
+    return run

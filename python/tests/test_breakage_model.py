@@ -1,11 +1,14 @@
 """BreakageModel: a host's view of the model (SPEC §3–11), its arrays and its errors."""
 
 import math
+import os
+import pathlib
 
 import numpy as np
 import pytest
 
 import dembreak
+from conftest import MATERIALS
 
 
 def particles(model, material, n, d=0.02, v=(0.0, 0.0, -1.0)):
@@ -22,7 +25,7 @@ def test_ef_from_the_same_streams_as_cpp(copper):
 
 
 def test_breakage_returns_removals_and_fragments(copper):
-    model = dembreak.BreakageModel([copper], {"seed": 5, "families": {"rule": "weighted"},
+    model = dembreak.BreakageModel([copper], {"seed": 5, "family_rule": "weighted",
                                               "keep_surplus": True})
     ids, m = particles(model, copper, 40)
     # Hits far above every Ef (4·E50 is the truncation): all break.
@@ -85,7 +88,7 @@ def test_errors_name_the_parameter(copper):
         dembreak.BreakageModel([{**copper.to_dict(), "elastic": None}])
     with pytest.raises(dembreak.InvalidParameter, match="mass_balance = 'sometimes'"):
         dembreak.BreakageModel([copper], {"mass_balance": "sometimes"})
-    with pytest.raises(dembreak.InvalidParameter, match="unknown option 'colour'"):
+    with pytest.raises(dembreak.ParseError, match="options: colour is not an option"):
         dembreak.BreakageModel([copper], {"colour": "red"})
     model = dembreak.BreakageModel([copper])
     with pytest.raises(dembreak.InvalidParameter, match=r"diameter\[1\] = -1"):
@@ -139,3 +142,21 @@ def test_compression_checks_its_input(copper):
         model.compression(ids, [float("nan")])
     with pytest.raises(dembreak.InvalidParameter, match="ids"):
         model.compression([7], [1.0])
+
+
+def test_a_bad_option_reads_as_in_a_scenario_file(copper, failure, tmp_path):
+    # The message of a bad value, written out here: the same text from BreakageModel's options,
+    # a scenario file's "breakage" section (minidem) and dembreak-calc's flags (io/options.hpp).
+    bad = "family_rule = 'magic' is invalid: must be one of batch, weighted"
+    with pytest.raises(dembreak.InvalidParameter) as e:
+        dembreak.BreakageModel([copper], {"family_rule": "magic"})
+    assert str(e.value) == "options: " + bad
+    with pytest.raises(dembreak.InvalidParameter) as e:
+        dembreak.family_set(copper, 10.0, options={"family_rule": "magic"})
+    assert str(e.value) == "options: " + bad
+    assert failure("DEMBREAK_CALC", "families", "--material", MATERIALS / "copper_ore.json",
+                   "--t10", 10, "--count", 5, "--seed", 1,
+                   "--family-rule", "magic") == "dembreak-calc: " + bad
+    scenario = pathlib.Path(os.environ.get("DEMBREAK_SCENARIOS", "")) / "drop.json"
+    assert failure("DEMBREAK_MINIDEM", "run", scenario, "--out", tmp_path,
+                   "--set", '/breakage/family_rule="magic"') == f"minidem: {scenario}: breakage.{bad}"

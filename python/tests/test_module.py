@@ -117,10 +117,10 @@ def test_split_factor():
 
 
 def test_weighted_family_means_are_exact(copper):
-    s = dembreak.family_set(copper, 10.0, 100, options={"rule": "weighted"}, seed=4)
+    s = dembreak.family_set(copper, 10.0, 100, options={"family_rule": "weighted"}, seed=4)
     means = s["weight"] @ s["counts"]
     assert np.allclose(means, s["mean_count"], rtol=1e-9)
-    table = dembreak.family_table(copper, table={"t10_max": 5, "families": 20})
+    table = dembreak.family_table(copper, {"t10_max": 5, "families_per_t10": 20})
     assert [x["t10"] for x in table] == [1.0, 2.0, 3.0, 4.0, 5.0]
 
 
@@ -151,7 +151,7 @@ def test_bad_input_names_the_parameter(copper):
         dembreak.damage(0.5, -2.0)
     with pytest.raises(dembreak.InvalidParameter, match=r"t10 = 120 is invalid"):
         dembreak.t_n(copper, 120.0)
-    with pytest.raises(dembreak.InvalidParameter, match="families.rule"):
-        dembreak.family_set(copper, 10.0, options={"rule": "magic"})
-    with pytest.raises(dembreak.InvalidParameter, match="unknown option 'families.colour'"):
+    with pytest.raises(dembreak.InvalidParameter, match="options: family_rule = 'magic'"):
+        dembreak.family_set(copper, 10.0, options={"family_rule": "magic"})
+    with pytest.raises(dembreak.ParseError, match="options: colour is not an option"):
         dembreak.family_set(copper, 10.0, options={"colour": 1})

@@ -258,6 +258,29 @@ option choice(std::string_view name, Field field,
   return table;
 }
 
+/// The options of the family rule (model_options::families, SPEC §7), in table order.
+[[nodiscard]] inline const std::vector<std::string_view>& family_option_names() {
+  static const std::vector<std::string_view> names = {"ratio",
+                                                      "classes",
+                                                      "min_relative_size",
+                                                      "family_rule",
+                                                      "family_batch_size",
+                                                      "family_batch_tolerance",
+                                                      "family_max_batches",
+                                                      "family_weight_tolerance",
+                                                      "family_weight_iterations",
+                                                      "family_max_families",
+                                                      "family_min_effective_fraction"};
+  return names;
+}
+
+/// The options of the family table's t10 grid (model_options::family_table, SPEC §7).
+[[nodiscard]] inline const std::vector<std::string_view>& family_table_option_names() {
+  static const std::vector<std::string_view> names = {"t10_step", "t10_max", "families_per_t10",
+                                                      "selection"};
+  return names;
+}
+
 /// The row named `key`; parse_error listing the valid keys otherwise.
 [[nodiscard]] inline const option& find_option(std::string_view key) {
   for (const auto& o : option_table())
