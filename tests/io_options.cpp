@@ -9,6 +9,7 @@
 #include <functional>
 #include <set>
 #include <string>
+#include <string_view>
 #include <vector>
 
 using dembreak::io::model_settings;
@@ -281,4 +282,18 @@ TEST_CASE("checks between keys: min_relative_size <= ratio, no batch size with w
   CHECK(contains(b, "family_rule = weighted"));
   CHECK(dembreak::io::options_from_strings({{"family_rule", "weighted"}}).model.families.rule ==
         families::rule::weighted);
+}
+
+TEST_CASE("the family and family-table groups name rows of the table, each once") {
+  std::set<std::string_view> seen;
+  for (const auto& group :
+       {dembreak::io::family_option_names(), dembreak::io::family_table_option_names()})
+    for (const auto name : group) {
+      CAPTURE(name);
+      CHECK(dembreak::io::find_option(name).name == name);
+      CHECK(seen.insert(name).second);
+    }
+  CHECK(seen.size() == 15);
+  CHECK(seen.count("family_rule") == 1);
+  CHECK(seen.count("families_per_t10") == 1);
 }
