@@ -197,17 +197,24 @@ public:
   }
 
   /// This step's compression work per particle (SPEC §10): one call per step for the particles
-  /// the host loads (the model ignores those with fewer than 2 contacts).
-  void compression(const array_i& ids, const array_d& work) {
+  /// the host loads (the model ignores those with fewer than 2 contacts), with the kinetic
+  /// energy its free loaders still bring (compression::approach; none: 0).
+  void compression(const array_i& ids, const array_d& work, const py::object& approach) {
     const py::ssize_t n = ids.size();
     check_length("work", work.size(), n);
+    array_d k_j = approach.is_none() ? array_d(n) : approach.cast<array_d>();
+    if (approach.is_none())
+      std::fill(k_j.mutable_data(), k_j.mutable_data() + n, 0.0);
+    check_length("approach", k_j.size(), n);
     for (py::ssize_t k = 0; k < n; ++k) { // validate all before applying any
       id("ids", ids, k);
       require(std::isfinite(at(work, k)), "work[" + std::to_string(k) + "]", at(work, k),
               "finite (J)");
+      require(std::isfinite(at(k_j, k)) && at(k_j, k) >= 0.0, "approach[" + std::to_string(k) + "]",
+              at(k_j, k), "finite and >= 0 (J)");
     }
     for (py::ssize_t k = 0; k < n; ++k)
-      model_.on_compression(store_, id("ids", ids, k), at(work, k));
+      model_.on_compression(store_, id("ids", ids, k), at(work, k), at(k_j, k));
   }
 
   /// δ_i/δ of each contact for its first body's compression work (0 for a sibling release).
@@ -277,7 +284,7 @@ public:
     fragments["parent_uid"] = array_of(parent_uid);
 
     const std::size_t b = log.breakages.size();
-    std::vector<double> e_ef(b), t10(b), table_t10(b), mass_error(b);
+    std::vector<double> e_ef(b), t10(b), table_t10(b), mass_error(b), absorbed(b), capacity(b);
     std::vector<std::uint64_t> broken_uid(b);
     std::vector<std::int64_t> count(b), family(b);
     std::vector<std::uint8_t> compression(b);
@@ -290,6 +297,8 @@ public:
       family[k] = static_cast<std::int64_t>(r.family);
       count[k] = static_cast<std::int64_t>(r.fragments);
       mass_error[k] = r.mass_error;
+      absorbed[k] = r.absorbed;
+      capacity[k] = r.capacity;
       compression[k] = r.rule == breakage_rule::compression ? 1 : 0;
     }
     py::dict breakages;
@@ -300,6 +309,8 @@ public:
     breakages["family"] = array_of(family);
     breakages["fragments"] = array_of(count);
     breakages["mass_error"] = array_of(mass_error);
+    breakages["e_absorbed"] = array_of(absorbed);
+    breakages["capacity"] = array_of(capacity);
     breakages["compression"] = array_of(compression).attr("astype")("bool");
     damages_ += log.damages.size();
 
@@ -489,8 +500,11 @@ removed and the fragments to insert, with their parents.)doc")
            "Contacts that end with dissipated energies e_norm, e_tang (J): energy split, breakage "
            "test, damage (SPEC §3–4). second = -1: geometry of stiffness[k] (Pa, default steel).")
       .def("compression", &host_model::compression, py::arg("ids"), py::arg("work"),
+           py::arg("approach") = py::none(),
            "This step's compression work (J) of particles `ids`, once per step: the sum over "
-           "each particle's contacts of F_n * max(0, share * overlap change) (SPEC §10).")
+           "each particle's contacts of F_n * max(0, share * overlap change) (SPEC §10); "
+           "approach: the kinetic energy (J) their free loaders still bring (default 0; "
+           "docs/stressing_events.md).")
       .def("compression_share", &host_model::compression_share, py::arg("first"), py::arg("second"),
            py::arg("stiffness") = py::none(),
            "The share of each contact's overlap change in its first body's compression work.")

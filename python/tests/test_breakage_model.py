@@ -147,7 +147,7 @@ def test_compression_checks_its_input(copper):
 def test_a_bad_option_reads_as_in_a_scenario_file(copper, failure, tmp_path):
     # The message of a bad value, written out here: the same text from BreakageModel's options,
     # a scenario file's "breakage" section (minidem) and dembreak-calc's flags (io/options.hpp).
-    bad = "family_rule = 'magic' is invalid: must be one of batch, weighted"
+    bad = "family_rule = 'magic' is invalid: must be one of batch, weighted, capped"
     with pytest.raises(dembreak.InvalidParameter) as e:
         dembreak.BreakageModel([copper], {"family_rule": "magic"})
     assert str(e.value) == "options: " + bad
