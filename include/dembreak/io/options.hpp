@@ -380,7 +380,7 @@ inline void set_option(model_settings& s, std::string_view key, const nlohmann::
 }
 
 /// The checks between options, given which keys were set: min_relative_size ≤ ratio, and
-/// family_batch_size only with family_rule batch.
+/// family_batch_size only with family_rule batch (not the default, capped).
 inline void check_options(const model_settings& s, const std::vector<std::string>& given) {
   using options_detail::shown;
   const auto& f = s.model.families;
@@ -393,7 +393,7 @@ inline void check_options(const model_settings& s, const std::vector<std::string
   if (f.rule != families::rule::batch && batch_size_given)
     throw invalid_parameter("family_batch_size is invalid with family_rule = " +
                             std::string(families::rule_name(f.rule)) +
-                            ": must be absent (single families)");
+                            ": must be absent (single families; it is for family_rule batch)");
 }
 
 /// Settings from key/value pairs (LAMMPS keywords, dembreak-calc flags), applied in order over
