@@ -351,7 +351,11 @@ TEST_CASE("a user config: Vogel–Peukert and Gaudin–Schuhmann from a material
   // 2000 particles of 10 mm, one impact each at 15 J/kg against steel (energy factor 1): each
   // breaks with P_B = F(15 J/kg) and gets the t10 of III.6 with E50b = F⁻¹(F/2).
   using model_type = breakage_model<test::vector_store, alternative_config>;
-  model_type model({m}, {.seed = 6, .family_table = {.families = 10}});
+  // SPEC §7's batches: with the Gaudin–Schuhmann curve the weighted rules (the default, capped,
+  // too) meet no class means at t10 ≥ 49 % (docs/families.md).
+  model_type model(
+      {m},
+      {.seed = 6, .families = {.rule = families::rule::batch}, .family_table = {.families = 10}});
   const auto& ref = reference::vogel_peukert[1].rows[1]; // d = 0.01 m, e = 15 J/kg
   REQUIRE(reference::vogel_peukert[1].d == 0.01);
   test::vector_store s;
@@ -388,7 +392,9 @@ TEST_CASE("a user config with the Shi–Kojovic t10: its section read, its t10 i
                        doctest::Contains("unknown key 't10.A' (allowed: M)"), parse_error);
 
   breakage_model<test::vector_store, shi_kojovic_config> model(
-      {m}, {.seed = 7, .family_table = {.families = 10}});
+      {m}, {.seed = 7,
+            .families = {.rule = families::rule::batch}, // as above
+            .family_table = {.families = 10}});
   const auto& ref = reference::vogel_peukert[1].rows[2]; // d = 0.01 m, e = E50
   test::vector_store s;
   for (std::size_t i = 0; i < 200; ++i) {
