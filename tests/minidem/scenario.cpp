@@ -103,7 +103,7 @@ TEST_CASE("drop-weight balls arrive with the specific energy times the particle'
       file, {"/particles/0/counts=[3,2,1]", "/particles/0/ball/specific_energy=900"});
   REQUIRE(s.particles.size() == 6);
   REQUIRE(s.bodies.size() == 1 + 6); // the anvil, then one ball per particle
-  CHECK(s.mass_balance.choice == dembreak::mass_balance::selectable::policy::to_finest);
+  CHECK(s.mass_balance.choice == dembreak::mass_balance::selectable::policy::fines_bank); // default
   const double g = 9.81, gap = 5e-4;
   const double m_ball = 7850.0 * 4.0 / 3.0 * std::numbers::pi * 0.04 * 0.04 * 0.04;
   for (std::size_t k = 0; k < 6; ++k) {
