@@ -154,8 +154,13 @@ public:
       throw std::invalid_argument("minidem: body '" + b.name +
                                   "': restitution in (0, 1], "
                                   "friction >= 0");
+    if (b.kind == body::shape::mesh && !b.surface)
+      throw std::invalid_argument("minidem: mesh body '" + b.name + "' has no surface");
+    if (b.motion.moves() && (b.kind == body::shape::sphere || b.wall.velocity.norm() > 0.0))
+      throw std::invalid_argument("minidem: body '" + b.name +
+                                  "': a motion is for a plane without a velocity or a mesh");
     bodies_.push_back(b);
-    bodies_.back().wall.normal.normalize();
+    place_body(bodies_.back());
     // k = Y/(1 − ν²) of the body, as the model sees geometry (eq. III.4).
     body_stiffness_.push_back(b.elastic.youngs_modulus /
                               (1.0 - b.elastic.poisson_ratio * b.elastic.poisson_ratio));
@@ -464,10 +469,23 @@ private:
     for (const auto c : body_pairs_)
       if (list_.open[c])
         bodies_[list_.pairs[c].j].ball.force -= body_force_[c];
+    sum_wall_loads(dt);
     for (auto& b : bodies_)
       if (b.kind == body::shape::sphere && !b.ball.fixed)
         b.ball.velocity += half * (b.ball.force / b.ball.mass + options_.gravity);
     process_events();
+  }
+
+  /// A body just added: its plane's unit normal, and a wall in a motion where the motion has
+  /// it now (walls.hpp).
+  void place_body(body& b) {
+    b.wall.normal.normalize();
+    b.motion.validate("body '" + b.name + "' motion");
+    b.reference = b.wall;
+    b.margin = options_.skin;
+    if (b.kind == body::shape::mesh)
+      b.reach = b.surface->reach_from(b.motion.at(0.0).centre);
+    b.move_to(time_, time_);
   }
 
   void move_bodies(double half, double dt) {
@@ -475,13 +493,20 @@ private:
       return; // the forces F(0) (step)
     for (auto& b : bodies_) {
       vec3 move = vec3::Zero();
+      if (b.motion.moves()) { // a wall in a prescribed motion (walls.hpp)
+        const auto before = b.pose;
+        b.move_to(time_ + dt, time_ + half);
+        b.swept_since_rebuild += (b.pose.translation - before.translation).norm() +
+                                 std::abs(b.pose.angle - before.angle) * b.reach;
+        continue;
+      }
       if (b.kind == body::shape::sphere) {
         if (b.ball.fixed)
           continue;
         b.ball.velocity += half * (b.ball.force / b.ball.mass + options_.gravity);
         move = dt * b.ball.velocity;
         b.ball.centre += move;
-      } else {
+      } else if (b.kind == body::shape::plane) {
         const double speed = b.wall.velocity.norm();
         if (speed == 0.0)
           continue;
@@ -497,6 +522,28 @@ private:
     }
   }
 
+  /// The walls' loads of this force evaluation (walls.hpp, wall_load), in pair order; the work
+  /// over the step by the trapezoidal rule on the power.
+  void sum_wall_loads(double dt) {
+    std::vector<double> before;
+    for (auto& b : bodies_) {
+      before.push_back(b.load.power);
+      b.load.force.setZero(), b.load.torque.setZero(), b.load.power = 0.0;
+    }
+    for (const auto c : body_pairs_) {
+      auto& b = bodies_[list_.pairs[c].j];
+      if (!list_.open[c] || b.kind == body::shape::sphere)
+        continue;
+      const vec3& f = body_force_[c]; // on the particle
+      const vec3& q = body_point_[c];
+      b.load.force -= f;
+      b.load.torque -= (q - b.pose.centre).cross(f);
+      b.load.power += f.dot(b.velocity_at(q));
+    }
+    for (std::size_t k = 0; k < bodies_.size(); ++k)
+      bodies_[k].load.work += 0.5 * (before[k] + bodies_[k].load.power) * dt;
+  }
+
   /// The unit normal of a listed pair from the positions now (from j, or the body, to i).
   vec3 contact_normal(const pair_entry& e) const {
     const vec3& x = particles_.position[e.i];
@@ -506,6 +553,14 @@ private:
   }
 
   void rebuild() {
+    for (auto& b : bodies_) // a turning plane reaches as far as the particles (walls.hpp)
+      if (b.kind == body::shape::plane && b.motion.turns()) {
+        double r2 = 0.0;
+        for (std::size_t k = 0; k < particles_.slots(); ++k)
+          if (particles_.alive[k])
+            r2 = std::max(r2, (particles_.position[k] - b.pose.centre).squaredNorm());
+        b.reach = std::sqrt(r2) + options_.skin;
+      }
     for (auto& [pair, h] : list_.rebuild(particles_, bodies_))
       report_end(pair, h, contact_normal(pair)); // a touching pair left the list (skin exceeded)
     body_pairs_.clear();
@@ -555,6 +610,7 @@ private:
         cross_slot_[c] = fill[e.j]++;
     }
     body_force_.resize(np);
+    body_point_.resize(np);
     compression_work_.resize(model_ ? n : 0);
   }
 
@@ -744,7 +800,8 @@ private:
         return false;
       x.load_body(l, body_constants_[e.j * materials_.size() + p.material[i]], t.normal, t.overlap,
                   harmonic(p.radius[i], t.radius), harmonic(p.mass[i], t.mass),
-                  p.velocity[i] - b.velocity(), p.radius[i] * p.angular_velocity[i]);
+                  p.velocity[i] - b.velocity_at(t.point), p.radius[i] * p.angular_velocity[i]);
+      body_point_[c] = t.point;
       x.share_i[l] = body_shares_[e.j * materials_.size() + p.material[i]], x.share_j[l] = 0.0;
     }
     x.load_history(l, p.history[c]);
@@ -817,6 +874,7 @@ private:
   std::vector<std::uint32_t> cross_start_, cross_slot_;
   std::vector<cross_result> cross_;
   std::vector<vec3> body_force_;         // N, per body pair: the force on the particle
+  std::vector<vec3> body_point_;         // m, per body pair: the point of the body it acts at
   std::vector<thread_scratch> scratch_;  // per thread
   balance::tracker balance_;             // which blocks each thread runs
   std::vector<double> busy_;             // s, per thread: its time in phases 1 and 2

@@ -5,7 +5,8 @@
 // Writes DIR/particles_<step>.csv and .vtk snapshots (the first, every output.every steps, and the
 // last), DIR/summary.json, with breakage DIR/breakages.csv, DIR/damages.csv and DIR/fines.csv
 // (the fines bank), with "cycles" DIR/cycles.csv (originals broken after each impact), with
-// output.history DIR/history.csv (particles, broken, forces on and travel of bodies); optionally
+// output.history DIR/history.csv (particles, broken, forces on and travel of bodies), with walls
+// DIR/walls.csv (force, torque and power of each plane and mesh at each snapshot); optionally
 // DIR/final.data (LAMMPS data, atom_style sphere). A progress line goes to stderr.
 #include "lammps_data.hpp"
 #include "output.hpp"
@@ -46,7 +47,14 @@ int run(const std::string& file, const std::filesystem::path& out, int threads,
   const std::size_t steps =
       s.duration ? std::size_t(std::ceil(*s.duration / eng.time_step())) : s.steps;
 
+  std::ofstream walls;
+  if (minidem::output::has_walls(eng)) {
+    walls = minidem::output::open((out / "walls.csv").string());
+    minidem::output::write_walls_header(walls);
+  }
   const auto snapshot = [&] {
+    if (walls.is_open())
+      minidem::output::write_walls_rows(walls, eng);
     if (s.output.csv)
       minidem::output::write_csv(minidem::output::numbered(out, "particles", eng.steps(), "csv"),
                                  eng.store());

@@ -66,7 +66,7 @@ public:
     if (2.0 * max_disp > skin_)
       return true;
     for (const auto& b : bodies)
-      if (b.moved_since_rebuild.norm() + max_disp > skin_)
+      if (b.moved_since_rebuild.norm() + b.swept_since_rebuild + max_disp > skin_)
         return true;
     return false;
   }
@@ -78,8 +78,10 @@ public:
     ++builds;
     const std::size_t n = p.slots();
     reference_ = p.position;
-    for (auto& b : bodies)
+    for (auto& b : bodies) {
       b.moved_since_rebuild.setZero();
+      b.swept_since_rebuild = 0.0;
+    }
     build_cells(p);
 
     // Into the spare buffers (the last build's, kept): no allocation, no page faults, no
@@ -113,7 +115,7 @@ public:
       for (auto j : near)
         fresh.push_back({std::uint32_t(i), j, false});
       for (std::size_t b = 0; b < bodies.size(); ++b)
-        if (bodies[b].distance(x) < p.radius[i] + skin_)
+        if (bodies[b].near(x, p.radius[i], skin_))
           fresh.push_back({std::uint32_t(i), std::uint32_t(b), true});
     }
 

@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -77,6 +78,31 @@ inline void write_history_row(std::ofstream& out, const engine& e) {
   out << '\n';
 }
 
+/// Whether the engine has walls (planes or meshes), which walls.csv lists.
+inline bool has_walls(const engine& e) {
+  return std::any_of(e.bodies().begin(), e.bodies().end(),
+                     [](const body& b) { return b.kind != body::shape::sphere; });
+}
+
+/// The header of walls.csv: per wall (plane or mesh) and row, the loads of its contacts
+/// (walls.hpp, wall_load): force on the wall (N), torque about its motion's centre (N·m), power
+/// given to the particles Σ F·v (W).
+inline void write_walls_header(std::ofstream& out) {
+  out << "time,name,Fx,Fy,Fz,Tx,Ty,Tz,power\n";
+}
+
+/// The rows of walls.csv now, one per wall (see write_walls_header).
+inline void write_walls_rows(std::ofstream& out, const engine& e) {
+  for (const auto& b : e.bodies()) {
+    if (b.kind == body::shape::sphere)
+      continue;
+    out << e.time() << ',' << b.name;
+    for (const auto* v : {&b.load.force, &b.load.torque})
+      out << ',' << (*v)[0] << ',' << (*v)[1] << ',' << (*v)[2];
+    out << ',' << b.load.power << '\n';
+  }
+}
+
 /// Legacy VTK POLYDATA: one vertex per alive particle.
 inline void write_vtk(const std::string& file, const particles& p, double time) {
   auto out = open(file);
@@ -113,6 +139,10 @@ inline nlohmann::json summary(const engine& e, std::size_t particles_start, doub
     lost = t.lost;
   }
   const auto d = e.dissipated();
+  auto walls = nlohmann::json::array(); // the work each wall did on the particles (J)
+  for (const auto& b : e.bodies())
+    if (b.kind != body::shape::sphere)
+      walls.push_back({{"name", b.name}, {"work", b.load.work}});
   return {
       {"steps", e.steps()},
       {"simulated_time", e.time()},
@@ -127,6 +157,7 @@ inline nlohmann::json summary(const engine& e, std::size_t particles_start, doub
         {"lost", lost + e.removed_mass()}}},
       {"dissipated_energy", {{"normal", d.normal}, {"tangential", d.tangential}}},
       {"kinetic_energy", e.kinetic_energy()},
+      {"walls", walls},
       {"open_contacts", e.contacts()},
       {"neighbour_builds", e.neighbour_builds()},
       {"threads", e.options().threads},

@@ -13,7 +13,26 @@
 //   "walls": [{"name": "floor", "point": [0,0,0], "normal": [0,0,1],
 //              "velocity": [0,0,0], "travel": 0.01,              optional: a piston
 //              "youngs_modulus": 2.1e11, "poisson_ratio": 0.3, "restitution": 0.5,
-//              "friction": 0.5}],
+//              "friction": 0.5},
+//             {"name": "jaw", "mesh": "../geometry/jaw.stl",    a triangle mesh (STL, ASCII or
+//              "scale": 0.001,                 binary; path relative to the scenario; scale:
+//                                              coordinates × scale, e.g. 0.001 for mm; one
+//                                              contact per sphere and surface at its closest
+//                                              point, dembreak/host/mesh.hpp)
+//              "motion": {"type": "swing", "pivot": [x, y, z], "axis": [..],
+//                         "amplitude": 0.02, "frequency": 5, "phase": 0},
+//              contact constants as above}],
+//            "motion" (a plane without "velocity", or a mesh; dembreak/host/motion.hpp; the
+//            geometry given is the reference pose, at θ = 0 and no translation):
+//              {"type": "fixed"} (the default),
+//              {"type": "translation", "velocity": [..] m/s, "travel": m (optional: it stops)},
+//              {"type": "rotation", "pivot": [..] m, "axis": [..], "angular_velocity": rad/s},
+//              {"type": "swing", "pivot": [..] m, "axis": [..], "amplitude": rad,
+//               "frequency": Hz, "phase": rad}: θ(t) = amplitude sin(2π frequency t + phase)
+//            about the axis through the pivot (right-handed). The wall's velocity at the contact
+//            point, v + ω × (x − pivot), enters the contact law; each wall (plane or mesh)
+//            reports its force, torque about the pivot (else the origin) and power
+//            Σ F·v in walls.csv, and its work on the particles in summary.json ("walls").
 //   "impactors": [{"name": "ball", "centre": [..], "radius": 0.05, "density": 7850,
 //                  "velocity": [..], "youngs_modulus": .., "poisson_ratio": .., "restitution": ..,
 //                  "friction": ..}],
@@ -50,11 +69,14 @@
 // With "breakage" absent or "enabled": false, minidem is a plain DEM.
 #pragma once
 
+#include <dembreak/host/mesh.hpp>
+#include <dembreak/host/stl.hpp>
 #include <dembreak/io/json.hpp>
 #include <dembreak/io/options.hpp>
 
 #include <cmath>
 #include <filesystem>
+#include <memory>
 #include <numbers>
 #include <optional>
 #include <string>
@@ -158,6 +180,40 @@ inline body impactor(const json_object& w, const std::string& fallback_name) {
   return b;
 }
 
+/// A wall's "motion" object (see the top of this header).
+inline dembreak::host::motion read_motion(const json_object& m) {
+  using kind = dembreak::host::motion::kind;
+  dembreak::host::motion out;
+  const std::string type = m.string("type");
+  if (type == "fixed") {
+    m.allow_only({"type"});
+  } else if (type == "translation") {
+    m.allow_only({"type", "velocity", "travel"});
+    out.type = kind::translation;
+    out.velocity = vector3(m, "velocity");
+    out.travel = ranged(m, "travel", 0.0, huge, huge, true);
+  } else if (type == "rotation" || type == "swing") {
+    out.pivot = vector3(m, "pivot");
+    out.axis = vector3(m, "axis");
+    if (!(out.axis.norm() > 0.0))
+      m.fail("axis", "a non-zero vector");
+    if (type == "rotation") {
+      m.allow_only({"type", "pivot", "axis", "angular_velocity"});
+      out.type = kind::rotation;
+      out.angular_velocity = ranged(m, "angular_velocity", -huge, huge);
+    } else {
+      m.allow_only({"type", "pivot", "axis", "amplitude", "frequency", "phase"});
+      out.type = kind::swing;
+      out.amplitude = ranged(m, "amplitude", 0.0, std::numbers::pi, {}, true);
+      out.frequency = ranged(m, "frequency", 0.0, huge, {}, true);
+      out.phase = ranged(m, "phase", -huge, huge, 0.0);
+    }
+  } else {
+    m.fail("type", "one of fixed, translation, rotation, swing (got '" + type + "')");
+  }
+  return out;
+}
+
 } // namespace detail
 
 /// The JSON of a scenario file after `sets` ("/json/pointer=VALUE", VALUE in JSON), each
@@ -233,17 +289,31 @@ inline body impactor(const json_object& w, const std::string& fallback_name) {
     top.fail("walls", "an array");
   for (std::size_t k = 0; walls.is_array() && k < walls.size(); ++k) {
     const auto w = element(top, "walls", walls[k], k, src);
-    w.allow_only({"name", "point", "normal", "velocity", "travel", "youngs_modulus",
-                  "poisson_ratio", "restitution", "friction"});
     body b;
-    b.kind = body::shape::plane;
     b.name = w.has("name") ? w.string("name") : "wall" + std::to_string(k);
-    b.wall.point = vector3(w, "point");
-    b.wall.normal = vector3(w, "normal");
-    if (!(b.wall.normal.norm() > 0.0))
-      w.fail("normal", "a non-zero vector");
-    b.wall.velocity = vector3(w, "velocity", vec3::Zero());
-    b.wall.travel = ranged(w, "travel", 0.0, huge, huge);
+    if (w.has("mesh")) {
+      w.allow_only({"name", "mesh", "scale", "motion", "youngs_modulus", "poisson_ratio",
+                    "restitution", "friction"});
+      b.kind = body::shape::mesh;
+      const double scale = ranged(w, "scale", 0.0, huge, 1.0, true);
+      b.surface = std::make_shared<const dembreak::host::mesh_surface>(
+          dembreak::host::stl::read(dir / w.string("mesh"), scale),
+          (dir / w.string("mesh")).string());
+    } else {
+      w.allow_only({"name", "point", "normal", "velocity", "travel", "motion", "youngs_modulus",
+                    "poisson_ratio", "restitution", "friction"});
+      b.kind = body::shape::plane;
+      b.wall.point = vector3(w, "point");
+      b.wall.normal = vector3(w, "normal");
+      if (!(b.wall.normal.norm() > 0.0))
+        w.fail("normal", "a non-zero vector");
+      b.wall.velocity = vector3(w, "velocity", vec3::Zero());
+      b.wall.travel = ranged(w, "travel", 0.0, huge, huge);
+      if (w.has("motion") && (w.has("velocity") || w.has("travel")))
+        w.fail("motion", "absent when \"velocity\" makes the plane a piston");
+    }
+    if (w.has("motion"))
+      b.motion = read_motion(w.object("motion"));
     read_contact_constants(w, b);
     s.bodies.push_back(b);
   }
