@@ -42,6 +42,12 @@ if(DEMBREAK_BUILD_TESTS)
       --out "${CMAKE_CURRENT_BINARY_DIR}/minidem_drop" --threads 2 --seed 1)
   set_tests_properties(examples.minidem_drop PROPERTIES LABELS "examples;minidem"
     PASS_REGULAR_EXPRESSION "\"broken\":[1-9][0-9]*,.*\"particles_end\":[0-9]+")
+  # A plate (STL mesh) swinging about a pivot pushes spheres along a floor: its work is positive.
+  add_test(NAME examples.minidem_swing
+    COMMAND minidem run "${CMAKE_CURRENT_SOURCE_DIR}/scenarios/swing_plate.json"
+      --out "${CMAKE_CURRENT_BINARY_DIR}/minidem_swing" --seed 1)
+  set_tests_properties(examples.minidem_swing PROPERTIES LABELS "examples;minidem"
+    PASS_REGULAR_EXPRESSION "\"name\":\"jaw\",\"work\":0\\.0[0-9]*[1-9]")
 endif()
 
 # The dissertation's verification cases (SPEC §12, label validation): each a minidem run (a test

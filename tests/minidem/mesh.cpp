@@ -7,6 +7,7 @@
 #include "../../examples/minidem/scenario.hpp"
 
 #include <dembreak/host/stl.hpp>
+#include <dembreak/io/json.hpp>
 
 #include <doctest/doctest.h>
 
@@ -415,4 +416,36 @@ TEST_CASE("scenario walls: a mesh with a swing, a plane with a rotation, and the
             .find("amplitude") != std::string::npos);
   CHECK(refused(R"([{"mesh": "nothere.stl"}])").find("nothere.stl: cannot read the file") !=
         std::string::npos);
+}
+
+TEST_CASE("a mesh wall is a geometry contact for the breakage model, as the analytic plane") {
+  // A weak ore particle thrown at a floor made of triangles breaks exactly as on the plane:
+  // same events, same effective energies (SPEC §3: the wall's stiffness in E_ef), same damage.
+  auto ore = dembreak::io::read_material(MINIDEM_SOURCE_DIR "/examples/materials/copper_ore.json");
+  ore.fracture_energy.e_inf = 60.0; // J/kg
+  const material m{
+      ore.name, *ore.density, {ore.elastic->youngs_modulus, ore.elastic->poisson_ratio}};
+  const double r = 0.01, v = 40.0;
+  std::vector<dembreak::event_log> logs;
+  std::vector<std::size_t> broken;
+  for (const bool meshed : {false, true}) {
+    engine eng({m}, options(0.5, 0.5, 0.05));
+    eng.enable_breakage({ore}, {.seed = 5, .min_size = 0.004});
+    auto b = meshed ? mesh_body(plate(-0.1, 0.1, -0.1, 0.1, 0.0, 20, 20), 0.5, 0.5)
+                    : plane_body(vec3::Zero(), {0, 0, 1}, 0.5, 0.5);
+    b.elastic = {2.1e11, 0.3};
+    eng.add_body(b);
+    eng.add_particle({.position = {0.003, 0.004, r + 1e-5}, .velocity = {0, 0, -v}, .radius = r});
+    eng.run(4000);
+    broken.push_back(eng.broken());
+    logs.push_back(eng.model()->log());
+  }
+  CHECK(broken[0] >= 1);
+  CHECK(broken[1] == broken[0]);
+  REQUIRE(logs[1].breakages.size() == logs[0].breakages.size());
+  REQUIRE(logs[1].damages.size() == logs[0].damages.size());
+  for (std::size_t k = 0; k < logs[0].breakages.size(); ++k)
+    CHECK(logs[1].breakages[k].e_ef == doctest::Approx(logs[0].breakages[k].e_ef).epsilon(1e-9));
+  for (std::size_t k = 0; k < logs[0].damages.size(); ++k)
+    CHECK(logs[1].damages[k].damage == doctest::Approx(logs[0].damages[k].damage).epsilon(1e-9));
 }
