@@ -611,6 +611,19 @@ private:
     }
     body_force_.resize(np);
     body_point_.resize(np);
+    // Per pair with a mesh, its triangles within reach: the others stay out of contact until
+    // the list is stale (neighbours.hpp: particle and surface have moved less than the skin).
+    mesh_start_.assign(np + 1, 0);
+    mesh_near_.clear();
+    for (std::size_t c = 0; c < np; ++c) {
+      mesh_start_[c] = std::uint32_t(mesh_near_.size());
+      const auto& e = list_.pairs[c];
+      if (!e.with_body || bodies_[e.j].kind != body::shape::mesh)
+        continue;
+      const auto& b = bodies_[e.j];
+      b.surface->near(b.pose.reference(p.position[e.i]), p.radius[e.i] + options_.skin, mesh_near_);
+    }
+    mesh_start_[np] = std::uint32_t(mesh_near_.size());
     compression_work_.resize(model_ ? n : 0);
   }
 
@@ -795,7 +808,9 @@ private:
       x.share_i[l] = share_i, x.share_j[l] = share_j;
     } else {
       const auto& b = bodies_[e.j];
-      const auto t = b.contact_with(p.position[i], p.radius[i]);
+      const std::span<const std::uint32_t> near(mesh_near_.data() + mesh_start_[c],
+                                                mesh_start_[c + 1] - mesh_start_[c]);
+      const auto t = b.contact_with(p.position[i], p.radius[i], &near);
       if (t.overlap <= 0.0 && !p.open[c])
         return false;
       x.load_body(l, body_constants_[e.j * materials_.size() + p.material[i]], t.normal, t.overlap,
@@ -873,11 +888,12 @@ private:
   };
   std::vector<std::uint32_t> cross_start_, cross_slot_;
   std::vector<cross_result> cross_;
-  std::vector<vec3> body_force_;         // N, per body pair: the force on the particle
-  std::vector<vec3> body_point_;         // m, per body pair: the point of the body it acts at
-  std::vector<thread_scratch> scratch_;  // per thread
-  balance::tracker balance_;             // which blocks each thread runs
-  std::vector<double> busy_;             // s, per thread: its time in phases 1 and 2
+  std::vector<vec3> body_force_; // N, per body pair: the force on the particle
+  std::vector<vec3> body_point_; // m, per body pair: the point of the body it acts at
+  std::vector<std::uint32_t> mesh_start_, mesh_near_; // CSR: per pair, a mesh's near triangles
+  std::vector<thread_scratch> scratch_;               // per thread
+  balance::tracker balance_;                          // which blocks each thread runs
+  std::vector<double> busy_;                          // s, per thread: its time in phases 1 and 2
   std::vector<double> compression_work_; // J, per particle this step (SPEC §10), with breakage
   std::vector<std::uint32_t> body_pairs_;
   std::vector<double> body_stiffness_; // Pa, per body

@@ -15,6 +15,7 @@
 #include <limits>
 #include <memory>
 #include <numbers>
+#include <span>
 #include <string>
 
 #include "law.hpp"
@@ -90,7 +91,8 @@ struct body {
 
   /// Overlap with a sphere (centre x, radius r), the unit normal from the body to the sphere,
   /// the body's effective radius and mass (∞ for a plane or a mesh, SPEC §13) and the point of
-  /// the body's surface the contact acts at.
+  /// the body's surface the contact acts at. A mesh looks at the triangles `near` (those within
+  /// reach at the last neighbour rebuild), else at all.
   struct touch {
     double overlap;
     vec3 normal;
@@ -98,14 +100,17 @@ struct body {
     double mass;
     vec3 point;
   };
-  [[nodiscard]] touch contact_with(const vec3& x, double r) const {
+  [[nodiscard]] touch contact_with(const vec3& x, double r,
+                                   const std::span<const std::uint32_t>* near = nullptr) const {
     constexpr double inf = std::numeric_limits<double>::infinity();
     if (kind == shape::plane) {
       const double gap = (x - wall.point).dot(wall.normal);
       return {r - gap, wall.normal, inf, inf, x - gap * wall.normal};
     }
     if (kind == shape::mesh) {
-      const auto s = surface->closest(pose.reference(x), std::max(r, 0.0) + margin);
+      const vec3 x0 = pose.reference(x);
+      const double reach = std::max(r, 0.0) + margin;
+      const auto s = near ? surface->closest(x0, reach, *near) : surface->closest(x0, reach);
       if (!s) // farther than the search: apart (the normal only names a direction)
         return {-margin, pose.rotation * surface->normal(0), inf, inf, x};
       return {r - s->distance, pose.rotation * s->normal, inf, inf, pose.place(s->point)};

@@ -33,6 +33,7 @@
 #include <cstdint>
 #include <limits>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -94,11 +95,13 @@ public:
     for (const auto& v : mesh_.vertices)
       lo_ = lo_.cwiseMin(v), hi_ = hi_.cwiseMax(v);
     normals_.reserve(mesh_.triangles.size());
+    boxes_.reserve(mesh_.triangles.size());
     double size = 0.0; // mean largest box extent of a triangle
     for (const auto& t : mesh_.triangles) {
       const vec3 &a = vertex(t, 0), &b = vertex(t, 1), &c = vertex(t, 2);
       normals_.push_back((b - a).cross(c - a).normalized());
-      size += (a.cwiseMax(b).cwiseMax(c) - a.cwiseMin(b).cwiseMin(c)).maxCoeff();
+      boxes_.push_back({a.cwiseMin(b).cwiseMin(c), a.cwiseMax(b).cwiseMax(c)});
+      size += (boxes_.back()[1] - boxes_.back()[0]).maxCoeff();
     }
     size /= double(mesh_.triangles.size());
     const vec3 extent = hi_ - lo_;
@@ -153,48 +156,30 @@ public:
   /// The surface's point closest to x, if it is within `reach` (m); ties go to the lowest
   /// triangle index. Thread-safe (no scratch).
   [[nodiscard]] std::optional<surface_point> closest(const vec3& x, double reach) const {
-    std::array<int, 3> from{}, to{};
-    for (int k = 0; k < 3; ++k) {
-      if (x[k] + reach < lo_[k] || x[k] - reach > hi_[k])
-        return std::nullopt;
-      from[k] = coord(x[k] - reach, k), to[k] = coord(x[k] + reach, k);
-    }
-    double best2 = reach * reach;
-    std::uint32_t best_t = std::numeric_limits<std::uint32_t>::max();
-    vec3 best_q = vec3::Zero();
-    auto best_f = surface_point::feature::face;
-    for (int z = from[2]; z <= to[2]; ++z)
-      for (int y = from[1]; y <= to[1]; ++y)
-        for (int xx = from[0]; xx <= to[0]; ++xx) {
-          const std::size_t c = (std::size_t(z) * dims_[1] + y) * dims_[0] + xx;
-          for (std::uint32_t k = start_[c]; k < start_[c + 1]; ++k) {
-            const std::uint32_t t = items_[k];
-            if (t == best_t)
-              continue;
-            const auto [q, f] = closest_on_triangle(x, t);
-            const double d2 = (x - q).squaredNorm();
-            if (d2 < best2 || (d2 == best2 && t < best_t && best_t != no_triangle)) {
-              best2 = d2, best_t = t, best_q = q, best_f = f;
-            }
-          }
-        }
-    if (best_t == no_triangle)
-      return std::nullopt;
-    surface_point s{0.0, best_q, normals_[best_t], best_t, best_f};
-    if (best_f == surface_point::feature::face) {
-      // As for an analytic plane: the signed height above the face.
-      const double h = (x - vertex(mesh_.triangles[best_t], 0)).dot(normals_[best_t]);
-      s.distance = std::abs(h);
-      s.point = x - h * normals_[best_t];
-      if (h < 0.0)
-        s.normal = -s.normal;
-    } else {
-      const vec3 d = x - best_q;
-      s.distance = d.norm();
-      if (s.distance > 0.0)
-        s.normal = d / s.distance;
-    }
-    return s;
+    search best(reach);
+    each_near(x, reach, [&](std::uint32_t t) { consider(x, t, best); });
+    return found(x, best);
+  }
+
+  /// The same among the given triangles only (a host's list of those near x, from near()).
+  [[nodiscard]] std::optional<surface_point> closest(const vec3& x, double reach,
+                                                     std::span<const std::uint32_t> among) const {
+    search best(reach);
+    for (const auto t : among)
+      consider(x, t, best);
+    return found(x, best);
+  }
+
+  /// Appends to `out` the triangles within `reach` of x (m), each once, in index order.
+  void near(const vec3& x, double reach, std::vector<std::uint32_t>& out) const {
+    const std::size_t from = out.size();
+    each_near(x, reach, [&](std::uint32_t t) {
+      if (box_distance2(x, t) < reach * reach &&
+          (x - closest_on_triangle(x, t).first).squaredNorm() < reach * reach)
+        out.push_back(t);
+    });
+    std::sort(out.begin() + std::ptrdiff_t(from), out.end());
+    out.erase(std::unique(out.begin() + std::ptrdiff_t(from), out.end()), out.end());
   }
 
 private:
@@ -202,6 +187,70 @@ private:
 
   const vec3& vertex(const std::array<std::uint32_t, 3>& t, int k) const {
     return mesh_.vertices[t[k]];
+  }
+  /// The best triangle so far of a closest-point search.
+  struct search {
+    explicit search(double reach) : best2(reach * reach) {}
+    double best2;
+    std::uint32_t triangle = no_triangle;
+    vec3 point = vec3::Zero();
+    surface_point::feature where = surface_point::feature::face;
+  };
+
+  /// Calls visit(t) for every triangle t listed in a grid cell within `reach` of x (a triangle
+  /// may come more than once).
+  template <class Visit> void each_near(const vec3& x, double reach, const Visit& visit) const {
+    std::array<int, 3> from{}, to{};
+    for (int k = 0; k < 3; ++k) {
+      if (x[k] + reach < lo_[k] || x[k] - reach > hi_[k])
+        return;
+      from[k] = coord(x[k] - reach, k), to[k] = coord(x[k] + reach, k);
+    }
+    for (int z = from[2]; z <= to[2]; ++z)
+      for (int y = from[1]; y <= to[1]; ++y)
+        for (int xx = from[0]; xx <= to[0]; ++xx) {
+          const std::size_t c = (std::size_t(z) * dims_[1] + y) * dims_[0] + xx;
+          for (std::uint32_t k = start_[c]; k < start_[c + 1]; ++k)
+            visit(items_[k]);
+        }
+  }
+
+  /// Triangle t into the search for the point closest to x.
+  void consider(const vec3& x, std::uint32_t t, search& best) const {
+    if (t == best.triangle || box_distance2(x, t) > best.best2)
+      return;
+    const auto [q, f] = closest_on_triangle(x, t);
+    const double d2 = (x - q).squaredNorm();
+    if (d2 < best.best2 || (d2 == best.best2 && t < best.triangle))
+      best.best2 = d2, best.triangle = t, best.point = q, best.where = f;
+  }
+
+  /// The closest point of a finished search, with its distance and normal.
+  std::optional<surface_point> found(const vec3& x, const search& best) const {
+    if (best.triangle == no_triangle)
+      return std::nullopt;
+    const auto t = best.triangle;
+    surface_point s{0.0, best.point, normals_[t], t, best.where};
+    if (best.where == surface_point::feature::face) {
+      // As for an analytic plane: the signed height above the face.
+      const double h = (x - vertex(mesh_.triangles[t], 0)).dot(normals_[t]);
+      s.distance = std::abs(h);
+      s.point = x - h * normals_[t];
+      if (h < 0.0)
+        s.normal = -s.normal;
+    } else {
+      const vec3 d = x - best.point;
+      s.distance = d.norm();
+      if (s.distance > 0.0)
+        s.normal = d / s.distance;
+    }
+    return s;
+  }
+
+  /// The squared distance from x to triangle t's bounding box.
+  double box_distance2(const vec3& x, std::uint32_t t) const {
+    const auto& [lo, hi] = boxes_[t];
+    return (lo - x).cwiseMax(x - hi).cwiseMax(0.0).squaredNorm();
   }
   int coord(double x, int axis) const {
     return std::clamp(int(std::floor((x - lo_[axis]) / cell_)), 0, dims_[axis] - 1);
@@ -240,6 +289,7 @@ private:
 
   triangle_mesh mesh_;
   std::vector<vec3> normals_;
+  std::vector<std::array<vec3, 2>> boxes_; // per triangle: its bounding box
   vec3 lo_, hi_;
   double cell_ = 1.0;
   int dims_[3] = {1, 1, 1};
