@@ -464,12 +464,7 @@ private:
       balance_.measured(busy_);
     }
     structure_changed_ = false;
-    for (auto& b : bodies_)
-      b.ball.force.setZero();
-    for (const auto c : body_pairs_)
-      if (list_.open[c])
-        bodies_[list_.pairs[c].j].ball.force -= body_force_[c];
-    sum_wall_loads(dt);
+    sum_body_loads(dt);
     for (auto& b : bodies_)
       if (b.kind == body::shape::sphere && !b.ball.fixed)
         b.ball.velocity += half * (b.ball.force / b.ball.mass + options_.gravity);
@@ -522,26 +517,41 @@ private:
     }
   }
 
-  /// The walls' loads of this force evaluation (walls.hpp, wall_load), in pair order; the work
-  /// over the step by the trapezoidal rule on the power.
-  void sum_wall_loads(double dt) {
-    std::vector<double> before;
+  /// Pair c's list of the near triangles of its mesh (rebuild); none for another body.
+  [[gnu::always_inline]] std::optional<std::span<const std::uint32_t>>
+  near_triangles(std::uint32_t c) const {
+    if (bodies_[list_.pairs[c].j].kind != body::shape::mesh)
+      return std::nullopt;
+    return std::span<const std::uint32_t>(mesh_near_.data() + mesh_start_[c],
+                                          mesh_start_[c + 1] - mesh_start_[c]);
+  }
+
+  /// The bodies' forces of this force evaluation (ball.force) and the walls' loads (walls.hpp,
+  /// wall_load), in pair order; a wall's work over the step by the trapezoidal rule on the power.
+  void sum_body_loads(double dt) {
     for (auto& b : bodies_) {
-      before.push_back(b.load.power);
+      b.ball.force.setZero();
+      b.load.work += 0.5 * b.load.power * dt;
       b.load.force.setZero(), b.load.torque.setZero(), b.load.power = 0.0;
     }
     for (const auto c : body_pairs_) {
-      auto& b = bodies_[list_.pairs[c].j];
-      if (!list_.open[c] || b.kind == body::shape::sphere)
+      if (!list_.open[c])
         continue;
+      auto& b = bodies_[list_.pairs[c].j];
       const vec3& f = body_force_[c]; // on the particle
-      const vec3& q = body_point_[c];
+      b.ball.force -= f;
+      if (b.kind == body::shape::sphere)
+        continue;
+      const auto& e = list_.pairs[c];
+      const vec3 q =
+          b.contact_with(particles_.position[e.i], particles_.radius[e.i], near_triangles(c)).point;
       b.load.force -= f;
       b.load.torque -= (q - b.pose.centre).cross(f);
-      b.load.power += f.dot(b.velocity_at(q));
+      if (b.motion.moves() || b.wall.velocity != vec3::Zero()) // else no power
+        b.load.power += f.dot(b.velocity_at(q));
     }
-    for (std::size_t k = 0; k < bodies_.size(); ++k)
-      bodies_[k].load.work += 0.5 * (before[k] + bodies_[k].load.power) * dt;
+    for (auto& b : bodies_)
+      b.load.work += 0.5 * b.load.power * dt;
   }
 
   /// The unit normal of a listed pair from the positions now (from j, or the body, to i).
@@ -610,7 +620,6 @@ private:
         cross_slot_[c] = fill[e.j]++;
     }
     body_force_.resize(np);
-    body_point_.resize(np);
     // Per pair with a mesh, its triangles within reach: the others stay out of contact until
     // the list is stale (neighbours.hpp: particle and surface have moved less than the skin).
     mesh_start_.assign(np + 1, 0);
@@ -808,15 +817,12 @@ private:
       x.share_i[l] = share_i, x.share_j[l] = share_j;
     } else {
       const auto& b = bodies_[e.j];
-      const std::span<const std::uint32_t> near(mesh_near_.data() + mesh_start_[c],
-                                                mesh_start_[c + 1] - mesh_start_[c]);
-      const auto t = b.contact_with(p.position[i], p.radius[i], &near);
+      const auto t = b.contact_with(p.position[i], p.radius[i], near_triangles(c));
       if (t.overlap <= 0.0 && !p.open[c])
         return false;
       x.load_body(l, body_constants_[e.j * materials_.size() + p.material[i]], t.normal, t.overlap,
                   harmonic(p.radius[i], t.radius), harmonic(p.mass[i], t.mass),
                   p.velocity[i] - b.velocity_at(t.point), p.radius[i] * p.angular_velocity[i]);
-      body_point_[c] = t.point;
       x.share_i[l] = body_shares_[e.j * materials_.size() + p.material[i]], x.share_j[l] = 0.0;
     }
     x.load_history(l, p.history[c]);
@@ -888,8 +894,7 @@ private:
   };
   std::vector<std::uint32_t> cross_start_, cross_slot_;
   std::vector<cross_result> cross_;
-  std::vector<vec3> body_force_; // N, per body pair: the force on the particle
-  std::vector<vec3> body_point_; // m, per body pair: the point of the body it acts at
+  std::vector<vec3> body_force_;                      // N, per body pair: the force on the particle
   std::vector<std::uint32_t> mesh_start_, mesh_near_; // CSR: per pair, a mesh's near triangles
   std::vector<thread_scratch> scratch_;               // per thread
   balance::tracker balance_;                          // which blocks each thread runs

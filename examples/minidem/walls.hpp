@@ -15,6 +15,7 @@
 #include <limits>
 #include <memory>
 #include <numbers>
+#include <optional>
 #include <span>
 #include <string>
 
@@ -100,26 +101,33 @@ struct body {
     double mass;
     vec3 point;
   };
-  [[nodiscard]] touch contact_with(const vec3& x, double r,
-                                   const std::span<const std::uint32_t>* near = nullptr) const {
+  [[nodiscard]] touch
+  contact_with(const vec3& x, double r,
+               const std::optional<std::span<const std::uint32_t>>& near = std::nullopt) const {
     constexpr double inf = std::numeric_limits<double>::infinity();
     if (kind == shape::plane) {
       const double gap = (x - wall.point).dot(wall.normal);
       return {r - gap, wall.normal, inf, inf, x - gap * wall.normal};
     }
-    if (kind == shape::mesh) {
-      const vec3 x0 = pose.reference(x);
-      const double reach = std::max(r, 0.0) + margin;
-      const auto s = near ? surface->closest(x0, reach, *near) : surface->closest(x0, reach);
-      if (!s) // farther than the search: apart (the normal only names a direction)
-        return {-margin, pose.rotation * surface->normal(0), inf, inf, x};
-      return {r - s->distance, pose.rotation * s->normal, inf, inf, pose.place(s->point)};
-    }
+    if (kind == shape::mesh)
+      return mesh_contact(x, r, near);
     const vec3 d = x - ball.centre;
     const double dist = d.norm();
     const vec3 n = dist > 0.0 ? vec3(d / dist) : vec3(0.0, 0.0, 1.0);
     return {r + ball.radius - dist, n, ball.radius, ball.fixed ? inf : ball.mass,
             ball.centre + ball.radius * n};
+  }
+  /// contact_with for a mesh, out of line: the force loop stays small for the other bodies.
+  [[gnu::noinline]] touch
+  mesh_contact(const vec3& x, double r,
+               const std::optional<std::span<const std::uint32_t>>& near) const {
+    constexpr double inf = std::numeric_limits<double>::infinity();
+    const vec3 x0 = pose.reference(x);
+    const double reach = std::max(r, 0.0) + margin;
+    const auto s = near ? surface->closest(x0, reach, *near) : surface->closest(x0, reach);
+    if (!s) // farther than the search: apart (the normal only names a direction)
+      return {-margin, pose.rotation * surface->normal(0), inf, inf, x};
+    return {r - s->distance, pose.rotation * s->normal, inf, inf, pose.place(s->point)};
   }
   /// Whether a sphere (centre x, radius r) is within `skin` of the body, for the neighbour list.
   [[nodiscard]] bool near(const vec3& x, double r, double skin) const {
