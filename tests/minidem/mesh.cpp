@@ -1,7 +1,8 @@
 // Moving geometry of minidem (walls.hpp; dembreak/host/mesh.hpp, stl.hpp, motion.hpp) against
 // hand-computed values: STL files ASCII and binary, bad files refused by name; a sphere sliding
 // over a mesh of many triangles against the analytic plane; rebounds off a mesh edge and vertex
-// and off a swinging plate; a sphere on a turntable; the power of a plate lifting a sphere.
+// and off a swinging plate; a sphere on a turntable and one rolling down a tilted mesh; the
+// power of a plate lifting a sphere; a mesh floor as a geometry contact for breakage.
 #include "common.hpp"
 
 #include "../../examples/minidem/scenario.hpp"
@@ -448,4 +449,30 @@ TEST_CASE("a mesh wall is a geometry contact for the breakage model, as the anal
     CHECK(logs[1].breakages[k].e_ef == doctest::Approx(logs[0].breakages[k].e_ef).epsilon(1e-9));
   for (std::size_t k = 0; k < logs[0].damages.size(); ++k)
     CHECK(logs[1].damages[k].damage == doctest::Approx(logs[0].damages[k].damage).epsilon(1e-9));
+}
+
+TEST_CASE("a sphere rolls down a tilted mesh at (5/7) g sin α, over its edges") {
+  // A solid sphere on an incline α with friction enough to roll (μ ≥ (2/7) tan α) accelerates at
+  // a = (5/7) g sin α down the slope (m a = m g sin α − F, (2/5) m r² α̇ = F r, a = r α̇), whatever
+  // the triangles under it; put at rest with the overlap its weight's normal part m g cos α makes.
+  const double e = 0.5, mu = 0.5, alpha = 20.0 * pi / 180.0, t_end = 0.1;
+  auto m = plate(-0.03, 0.03, -0.01, 0.01, 0.0, 30, 10); // 2 mm squares
+  const Eigen::AngleAxisd tilt(alpha, vec3(0, 1, 0));    // +x turns downhill
+  for (auto& v : m.vertices)
+    v = tilt * v;
+  auto o = options(e, mu, 0.05);
+  o.gravity = {0.0, 0.0, -g};
+  engine eng({test_material()}, o);
+  eng.add_body(mesh_body(m, e, mu));
+  const vec3 n = tilt * vec3(0, 0, 1), down = tilt * vec3(1, 0, 0); // normal, downhill
+  REQUIRE(down.z() < 0.0);
+  const double delta = std::pow(std::cos(alpha), 2.0 / 3.0) * resting_overlap();
+  eng.add_particle({.position = (radius - delta) * n + 0.02 * -down, .radius = radius});
+  while (eng.time() < t_end)
+    eng.step();
+  const vec3 v = eng.store().velocity[0];
+  const double expected = 5.0 / 7.0 * g * std::sin(alpha) * eng.time();
+  CHECK(v.dot(down) == doctest::Approx(expected).epsilon(5e-3));
+  CHECK((v - v.dot(down) * down).norm() < 1e-3 * expected);
+  CHECK(eng.contacts() == 1);
 }
