@@ -14,6 +14,7 @@
 
 #include <bit>
 #include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
@@ -475,4 +476,40 @@ TEST_CASE("a sphere rolls down a tilted mesh at (5/7) g sin α, over its edges")
   CHECK(v.dot(down) == doctest::Approx(expected).epsilon(5e-3));
   CHECK((v - v.dot(down) * down).norm() < 1e-3 * expected);
   CHECK(eng.contacts() == 1);
+}
+
+TEST_CASE("a bed pushed by a swinging mesh plate is bit-identical on 1 and 2 threads") {
+  // 2000 spheres in blocks of 512 ids on a mesh floor, a mesh plate swinging into them: the
+  // walls' loads and the particles do not depend on the thread count.
+  const auto run = [](int threads) {
+    auto o = options(0.5, 0.5, 0.05, threads);
+    o.gravity = {0.0, 0.0, -g};
+    o.block_size = 512;
+    engine eng({test_material()}, o);
+    eng.add_body(mesh_body(plate(-0.01, 0.3, -0.01, 0.2, 0.0, 31, 21), 0.5, 0.5));
+    host::triangle_mesh m;
+    m.vertices = {{0, -0.01, 0}, {0, 0.2, 0}, {0, 0.2, 0.1}, {0, -0.01, 0.1}};
+    m.triangles = {{0, 1, 2}, {0, 2, 3}};
+    auto jaw = mesh_body(m, 0.5, 0.5);
+    jaw.name = "jaw";
+    jaw.motion.type = host::motion::kind::swing;
+    jaw.motion.pivot = {0, 0, 0.3};
+    jaw.motion.axis = {0, -1, 0};
+    jaw.motion.amplitude = 0.05, jaw.motion.frequency = 20.0, jaw.motion.phase = 0.0;
+    eng.add_body(jaw);
+    for (int i = 0; i < 20; ++i)
+      for (int j = 0; j < 20; ++j)
+        for (int k = 0; k < 5; ++k)
+          eng.add_particle({.position = {0.008 + 0.0104 * i, 0.0104 * j, 0.0051 + 0.0104 * k},
+                            .radius = radius});
+    eng.run(700);
+    std::vector<vec3> out(eng.store().position.begin(), eng.store().position.end());
+    for (const auto& b : eng.bodies())
+      out.insert(out.end(), {b.load.force, b.load.torque, vec3(b.load.power, b.load.work, 0)});
+    return out;
+  };
+  const auto one = run(1), two = run(2);
+  REQUIRE(one.size() == two.size());
+  CHECK(std::memcmp(one.data(), two.data(), one.size() * sizeof(vec3)) == 0);
+  CHECK(one[one.size() - 1].y() > 0.0); // the jaw did work
 }
