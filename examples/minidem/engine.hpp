@@ -155,8 +155,13 @@ public:
       throw std::invalid_argument("minidem: body '" + b.name +
                                   "': restitution in (0, 1], "
                                   "friction >= 0");
+    if (b.kind == body::shape::mesh && !b.surface)
+      throw std::invalid_argument("minidem: mesh body '" + b.name + "' has no surface");
+    if (b.motion.moves() && (b.kind == body::shape::sphere || b.wall.velocity.norm() > 0.0))
+      throw std::invalid_argument("minidem: body '" + b.name +
+                                  "': a motion is for a plane without a velocity or a mesh");
     bodies_.push_back(b);
-    bodies_.back().wall.normal.normalize();
+    place_body(bodies_.back());
     // k = Y/(1 − ν²) of the body, as the model sees geometry (eq. III.4).
     body_stiffness_.push_back(b.elastic.youngs_modulus /
                               (1.0 - b.elastic.poisson_ratio * b.elastic.poisson_ratio));
@@ -463,15 +468,23 @@ private:
       balance_.measured(busy_);
     }
     structure_changed_ = false;
-    for (auto& b : bodies_)
-      b.ball.force.setZero();
-    for (const auto c : body_pairs_)
-      if (list_.open[c])
-        bodies_[list_.pairs[c].j].ball.force -= body_force_[c];
+    sum_body_loads(dt);
     for (auto& b : bodies_)
       if (b.kind == body::shape::sphere && !b.ball.fixed)
         b.ball.velocity += half * (b.ball.force / b.ball.mass + options_.gravity);
     process_events();
+  }
+
+  /// A body just added: its plane's unit normal, and a wall in a motion where the motion has
+  /// it now (walls.hpp).
+  void place_body(body& b) {
+    b.wall.normal.normalize();
+    b.motion.validate("body '" + b.name + "' motion");
+    b.reference = b.wall;
+    b.margin = options_.skin;
+    if (b.kind == body::shape::mesh)
+      b.reach = b.surface->reach_from(b.motion.at(0.0).centre);
+    b.move_to(time_, time_);
   }
 
   void move_bodies(double half, double dt) {
@@ -479,13 +492,20 @@ private:
       return; // the forces F(0) (step)
     for (auto& b : bodies_) {
       vec3 move = vec3::Zero();
+      if (b.motion.moves()) { // a wall in a prescribed motion (walls.hpp)
+        const auto before = b.pose;
+        b.move_to(time_ + dt, time_ + half);
+        b.swept_since_rebuild += (b.pose.translation - before.translation).norm() +
+                                 std::abs(b.pose.angle - before.angle) * b.reach;
+        continue;
+      }
       if (b.kind == body::shape::sphere) {
         if (b.ball.fixed)
           continue;
         b.ball.velocity += half * (b.ball.force / b.ball.mass + options_.gravity);
         move = dt * b.ball.velocity;
         b.ball.centre += move;
-      } else {
+      } else if (b.kind == body::shape::plane) {
         const double speed = b.wall.velocity.norm();
         if (speed == 0.0)
           continue;
@@ -501,6 +521,43 @@ private:
     }
   }
 
+  /// Pair c's list of the near triangles of its mesh (rebuild); none for another body.
+  [[gnu::always_inline]] std::optional<std::span<const std::uint32_t>>
+  near_triangles(std::uint32_t c) const {
+    if (bodies_[list_.pairs[c].j].kind != body::shape::mesh)
+      return std::nullopt;
+    return std::span<const std::uint32_t>(mesh_near_.data() + mesh_start_[c],
+                                          mesh_start_[c + 1] - mesh_start_[c]);
+  }
+
+  /// The bodies' forces of this force evaluation (ball.force) and the walls' loads (walls.hpp,
+  /// wall_load), in pair order; a wall's work over the step by the trapezoidal rule on the power.
+  void sum_body_loads(double dt) {
+    for (auto& b : bodies_) {
+      b.ball.force.setZero();
+      b.load.work += 0.5 * b.load.power * dt;
+      b.load.force.setZero(), b.load.torque.setZero(), b.load.power = 0.0;
+    }
+    for (const auto c : body_pairs_) {
+      if (!list_.open[c])
+        continue;
+      auto& b = bodies_[list_.pairs[c].j];
+      const vec3& f = body_force_[c]; // on the particle
+      b.ball.force -= f;
+      if (b.kind == body::shape::sphere)
+        continue;
+      const auto& e = list_.pairs[c];
+      const vec3 q =
+          b.contact_with(particles_.position[e.i], particles_.radius[e.i], near_triangles(c)).point;
+      b.load.force -= f;
+      b.load.torque -= (q - b.pose.centre).cross(f);
+      if (b.motion.moves() || b.wall.velocity != vec3::Zero()) // else no power
+        b.load.power += f.dot(b.velocity_at(q));
+    }
+    for (auto& b : bodies_)
+      b.load.work += 0.5 * b.load.power * dt;
+  }
+
   /// The unit normal of a listed pair from the positions now (from j, or the body, to i).
   vec3 contact_normal(const pair_entry& e) const {
     const vec3& x = particles_.position[e.i];
@@ -510,6 +567,14 @@ private:
   }
 
   void rebuild() {
+    for (auto& b : bodies_) // a turning plane reaches as far as the particles (walls.hpp)
+      if (b.kind == body::shape::plane && b.motion.turns()) {
+        double r2 = 0.0;
+        for (std::size_t k = 0; k < particles_.slots(); ++k)
+          if (particles_.alive[k])
+            r2 = std::max(r2, (particles_.position[k] - b.pose.centre).squaredNorm());
+        b.reach = std::sqrt(r2) + options_.skin;
+      }
     for (auto& [pair, h] : list_.rebuild(particles_, bodies_))
       report_end(pair, h, contact_normal(pair)); // a touching pair left the list (skin exceeded)
     body_pairs_.clear();
@@ -559,6 +624,19 @@ private:
         cross_slot_[c] = fill[e.j]++;
     }
     body_force_.resize(np);
+    // Per pair with a mesh, its triangles within reach: the others stay out of contact until
+    // the list is stale (neighbours.hpp: particle and surface have moved less than the skin).
+    mesh_start_.assign(np + 1, 0);
+    mesh_near_.clear();
+    for (std::size_t c = 0; c < np; ++c) {
+      mesh_start_[c] = std::uint32_t(mesh_near_.size());
+      const auto& e = list_.pairs[c];
+      if (!e.with_body || bodies_[e.j].kind != body::shape::mesh)
+        continue;
+      const auto& b = bodies_[e.j];
+      b.surface->near(b.pose.reference(p.position[e.i]), p.radius[e.i] + options_.skin, mesh_near_);
+    }
+    mesh_start_[np] = std::uint32_t(mesh_near_.size());
     compression_work_.resize(model_ ? n : 0);
     approach_.resize(model_ ? n : 0);
   }
@@ -771,12 +849,12 @@ private:
       x.share_i[l] = share_i, x.share_j[l] = share_j;
     } else {
       const auto& b = bodies_[e.j];
-      const auto t = b.contact_with(p.position[i], p.radius[i]);
+      const auto t = b.contact_with(p.position[i], p.radius[i], near_triangles(c));
       if (t.overlap <= 0.0 && !p.open[c])
         return false;
       x.load_body(l, body_constants_[e.j * materials_.size() + p.material[i]], t.normal, t.overlap,
                   harmonic(p.radius[i], t.radius), harmonic(p.mass[i], t.mass),
-                  p.velocity[i] - b.velocity(), p.radius[i] * p.angular_velocity[i]);
+                  p.velocity[i] - b.velocity_at(t.point), p.radius[i] * p.angular_velocity[i]);
       x.share_i[l] = body_shares_[e.j * materials_.size() + p.material[i]], x.share_j[l] = 0.0;
     }
     x.load_history(l, p.history[c]);
@@ -849,10 +927,11 @@ private:
   };
   std::vector<std::uint32_t> cross_start_, cross_slot_;
   std::vector<cross_result> cross_;
-  std::vector<vec3> body_force_;         // N, per body pair: the force on the particle
-  std::vector<thread_scratch> scratch_;  // per thread
-  balance::tracker balance_;             // which blocks each thread runs
-  std::vector<double> busy_;             // s, per thread: its time in phases 1 and 2
+  std::vector<vec3> body_force_;                      // N, per body pair: the force on the particle
+  std::vector<std::uint32_t> mesh_start_, mesh_near_; // CSR: per pair, a mesh's near triangles
+  std::vector<thread_scratch> scratch_;               // per thread
+  balance::tracker balance_;                          // which blocks each thread runs
+  std::vector<double> busy_;                          // s, per thread: its time in phases 1 and 2
   std::vector<double> compression_work_; // J, per particle this step (SPEC §10), with breakage
   std::vector<approach_sums> approach_;  // per particle this step: its loaders (compression.hpp)
   std::vector<double> body_mass_;        // kg, per body: a free body's mass, 0 in prescribed motion
