@@ -25,6 +25,7 @@ option(DEMBREAK_INSTALL "Generate dembreak's install and export rules" ${PROJECT
 option(DEMBREAK_BUILD_PYTHON "Build the Python module dembreak (python/; skipped without pybind11)"
   ${PROJECT_IS_TOP_LEVEL})
 option(DEMBREAK_SANITIZE "Build dembreak's own targets with ASan+UBSan" OFF)
+option(DEMBREAK_FUZZ "Build the libFuzzer harnesses of tests/fuzz (clang; label fuzz)" OFF)
 option(DEMBREAK_BUILD_LAMMPS
   "Build the LAMMPS plugin (integrations/lammps; needs scripts/setup-lammps first)" OFF)
 
@@ -96,6 +97,9 @@ if(DEMBREAK_BUILD_EXAMPLES AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/examples/CMak
 endif()
 if(DEMBREAK_BUILD_TOOLS)
   add_subdirectory(tools)
+endif()
+if(DEMBREAK_FUZZ) # after examples/: the harnesses use minidem_engine
+  add_subdirectory(tests/fuzz)
 endif()
 if(DEMBREAK_BUILD_PYTHON)
   add_subdirectory(python)

@@ -21,9 +21,13 @@ find_package(nlohmann_json 3 REQUIRED)
 
 foreach(name IN ITEMS material fracture_energy energy_split damage t10 appearance random families
     concepts breakage_model packing
-    mass_balance io_options roles)
+    mass_balance io_options io_readers roles)
   dembreak_add_unit_test(${name})
 endforeach()
+# GCC 12's false -Wrestrict in std::string's operator+ (bug 105329), as for minidem_engine.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  target_compile_options(test_io_readers PRIVATE -Wno-restrict)
+endif()
 
 # --- every header of include/dembreak compiles on its own: one generated TU per header --------
 # Built by the test unit.headers (the target is not part of `all`).
@@ -129,6 +133,11 @@ if(DEMBREAK_BUILD_EXAMPLES)
     add_test(NAME minidem.${name} COMMAND test_minidem_${name})
     set_tests_properties(minidem.${name} PROPERTIES LABELS minidem)
   endforeach()
+  # minidem's command line, run as a process: errors exit 2 (tests/minidem/cli.sh).
+  add_test(NAME minidem.cli
+    COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/minidem/cli.sh" $<TARGET_FILE:minidem>
+      "${PROJECT_SOURCE_DIR}")
+  set_tests_properties(minidem.cli PROPERTIES LABELS minidem)
 endif()
 
 # --- host kit tests: tests/host/<name>.cpp, label "host" (Release ctest only) -----------------

@@ -15,6 +15,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <initializer_list>
 #include <iterator>
 #include <set>
@@ -549,4 +550,73 @@ TEST_CASE("bad input: exit status 2, nothing on stdout, a message naming the pro
                    "--e-tang", "1", "--k-steel", "0"}),
              {"k_steel = 0", "a number in (0, inf)"});
   }
+}
+
+TEST_CASE("results that are not finite, failed writes and out-of-range seeds are errors") {
+  SUBCASE("a NaN or infinite result names the quantity") {
+    rejected(calc({"damage", "--gamma", "5", "--ratio", "nan"}), {"the result 'damage'"});
+    // e_inf = 1e308: E50 = e_inf (1 + (d0/d)^phi) overflows to inf.
+    const std::string file =
+        edited_copper("e_inf.json", {{"\"e_inf\": 60.0", "\"e_inf\": 1.7e308"}});
+    rejected(calc({"fracture-energy", "--material", file, "--size", "0.001"}),
+             {"the result 'e50'", "not a finite number"});
+  }
+  SUBCASE("a failed write: a full device, a directory, stdout full") {
+    for (const std::string& out :
+         std::vector<std::string>{"/dev/full", scratch().string(), "/proc/self/table.json"}) {
+      CAPTURE(out);
+      rejected(calc({"family-table", "--material", copper_file, "--seed", "1", "--out", out}),
+               {out});
+    }
+    const std::string command = quote(calc_path) + " damage --gamma 5 --ratio 0.5 >/dev/full 2>" +
+                                quote((scratch() / "full.txt").string());
+    const int raw = std::system(command.c_str());
+    CHECK((WIFEXITED(raw) && WEXITSTATUS(raw) == 2));
+    CHECK(read_text(scratch() / "full.txt").find("writing the result to stdout failed") !=
+          std::string::npos);
+  }
+  SUBCASE("seeds are whole numbers in [0, 2^64 - 1]") {
+    for (const char* seed : {"18446744073709551616", "-1", "1.5", "1e3"}) {
+      CAPTURE(seed);
+      rejected(calc({"sample", "--material", copper_file, "--size", "0.02", "--count", "2",
+                     "--seed", seed}),
+               {"--seed = " + std::string(seed) + " is invalid"});
+    }
+    ok(calc({"sample", "--material", copper_file, "--size", "0.02", "--count", "2", "--seed",
+             "18446744073709551615"}));
+  }
+  SUBCASE("--classes 60: the fragment counts would overflow 32 bits") {
+    rejected(calc({"families", "--material", copper_file, "--t10", "20", "--count", "3", "--seed",
+                   "1", "--classes", "60"}),
+             {"classes = 60 is invalid", "min_relative_size >="});
+  }
+  SUBCASE("number overflow and directories in material files") {
+    const std::string file = edited_copper("e400.json", {{"\"e_inf\": 60.0", "\"e_inf\": 1e400"}});
+    rejected(calc({"fracture-energy", "--material", file, "--size", "0.02"}),
+             {file, "key 'fracture_energy.e_inf'", "1e400"});
+    rejected(calc({"fracture-energy", "--material", scratch().string(), "--size", "0.02"}),
+             {scratch().string(), "is a directory"});
+  }
+}
+
+TEST_CASE("family-table --in: an edited table is refused, never drawn from") {
+  const std::string table = (scratch() / "edit-me.json").string();
+  ok(calc({"family-table", "--material", copper_file, "--seed", "3", "--out", table,
+           "--families-per-t10", "4"}));
+  const json original = json::parse(read_text(table));
+  const auto draw = [&](const std::string& name, const std::function<void(json&)>& edit) {
+    json j = original;
+    edit(j);
+    const std::string file = write_file(name, j.dump());
+    return calc({"family-table", "--in", file, "--t10", "20", "--draw", "3", "--seed", "1"});
+  };
+  ok(draw("same.json", [](json&) {}));
+  rejected(draw("empty.json", [](json& j) { j["sets"][19]["counts"] = json::array(); }),
+           {"empty.json", "key 'sets[19].counts'", "a non-empty array"});
+  rejected(draw("step.json", [](json& j) { j["t10_step"] = 2.0; }),
+           {"step.json", "key 'sets[0].t10'", "expected 2"});
+  rejected(draw("wide.json", [](json& j) { j["sets"][0]["counts"][0][0] = 4294967296ull; }),
+           {"key 'sets[0].counts'", "got 4294967296"});
+  rejected(draw("ragged.json", [](json& j) { j["sets"][0]["counts"][2].push_back(1); }),
+           {"key 'sets[0].counts'", "row 2: an array of 10 counts"});
 }

@@ -10,9 +10,11 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <functional>
 #include <iostream>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -43,10 +45,33 @@ void add_material(CLI::App* sub, std::string& file) {
   sub->add_option("--material", file, "material file (JSON)")->required();
 }
 
+// --seed: a whole number in [0, 2^64 - 1], all of it (no sign, no clamping).
 void add_seed(CLI::App* sub, std::uint64_t& seed) {
-  sub->add_option("--seed", seed, "seed (0 to 2^64 - 1)")
+  sub->add_option_function<std::string>(
+         "--seed",
+         [&seed](const std::string& text) {
+           try {
+             seed = io::parse_seed(text, "--seed");
+           } catch (const invalid_parameter& e) {
+             throw CLI::ValidationError(e.what());
+           }
+         },
+         "seed (0 to 2^64 - 1)")
       ->required()
-      ->check(CLI::NonNegativeNumber);
+      ->type_name("UINT64");
+}
+
+// Throws naming the first number of `j` that is not finite (JSON would print it as null).
+void require_finite(const json& j, const std::string& path = "") {
+  if (j.is_number_float() && !std::isfinite(j.get<double>()))
+    throw std::domain_error("the result '" + path + "' is " + std::to_string(j.get<double>()) +
+                            ", not a finite number: the inputs are outside its domain");
+  if (j.is_object())
+    for (const auto& item : j.items())
+      require_finite(item.value(), path.empty() ? item.key() : path + "." + item.key());
+  if (j.is_array())
+    for (std::size_t k = 0; k < j.size(); ++k)
+      require_finite(j[k], path + "[" + std::to_string(k) + "]");
 }
 
 // The options of io/options.hpp a subcommand takes, as flags --some-name for some_name; their
@@ -327,8 +352,13 @@ int main(int argc, char** argv) {
   }
   try {
     for (const auto& c : commands)
-      if (c.app->parsed())
-        std::cout << c.run().dump() << "\n";
+      if (c.app->parsed()) {
+        const json result = c.run();
+        require_finite(result);
+        std::cout << result.dump() << "\n" << std::flush;
+        if (!std::cout)
+          throw std::runtime_error("writing the result to stdout failed");
+      }
   } catch (const std::exception& e) {
     std::cerr << "dembreak-calc: " << e.what() << "\n";
     return 2;

@@ -65,6 +65,7 @@ inline void engine::remove_particle(std::size_t id) {
     end_contacts_of(id, [](const event&) {}); // the totals only
   }
   removed_mass_ += particles_.mass[id];
+  take_back(id);
   particles_.remove(id);
   structure_changed_ = true;
 }
@@ -135,8 +136,10 @@ inline void engine::apply(const dembreak::breakage_plan<std::size_t>& plan) {
   origins_.clear();
   for (const auto& f : plan.fragments)
     origins_.push_back(particles_.origin[f.parent]);
-  for (const auto id : plan.removals)
+  for (const auto id : plan.removals) {
+    take_back(id);
     particles_.remove(id);
+  }
   for (std::size_t k = 0; k < plan.fragments.size(); ++k) {
     const auto& f = plan.fragments[k];
     const auto id = particles_.insert({.position = f.position,
@@ -148,6 +151,7 @@ inline void engine::apply(const dembreak::breakage_plan<std::size_t>& plan) {
                                        .material = static_cast<std::uint32_t>(f.material)});
     particles_.state[id] = f.state;
     particles_.origin[id] = origins_[k];
+    supply(id);
   }
   broken_ += plan.removals.size();
   structure_changed_ = true;

@@ -156,6 +156,8 @@ public:
                                   "friction >= 0");
     bodies_.push_back(b);
     bodies_.back().wall.normal.normalize();
+    if (b.kind == body::shape::sphere && !b.ball.fixed)
+      supply(b.ball.mass, b.ball.centre, 0.5 * b.ball.mass * b.ball.velocity.squaredNorm());
     // k = Y/(1 − ν²) of the body, as the model sees geometry (eq. III.4).
     body_stiffness_.push_back(b.elastic.youngs_modulus /
                               (1.0 - b.elastic.poisson_ratio * b.elastic.poisson_ratio));
@@ -180,6 +182,7 @@ public:
       particles_.state[id].uid = uid;
     particles_.origin[id] = uid;
     added_mass_ += particles_.mass[id];
+    supply(id);
     structure_changed_ = true;
     return id;
   }
@@ -198,9 +201,11 @@ public:
       if (model_)
         model_->on_contact_end(particles_, e);
     });
+    take_back(id);
     particles_.position[id] = position;
     particles_.velocity[id] = velocity;
     particles_.angular_velocity[id] = angular_velocity;
+    supply(id);
     particles_.start_force(id);
     structure_changed_ = true;
   }
@@ -216,7 +221,8 @@ public:
       // and add no energy. The contacts of the initial configuration are real (a bed read from
       // a data file keeps its forces); the overlap baseline is for particles inserted later.
       advance(0.0, false);
-      set_up_ = particles_.count() > 0; // else the particles added later are the initial ones
+      set_up_ = particles_.count() > 0;   // else the particles added later are the initial ones
+      supplied_.stored = stored_energy(); // of the initial overlaps
     }
     advance(dt_, options_.overlap_baseline);
     time_ += dt_;
@@ -326,6 +332,31 @@ public:
       }
     return e;
   }
+  /// The energy supplied so far (J), an upper bound on kinetic + dissipated energy: the kinetic
+  /// energy of every particle and free body when added (or relocated), the elastic energy of the
+  /// initial overlaps, the work of gravity (potential energy when added − when removed − now) and
+  /// of moving walls (|F · Δx| summed).
+  [[nodiscard]] double supplied_energy() const {
+    return supplied_.kinetic + supplied_.stored + supplied_.walls + supplied_.potential_in -
+           supplied_.potential_out - potential_energy();
+  }
+  /// Throws, naming the energies, when kinetic + dissipated energy exceed 1.5 × supplied_energy()
+  /// (+ 1 µJ): the run has blown up (a time step too large). O(particles + contacts): call it
+  /// every so many steps.
+  void check_energy() const {
+    const auto d = dissipated();
+    const double kinetic = kinetic_energy(), lost = d.normal + d.tangential;
+    const double supplied = supplied_energy();
+    if (kinetic + lost <= 1.5 * supplied + 1e-6)
+      return;
+    throw std::runtime_error(
+        "minidem: the run has blown up at step " + std::to_string(steps_) + " (t = " +
+        std::to_string(time_) + " s): kinetic (" + std::to_string(kinetic) + " J) + dissipated (" +
+        std::to_string(lost) + " J) energy exceed 1.5 times the " + std::to_string(supplied) +
+        " J that the initial motion, gravity and moving walls supplied; use a smaller time step "
+        "(time_step.dt or time_step.rayleigh_fraction)");
+  }
+
   /// Number of open contacts.
   [[nodiscard]] std::size_t contacts() const {
     std::size_t k = 0;
@@ -489,6 +520,7 @@ private:
         const double frac = std::min(1.0, left / (speed * dt));
         move = frac * dt * b.wall.velocity;
         b.wall.point += move;
+        supplied_.walls += std::abs(b.ball.force.dot(move)); // |work| on the particles
         b.travelled += frac * speed * dt;
         if (frac < 1.0)
           b.wall.velocity.setZero(); // the piston has arrived
@@ -825,6 +857,24 @@ private:
   std::vector<double> body_stiffness_; // Pa, per body
   std::vector<std::uint64_t> origins_; // apply's scratch: the fragments' origins
   energy_split dissipated_;
+  struct { // J, see supplied_energy
+    double kinetic = 0.0, stored = 0.0, walls = 0.0, potential_in = 0.0, potential_out = 0.0;
+  } supplied_;
+  /// A mass m at x, arriving with kinetic energy `kinetic`, supplies it and its potential energy.
+  void supply(double m, const vec3& x, double kinetic) {
+    supplied_.kinetic += kinetic;
+    supplied_.potential_in -= m * options_.gravity.dot(x);
+  }
+  void supply(std::size_t id) {
+    const auto& p = particles_;
+    supply(p.mass[id], p.position[id],
+           0.5 * p.mass[id] * p.velocity[id].squaredNorm() +
+               0.5 * p.angular_velocity[id].squaredNorm() / p.inverse_inertia[id]);
+  }
+  /// Particle `id` leaves: its potential energy is no longer in potential_energy().
+  void take_back(std::size_t id) {
+    supplied_.potential_out -= particles_.mass[id] * options_.gravity.dot(particles_.position[id]);
+  }
   double time_ = 0.0, dt_ = 0.0;
   bool set_up_ = false; // F(0) computed (step)
   double added_mass_ = 0.0, removed_mass_ = 0.0;

@@ -2,6 +2,9 @@
 //
 //   minidem run SCENARIO.json --out DIR [--threads N] [--seed S] [--set /json/pointer=VALUE]...
 //
+// Exit status 0; 2 on bad input (the command line, a scenario, material or data file), a failed
+// write or a run that blows up (its energy balance, checked at each snapshot or every 1000 steps).
+//
 // Writes DIR/particles_<step>.csv and .vtk snapshots (the first, every output.every steps, and the
 // last), DIR/summary.json, with breakage DIR/breakages.csv, DIR/damages.csv and DIR/fines.csv
 // (the fines bank), with "cycles" DIR/cycles.csv (originals broken after each impact), with
@@ -13,11 +16,14 @@
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <stdexcept>
+#include <system_error>
 
 #include <unistd.h>
 
@@ -31,7 +37,11 @@ int run(const std::string& file, const std::filesystem::path& out, int threads,
     s.engine.threads = threads;
   if (seed)
     s.model.seed = *seed;
-  std::filesystem::create_directories(out);
+  std::error_code ec;
+  std::filesystem::create_directories(out, ec);
+  if (!std::filesystem::is_directory(out))
+    throw std::invalid_argument("--out " + out.string() + " is not a directory that can be made" +
+                                (ec ? " (" + ec.message() + ")" : ""));
   { // The scenario as run (after --set), material files by absolute path, for post-processing.
     auto j = minidem::scenario::load(file, sets);
     for (auto& m : j["materials"])
@@ -39,7 +49,7 @@ int run(const std::string& file, const std::filesystem::path& out, int threads,
                                             m["file"].get<std::string>())
                       .lexically_normal()
                       .string();
-    std::ofstream(out / "scenario.json") << j.dump(2) << '\n';
+    minidem::output::write_text((out / "scenario.json").string(), j.dump(2) + '\n');
   }
   auto eng = minidem::scenario::build(s);
   const std::size_t start_count = eng.store().count();
@@ -92,9 +102,14 @@ int run(const std::string& file, const std::filesystem::path& out, int threads,
   auto last = t0;
   std::size_t particle_steps = 0, last_step = eng.steps();
   const bool tty = isatty(2) != 0;
+  // The energy balance is checked at each snapshot, or every 1000 steps without (and at the end).
+  const std::size_t check_every =
+      s.output.every > 0 ? std::min<std::size_t>(s.output.every, 1000) : 1000;
   for (std::size_t k = 0; (s.duration ? eng.time() < *s.duration : k < steps); ++k) {
     particle_steps += eng.store().count();
     eng.step();
+    if (eng.steps() % check_every == 0)
+      eng.check_energy();
     if (s.cycles > 0 && eng.time() >= double(cycle + 1) * s.cycle_period)
       end_cycle();
     if (s.output.every > 0 && eng.steps() % s.output.every == 0)
@@ -115,6 +130,7 @@ int run(const std::string& file, const std::filesystem::path& out, int threads,
     }
   }
   const double wall = std::chrono::duration<double>(clock::now() - t0).count();
+  eng.check_energy();
   if (tty)
     std::fprintf(stderr, "\n");
   if (eng.steps() > 0 && (s.output.every == 0 || eng.steps() % s.output.every != 0))
@@ -126,15 +142,25 @@ int run(const std::string& file, const std::filesystem::path& out, int threads,
     minidem::lammps_data::write(out / "final.data", eng.store(), int(eng.materials().size()),
                                 s.box_lo, s.box_hi, densities);
   }
+  if (cycles.is_open())
+    minidem::output::close(cycles, (out / "cycles.csv").string());
+  if (history.is_open())
+    minidem::output::close(history, (out / "history.csv").string());
   if (const auto* m = eng.model()) {
-    std::ofstream b(out / "breakages.csv"), d(out / "damages.csv");
+    const auto breakages = (out / "breakages.csv").string(),
+               damages = (out / "damages.csv").string();
+    auto b = minidem::output::open(breakages), d = minidem::output::open(damages);
     m->log().write_breakages_csv(b);
     m->log().write_damages_csv(d);
+    minidem::output::close(b, breakages);
+    minidem::output::close(d, damages);
     minidem::output::write_fines_csv((out / "fines.csv").string(), m->fines(), eng.materials());
   }
   const auto summary = minidem::output::summary(eng, start_count, wall, particle_steps);
-  std::ofstream(out / "summary.json") << summary.dump(2) << '\n';
-  std::cout << summary.dump() << '\n';
+  minidem::output::write_text((out / "summary.json").string(), summary.dump(2) + '\n');
+  std::cout << summary.dump() << '\n' << std::flush;
+  if (!std::cout)
+    throw std::runtime_error("writing the summary to stdout failed");
   return 0;
 }
 
@@ -153,17 +179,35 @@ int main(int argc, char** argv) {
   cmd->add_option("--out", out_dir, "output directory")->required();
   cmd->add_option("--threads", threads, "threads of the force loop (default: the scenario's, 1)")
       ->check(CLI::Range(1, 1024));
-  auto* seed_opt = cmd->add_option("--seed", seed, "seed of the breakage model");
+  auto* seed_opt = cmd->add_option_function<std::string>(
+                          "--seed",
+                          [&seed](const std::string& text) {
+                            try {
+                              seed = dembreak::io::parse_seed(text, "--seed");
+                            } catch (const dembreak::invalid_parameter& e) {
+                              throw CLI::ValidationError(e.what());
+                            }
+                          },
+                          "seed of the breakage model (0 to 2^64 - 1)")
+                       ->type_name("UINT64");
   std::vector<std::string> sets;
   cmd->add_option("--set", sets,
                   "replace a scenario value first: /json/pointer=VALUE (JSON), e.g. "
                   "/particles/0/counts=[50,40,1]");
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) { // every command-line error exits 2
+    std::cerr << "minidem: " << e.what() << '\n';
+    return 2;
+  }
   try {
     return run(scenario_file, out_dir, threads,
                seed_opt->count() ? std::optional<std::uint64_t>(seed) : std::nullopt, sets);
   } catch (const std::exception& e) {
-    std::cerr << "minidem: " << e.what() << '\n';
+    const std::string message = e.what();
+    std::cerr << (message.rfind("minidem: ", 0) == 0 ? "" : "minidem: ") << message << '\n';
     return 2;
   }
 }

@@ -166,9 +166,12 @@ private:
     std::size_t alive = 0;
     for (std::size_t k = 0; k < n; ++k)
       if (p.alive[k]) {
-        if (!p.position[k].allFinite())
-          throw std::runtime_error("minidem: particle " + std::to_string(k) +
-                                   " has a non-finite position (time step too large?)");
+        if (!(p.position[k].cwiseAbs().maxCoeff() <= coordinate_limit))
+          throw std::runtime_error(
+              "minidem: particle " + std::to_string(k) + " is at (" +
+              std::to_string(p.position[k][0]) + ", " + std::to_string(p.position[k][1]) + ", " +
+              std::to_string(p.position[k][2]) + "), not within ±1e6 m of the origin (the run " +
+              "has blown up? a time step too large?)");
         lo = lo.cwiseMin(p.position[k]);
         hi = hi.cwiseMax(p.position[k]);
         r_max = std::max(r_max, p.radius[k]);
@@ -177,7 +180,10 @@ private:
     if (alive == 0) {
       lo = hi = vec3::Zero();
     }
+    // Positions within ±coordinate_limit and a finite cell: the search below ends (≤ 600 passes).
     cell_ = std::max(2.0 * r_max + skin_, 1e-12);
+    if (!std::isfinite(cell_))
+      throw std::runtime_error("minidem: a particle radius or the skin is not finite");
     // At most about two cells per particle: a sparse cloud gets larger cells.
     const vec3 extent = (hi - lo).cwiseMax(cell_);
     for (;;) {

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <stdexcept>
 #include <string>
 
 #include "engine.hpp"
@@ -28,6 +29,20 @@ inline std::ofstream open(const std::string& file) {
   return out;
 }
 
+/// Closes `out`; throws if anything written to `file` was lost (a full disk, /dev/full).
+inline void close(std::ofstream& out, const std::string& file) {
+  out.close();
+  if (!out)
+    throw std::runtime_error("minidem: writing " + file + " failed (disk full?)");
+}
+
+/// Writes `text` to `file`, checked (open and close).
+inline void write_text(const std::string& file, const std::string& text) {
+  auto out = open(file);
+  out << text;
+  close(out, file);
+}
+
 /// id,uid,origin,material,radius,mass,fracture_energy,x,y,z,vx,vy,vz,wx,wy,wz of the alive
 /// particles (origin: uid of the particle it was broken from; fracture_energy: Ef in J/kg, 0
 /// without breakage).
@@ -43,6 +58,7 @@ inline void write_csv(const std::string& file, const particles& p) {
       out << ',' << (*v)[0] << ',' << (*v)[1] << ',' << (*v)[2];
     out << '\n';
   }
+  close(out, file);
 }
 
 /// material,upper_edge,mass of every class of the fines bank (SPEC §8), the pan's upper edge last.
@@ -55,6 +71,7 @@ inline void write_fines_csv(const std::string& file, const dembreak::mass_balanc
     for (std::size_t k = 0; k < mass.size(); ++k)
       out << materials[m].name << ',' << bank.upper_edge(k) << ',' << mass[k] << '\n';
   }
+  close(out, file);
 }
 
 /// The header of history.csv: time, particles, broken, then per body its force (N; a plane: the
@@ -101,6 +118,7 @@ inline void write_vtk(const std::string& file, const particles& p, double time) 
   for (std::size_t k = 0; k < p.slots(); ++k)
     if (p.alive[k])
       out << p.velocity[k][0] << ' ' << p.velocity[k][1] << ' ' << p.velocity[k][2] << '\n';
+  close(out, file);
 }
 
 /// The summary of a run (issue 5: steps, simulated_time, particles, broken, mass, energies, speed).

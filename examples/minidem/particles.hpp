@@ -19,6 +19,10 @@
 
 namespace minidem {
 
+/// Positions beyond ±coordinate_limit (m) are refused, in scenarios and in a run (a particle
+/// that far has blown up); lengths, speeds and accelerations of a scenario have the same bound.
+inline constexpr double coordinate_limit = 1e6;
+
 /// What a new particle needs.
 struct particle_init {
   vec3 position = vec3::Zero();         // m

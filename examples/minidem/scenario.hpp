@@ -60,6 +60,8 @@
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+
 #include "engine.hpp"
 #include "lammps_data.hpp"
 
@@ -72,6 +74,18 @@ struct output_options {
   std::size_t history = 0; // steps between rows of history.csv (0: none)
   bool csv = true, vtk = true, lammps = false;
 };
+
+/// Memory a particle takes in a run (bytes; measured: particles, neighbour list, contact
+/// histories and the breakage state of a settled bed, with margin).
+inline constexpr std::size_t bytes_per_particle = 2048;
+
+/// The most particles a scenario may have: what this machine's physical memory holds at
+/// bytes_per_particle each (checked before anything is allocated).
+[[nodiscard]] inline std::size_t max_particles() {
+  const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
+  const double memory = pages > 0 && page > 0 ? double(pages) * double(page) : 0x1p34;
+  return static_cast<std::size_t>(memory / double(bytes_per_particle));
+}
 
 struct scenario {
   std::vector<dembreak::material> materials;
@@ -92,6 +106,9 @@ struct scenario {
 
 namespace detail {
 
+using dembreak::io::json_detail::shown;
+
+/// Three numbers, each within ±coordinate_limit (positions in m, velocities in m/s, ...).
 inline vec3 vector3(const json_object& o, std::string_view key, std::optional<vec3> fallback = {}) {
   if (!o.has(key)) {
     if (fallback)
@@ -99,8 +116,10 @@ inline vec3 vector3(const json_object& o, std::string_view key, std::optional<ve
     o.fail(key, "an array of three numbers (the key is missing)");
   }
   const auto v = o.array<double>(key);
-  if (v.size() != 3)
-    o.fail(key, "an array of three numbers");
+  if (v.size() != 3 || !(std::abs(v[0]) <= coordinate_limit && std::abs(v[1]) <= coordinate_limit &&
+                         std::abs(v[2]) <= coordinate_limit))
+    o.fail(key, "an array of three numbers, each within ±" +
+                    dembreak::io::json_detail::shown(coordinate_limit));
   return {v[0], v[1], v[2]};
 }
 
@@ -109,8 +128,8 @@ inline double ranged(const json_object& o, std::string_view key, double lo, doub
                      std::optional<double> fallback = {}, bool open_lo = false) {
   const double v = fallback && !o.has(key) ? *fallback : o.number(key);
   if (!std::isfinite(v) || v > hi || v < lo || (open_lo && v == lo))
-    o.fail(key, "a number in " + std::string(open_lo ? "(" : "[") + std::to_string(lo) + ", " +
-                    std::to_string(hi) + "], got " + std::to_string(v));
+    o.fail(key, "a number in " + std::string(open_lo ? "(" : "[") + shown(lo) + ", " + shown(hi) +
+                    "], got " + shown(v));
   return v;
 }
 
@@ -151,7 +170,7 @@ inline body impactor(const json_object& w, const std::string& fallback_name) {
   body b;
   b.kind = body::shape::sphere;
   b.name = w.has("name") ? w.string("name") : fallback_name;
-  b.ball.radius = ranged(w, "radius", 0.0, huge, {}, true);
+  b.ball.radius = ranged(w, "radius", 0.0, coordinate_limit, {}, true);
   const double rho = ranged(w, "density", 0.0, huge, 7850.0, true);
   b.ball.mass = rho * 4.0 / 3.0 * std::numbers::pi * std::pow(b.ball.radius, 3);
   read_contact_constants(w, b);
@@ -180,9 +199,24 @@ inline body impactor(const json_object& w, const std::string& fallback_name) {
   return j;
 }
 
-/// Reads a scenario file, with `sets` applied first (see load).
+namespace detail {
+[[nodiscard]] inline scenario read_checked(const std::filesystem::path& file,
+                                           const std::vector<std::string>& sets);
+}
+
+/// Reads a scenario file, with `sets` applied first (see load). Errors name the file and key.
 [[nodiscard]] inline scenario read(const std::filesystem::path& file,
                                    const std::vector<std::string>& sets = {}) {
+  try {
+    return detail::read_checked(file, sets);
+  } catch (const std::bad_alloc&) {
+    throw dembreak::parse_error(file.string() + ": out of memory while reading the scenario");
+  }
+}
+
+/// The scenario of `file` (read).
+[[nodiscard]] inline scenario detail::read_checked(const std::filesystem::path& file,
+                                                   const std::vector<std::string>& sets) {
   using namespace detail;
   const auto j = load(file, sets);
   const std::string src = file.string();
@@ -220,7 +254,7 @@ inline body impactor(const json_object& w, const std::string& fallback_name) {
       s.engine.time_step = ranged(t, "dt", 0.0, 1.0, {}, true);
     s.engine.rayleigh_fraction = ranged(t, "rayleigh_fraction", 0.0, 1.0, 0.05, true);
   }
-  s.engine.skin = ranged(top, "skin", 0.0, huge, 1e-3, true);
+  s.engine.skin = ranged(top, "skin", 0.0, coordinate_limit, 1e-3, true);
   s.engine.threads = int(count(top, "threads", 1024, 1));
   if (top.has("bounds")) {
     const auto b = top.object("bounds");
@@ -274,22 +308,29 @@ inline body impactor(const json_object& w, const std::string& fallback_name) {
                     "jitter", "velocity", "material", "seed", "ball"});
       const vec3 origin = vector3(p, "origin");
       const auto n = p.array<double>("counts");
-      if (n.size() != 3 || n[0] < 1 || n[1] < 1 || n[2] < 1)
+      const auto whole = [](double x) { return x >= 1.0 && x == std::floor(x); };
+      if (n.size() != 3 || !whole(n[0]) || !whole(n[1]) || !whole(n[2]))
         p.fail("counts", "three whole numbers >= 1");
-      const double spacing = ranged(p, "spacing", 0.0, huge, {}, true);
+      if (const double total = double(s.particles.size()) + n[0] * n[1] * n[2];
+          total > double(max_particles()))
+        p.fail("counts", "at most " + std::to_string(max_particles()) +
+                             " particles in all (this machine's memory at about " +
+                             std::to_string(bytes_per_particle) + " bytes per particle), got " +
+                             shown(total));
+      const double spacing = ranged(p, "spacing", 0.0, coordinate_limit, {}, true);
       std::pair<double, double> radii;
       if (p.has("radius_range")) {
         const auto r = p.array<double>("radius_range");
-        if (r.size() != 2 || !(r[0] > 0.0 && r[0] <= r[1] && r[1] < huge))
+        if (r.size() != 2 || !(r[0] > 0.0 && r[0] <= r[1] && r[1] <= coordinate_limit))
           p.fail("radius_range", "[min, max] with 0 < min <= max (m)");
         radii = {r[0], r[1]};
       } else {
-        radii.first = radii.second = ranged(p, "radius", 0.0, huge, {}, true);
+        radii.first = radii.second = ranged(p, "radius", 0.0, coordinate_limit, {}, true);
       }
       const std::string align = p.has("align") ? p.string("align") : "centre";
       if (align != "centre" && align != "bottom")
         p.fail("align", "\"centre\" or \"bottom\" (got '" + align + "')");
-      const double jitter = ranged(p, "jitter", 0.0, huge, 0.0);
+      const double jitter = ranged(p, "jitter", 0.0, coordinate_limit, 0.0);
       const vec3 v = vector3(p, "velocity", vec3::Zero());
       const auto mat = std::uint32_t(count(p, "material", nm, 0));
       std::optional<body> ball;
@@ -299,7 +340,7 @@ inline body impactor(const json_object& w, const std::string& fallback_name) {
         w.allow_only({"radius", "density", "gap", "specific_energy", "youngs_modulus",
                       "poisson_ratio", "restitution", "friction"});
         ball = impactor(w, "ball");
-        ball_gap = ranged(w, "gap", 0.0, huge, 5e-4);
+        ball_gap = ranged(w, "gap", 0.0, coordinate_limit, 5e-4);
         ball_energy = ranged(w, "specific_energy", 0.0, huge, {}, true);
         if (!(s.engine.gravity.norm() > 0.0))
           top.fail("gravity", "non-zero when a source has drop-weight balls");
@@ -320,6 +361,9 @@ inline body impactor(const json_object& w, const std::string& fallback_name) {
             const double r = radii.first + (radii.second - radii.first) * 0.5 * (uniform() + 1.0);
             if (align == "bottom")
               pos[2] += r;
+            if (!(pos.cwiseAbs().maxCoeff() <= coordinate_limit))
+              p.fail("counts", "a lattice within ±" + shown(coordinate_limit) +
+                                   " m of the origin (origin + spacing × counts)");
             s.particles.push_back({.position = pos, .velocity = v, .radius = r, .material = mat});
             if (ball) {
               // Kinetic energy on arrival = specific_energy · m_p, counting the fall over the gap
@@ -351,12 +395,12 @@ inline body impactor(const json_object& w, const std::string& fallback_name) {
         s.particles.push_back({.position = vector3(e, "position"),
                                .velocity = vector3(e, "velocity", vec3::Zero()),
                                .angular_velocity = vector3(e, "angular_velocity", vec3::Zero()),
-                               .radius = ranged(e, "radius", 0.0, huge, {}, true),
+                               .radius = ranged(e, "radius", 0.0, coordinate_limit, {}, true),
                                .material = std::uint32_t(count(e, "material", nm, 0))});
       }
     } else if (type == "lammps_data") {
       p.allow_only({"type", "file", "material"});
-      const auto d = lammps_data::read(dir / p.string("file"));
+      const auto d = lammps_data::read(dir / p.string("file"), max_particles());
       const auto mat = p.has("material") ? std::optional(count(p, "material", nm)) : std::nullopt;
       for (const auto& a : d.atoms) {
         const auto m = mat ? *mat : std::size_t(a.type - 1);

@@ -176,3 +176,141 @@ TEST_CASE("the breakage section takes every option of io/options.hpp by its name
   CHECK(message.find("dwt.json: breakage.sibling is not an option") != std::string::npos);
   CHECK(message.find("sibling_coefficient") != std::string::npos);
 }
+
+TEST_CASE("lattice counts: whole numbers >= 1, and no more particles than memory holds") {
+  const std::filesystem::path file = MINIDEM_SOURCE_DIR "/examples/scenarios/drop.json";
+  const auto message = [&](const std::string& set) {
+    try {
+      (void)scenario::read(file, {set});
+    } catch (const std::exception& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  for (const char* counts : {"[2.5, 1, 1]", "[0, 1, 1]", "[-1, 1, 1]", "[1, 1]"}) {
+    CAPTURE(counts);
+    const auto m = message("/particles/0/counts=" + std::string(counts));
+    CHECK(m.find("drop.json: key 'particles[0].counts'") != std::string::npos);
+    CHECK(m.find("three whole numbers >= 1") != std::string::npos);
+  }
+  // Refused before anything is allocated, the limit derived from this machine's memory.
+  for (const char* counts : {"[1e9, 1e9, 1e9]", "[1e30, 1, 1]", "[1000000, 1000000, 1]"}) {
+    CAPTURE(counts);
+    const auto m = message("/particles/0/counts=" + std::string(counts));
+    CHECK(m.find("key 'particles[0].counts'") != std::string::npos);
+    CHECK(m.find("particles in all (this machine's memory") != std::string::npos);
+  }
+  CHECK(scenario::max_particles() >= 100000); // a machine that runs the examples
+}
+
+TEST_CASE("positions, lengths and speeds beyond ±1e6 are refused, naming the key") {
+  const std::filesystem::path file = MINIDEM_SOURCE_DIR "/examples/scenarios/drop.json";
+  const auto message = [&](const std::string& set) {
+    try {
+      (void)scenario::read(file, {set});
+    } catch (const std::exception& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  CHECK(message("/particles/0/origin=[1e308, 0, 0]").find("key 'particles[0].origin'") !=
+        std::string::npos);
+  CHECK(message("/particles/0/spacing=1e300").find("key 'particles[0].spacing'") !=
+        std::string::npos);
+  CHECK(message("/particles/0/origin=[999999.99, 0, 0]").find("a lattice within ±1e+06 m") !=
+        std::string::npos);
+  CHECK(message("/particles/0/velocity=[0, 0, -1e308]").find("key 'particles[0].velocity'") !=
+        std::string::npos);
+  CHECK(message("/particles/0/radius=1e300").find("key 'particles[0].radius'") !=
+        std::string::npos);
+  CHECK(message("/skin=1e300").find("key 'skin'") != std::string::npos);
+  CHECK(message("/particles/0={\"type\": \"list\", \"particles\": [{\"position\": [0, 0, -1e308], "
+                "\"radius\": 0.01}]}")
+            .find("key 'particles[0].particles[0].position'") != std::string::npos);
+}
+
+TEST_CASE("a particle at ±1e308 stops the neighbour search with a message, not a hang") {
+  auto e = scenario::build(scenario::read(MINIDEM_SOURCE_DIR "/examples/scenarios/drop.json"));
+  e.run(2);
+  e.store().position[0] = vec3(1e308, 0.0, 0.0);
+  e.store().position[1] = vec3(-1e308, 0.0, 0.0);
+  e.store().velocity[0] = vec3(1e6, 0.0, 0.0); // beyond the skin: a rebuild
+  CHECK_THROWS_WITH_AS(e.run(5), doctest::Contains("not within ±1e6 m of the origin"),
+                       std::runtime_error);
+}
+
+TEST_CASE("a run that blows up (dt = 1e-3 on drop.json) stops on its energy balance") {
+  const std::filesystem::path file = MINIDEM_SOURCE_DIR "/examples/scenarios/drop.json";
+  { // As given (dt from 5 % of the Rayleigh time): kinetic + dissipated within the supply.
+    auto e = scenario::build(scenario::read(file));
+    // Before the first step: the initial motion only, 9 spheres at 25 m/s, ½ m v².
+    CHECK(e.supplied_energy() == doctest::Approx(0.5 * e.added_mass() * 625.0).epsilon(1e-12));
+    for (int k = 0; k < 70; ++k) {
+      e.run(10);
+      e.check_energy();
+    }
+    const auto d = e.dissipated();
+    // Nothing created: at most what was supplied (the fragments' motion counts as supplied).
+    CHECK(e.kinetic_energy() + d.normal + d.tangential <= e.supplied_energy() * (1.0 + 1e-3));
+    CHECK(e.supplied_energy() >= 0.5 * e.added_mass() * 625.0);
+  }
+  auto e = scenario::build(scenario::read(file, {"/time_step={\"dt\": 1e-3}"}));
+  e.run(10);
+  CHECK_THROWS_WITH_AS(e.check_energy(), doctest::Contains("the run has blown up at step 10"),
+                       std::runtime_error);
+  CHECK_THROWS_WITH_AS(e.check_energy(), doctest::Contains("use a smaller time step"),
+                       std::runtime_error);
+}
+
+TEST_CASE("LAMMPS data files: counts, ids, types and numbers are checked, naming the line") {
+  const auto error = [](const std::string& name, const std::string& text) {
+    std::filesystem::create_directories(dir);
+    std::ofstream(dir / name) << text;
+    try {
+      (void)lammps_data::read(dir / name);
+    } catch (const dembreak::parse_error& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  const std::string head = "title\n\n2 atoms\n1 atom types\n0 1 xlo xhi\n0 1 ylo yhi\n0 1 zlo "
+                           "zhi\n\nAtoms # sphere\n\n";
+  const std::string good = "1 1 0.01 2700 0.1 0.1 0.1 0 0 0\n2 1 0.01 2700 0.5 0.5 0.5\n";
+  CHECK(error("good.data", head + good).empty());
+  CHECK(error("minus.data", "title\n\n-5 atoms\n").find("minus.data:3: expected a header line") !=
+        std::string::npos);
+  CHECK(error("frac.data", "title\n\n2.5 atoms\n").find("frac.data:3:") != std::string::npos);
+  CHECK(error("dup.data", head + "1 1 0.01 2700 0.1 0.1 0.1\n1 1 0.01 2700 0.5 0.5 0.5\n")
+            .find("dup.data:12: atom id 1 appears twice") != std::string::npos);
+  CHECK(error("garbage.data", "title\n\n2 atoms\nfoo bar\n").find("garbage.data:4: 'foo' is not") !=
+        std::string::npos);
+  CHECK(error("noise.data", "title\n\n%%%\n").find("noise.data:3: expected a header line") !=
+        std::string::npos);
+  CHECK(error("type.data", head + "1 2 0.01 2700 0.1 0.1 0.1\n2 1 0.01 2700 0.5 0.5 0.5\n")
+            .find("type.data:11: expected 'id type") != std::string::npos);
+  CHECK(error("far.data", head + "1 1 0.01 2700 1e308 0 0\n2 1 0.01 2700 0.5 0.5 0.5\n")
+            .find("far.data:11: the position must be within") != std::string::npos);
+  CHECK(error("inf.data", head + "1 1 0.01 2700 1e400 0 0\n2 1 0.01 2700 0.5 0.5 0.5\n")
+            .find("inf.data:11:") != std::string::npos);
+  CHECK(error("flags.data", head + "1 1 0.01 2700 0 0 0 1 2 x\n2 1 0.01 2700 0.5 0.5 0.5\n")
+            .find("image flags") != std::string::npos);
+  CHECK(error("more.data", head + good + "3 1 0.01 2700 0.9 0.9 0.9\n")
+            .find("more.data:13: more atoms than the header's 2") != std::string::npos);
+  CHECK(error("vel.data", head + good + "\nVelocities\n\n1 0 0 0 0 0 0\n1 0 0 0 0 0 0\n")
+            .find("vel.data:17: a second velocity of atom 1") != std::string::npos);
+  CHECK(error("none.data", "title\n\n").find("no 'N atoms' line") != std::string::npos);
+  std::filesystem::create_directories(dir / "adir.data");
+  CHECK_THROWS_WITH_AS(lammps_data::read(dir / "adir.data"), doctest::Contains("is a directory"),
+                       dembreak::parse_error);
+}
+
+TEST_CASE("a number overflow or a directory in a scenario names the file and the key") {
+  const auto p = write("overflow.json", scenario_text(R"({"restitution": 1e400})"));
+  CHECK(error_of(p).find("overflow.json: key 'contact.restitution'") != std::string::npos);
+  std::filesystem::create_directories(dir / "material_dir");
+  std::string text = scenario_text("{}");
+  const std::string from = MINIDEM_SOURCE_DIR "/examples/materials/copper_ore.json";
+  text.replace(text.find(from), from.size(), (dir / "material_dir").string());
+  CHECK(error_of(write("dir.json", text)).find("material_dir: is a directory") !=
+        std::string::npos);
+}

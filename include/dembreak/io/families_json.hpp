@@ -6,9 +6,15 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <limits>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "../families.hpp"
@@ -46,9 +52,56 @@ inline constexpr int family_table_version = 2; // 2: "rule" and per-set "weights
           {"sets", sets}};
 }
 
-/// A family table from JSON; `source` names the file in messages.
+namespace families_json_detail {
+
+using json_detail::shown;
+
+/// A whole number in [lo, hi] under `key`.
+inline double whole(const json_object& o, std::string_view key, double lo, double hi) {
+  const double v = o.number(key);
+  if (!(v >= lo && v <= hi) || v != std::floor(v))
+    o.fail(key, "a whole number in [" + std::to_string(std::int64_t(lo)) + ", " +
+                    std::to_string(std::int64_t(hi)) + "], got " + shown(v));
+  return v;
+}
+
+/// Member `key` as an array of finite numbers in [lo, hi], of `size` elements (if given).
+inline std::vector<double> numbers(const json_object& o, std::string_view key, double lo, double hi,
+                                   std::optional<std::size_t> size = {}) {
+  const auto v = o.array<double>(key);
+  if (size && v.size() != *size)
+    o.fail(key,
+           std::to_string(*size) + " numbers (one per class), got " + std::to_string(v.size()));
+  for (const double x : v)
+    if (!(x >= lo && x <= hi))
+      o.fail(key, "numbers in [" + shown(lo) + ", " + shown(hi) + "], got " + shown(x));
+  return v;
+}
+
+/// A number in [0, 1] under `key`.
+inline double fraction(const json_object& o, std::string_view key) {
+  const double v = o.number(key);
+  if (!(v >= 0.0 && v <= 1.0))
+    o.fail(key, "a number in [0, 1], got " + shown(v));
+  return v;
+}
+
+/// Whether a and b agree to a relative 1e-9 (values written as shortest round-trip decimals
+/// read back exactly; the tolerance admits hand-written ones).
+inline bool close(double a, double b) {
+  return std::abs(a - b) <= 1e-9 * std::max(std::abs(a), std::abs(b));
+}
+
+} // namespace families_json_detail
+
+/// A family table from JSON; `source` names the file in messages. Every field is checked
+/// against the others: the sets lie on the t10 grid (t10 = step, 2·step, ...), their classes are
+/// D_i = ratio^i of the kept classes, each row of counts has one count (< 2³²) per class, and each
+/// set has at least one family.
 [[nodiscard]] inline families::family_table family_table_from_json(const nlohmann::json& j,
                                                                    const std::string& source) {
+  using namespace families_json_detail;
+  using json_detail::shown;
   const json_object top(j, source, "");
   top.allow_only({"format", "version", "rule", "ratio", "classes", "min_relative_size", "t10_step",
                   "selection", "sets"});
@@ -58,7 +111,7 @@ inline constexpr int family_table_version = 2; // 2: "rule" and per-set "weights
   if (version != 1 && version != family_table_version)
     top.fail("version", "1 or 2");
   families::params p{.ratio = top.number("ratio"),
-                     .classes = static_cast<int>(top.number("classes")),
+                     .classes = static_cast<int>(whole(top, "classes", 1, 200)),
                      .min_relative_size = top.number("min_relative_size")};
   if (top.has("rule")) {
     if (version == 1)
@@ -76,29 +129,58 @@ inline constexpr int family_table_version = 2; // 2: "rule" and per-set "weights
                            .select = select == "nearest"
                                          ? families::selection::nearest
                                          : families::selection::stochastic_rounding};
+  try {
+    p.validate();
+    g.validate();
+  } catch (const invalid_parameter& e) {
+    throw invalid_parameter(source + ": " + e.what());
+  }
+  const auto n = static_cast<std::size_t>(p.kept_classes());
   const auto set_list = top.array<nlohmann::json>("sets");
+  if (set_list.empty())
+    top.fail("sets", "at least one family set");
   std::vector<families::family_set> sets;
   for (std::size_t k = 0; k < set_list.size(); ++k) {
     const json_object s(set_list[k], source, "sets[" + std::to_string(k) + "]");
     s.allow_only({"t10", "relative_sizes", "retained", "fines", "fine_tail", "counts", "weights"});
+    const double t10 = s.number("t10");
+    if (!close(t10, double(k + 1) * g.t10_step))
+      s.fail("t10", shown(double(k + 1) * g.t10_step) + " (set " + std::to_string(k) +
+                        " of the grid t10_step = " + shown(g.t10_step) + "), got " + shown(t10));
+    const auto size = numbers(s, "relative_sizes", 0.0, 1.0, n);
+    for (std::size_t i = 0; i < n; ++i)
+      if (!close(size[i], std::pow(p.ratio, double(i + 1))))
+        s.fail("relative_sizes",
+               "ratio^i for i = 1.." + std::to_string(n) + " (ratio = " + shown(p.ratio) + ")");
     const bool weighted = p.rule == families::rule::weighted;
     if (s.has("weights") != weighted)
       s.fail("weights", weighted ? "present (rule weighted)" : "absent (rule batch)");
+    const auto& rows = s.member("counts");
+    if (!rows.is_array() || rows.empty())
+      s.fail("counts", "a non-empty array of families (rows of counts)");
     std::vector<std::uint32_t> counts;
-    if (!s.member("counts").is_array())
-      s.fail("counts", "an array");
-    for (const auto& row : s.member("counts"))
-      for (const auto& c : s.array_of<nlohmann::json>(row, "counts")) {
-        if (!c.is_number_unsigned())
-          s.fail("counts", "non-negative integer counts");
-        counts.push_back(c.get<std::uint32_t>());
+    counts.reserve(rows.size() * n);
+    for (std::size_t f = 0; f < rows.size(); ++f) {
+      const std::string row = "row " + std::to_string(f) + ": ";
+      const auto& r = rows[f];
+      if (!r.is_array() || r.size() != n)
+        s.fail("counts", row + "an array of " + std::to_string(n) + " counts (one per class)");
+      for (const auto& c : r) {
+        if (!c.is_number_unsigned() || c.get<std::uint64_t>() > UINT32_MAX)
+          s.fail("counts", row + "whole counts in [0, 4294967295], got " + c.dump());
+        counts.push_back(static_cast<std::uint32_t>(c.get<std::uint64_t>()));
       }
-    families::classes c(s.array<double>("relative_sizes"), s.array<double>("retained"),
-                        s.number("fines"), s.array<double>("fine_tail"));
-    std::vector<double> weights = weighted ? s.array<double>("weights") : std::vector<double>{};
-    if (weighted && weights.size() * c.size.size() != counts.size())
-      s.fail("weights", "one weight per family");
-    sets.emplace_back(s.number("t10"), std::move(c), std::move(counts), std::move(weights));
+    }
+    families::classes c(size, numbers(s, "retained", 0.0, 1.0, n), fraction(s, "fines"),
+                        numbers(s, "fine_tail", 0.0, 1.0));
+    std::vector<double> weights =
+        weighted ? numbers(s, "weights", 0.0, std::numeric_limits<double>::max(), rows.size())
+                 : std::vector<double>{};
+    try {
+      sets.emplace_back(t10, std::move(c), std::move(counts), std::move(weights));
+    } catch (const invalid_parameter& e) {
+      throw invalid_parameter(source + ": sets[" + std::to_string(k) + "]: " + e.what());
+    }
   }
   return families::family_table(p, g, std::move(sets));
 }
@@ -109,6 +191,9 @@ inline void write_family_table(const families::family_table& table,
   if (!out)
     throw parse_error(file.string() + ": cannot write the file");
   out << to_json(table).dump() << "\n";
+  out.close();
+  if (!out)
+    throw parse_error(file.string() + ": writing the file failed (disk full?)");
 }
 
 [[nodiscard]] inline families::family_table read_family_table(const std::filesystem::path& file) {

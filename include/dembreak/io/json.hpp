@@ -8,13 +8,17 @@
 
 #include <nlohmann/json.hpp>
 
+#include <charconv>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <initializer_list>
+#include <new>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "../errors.hpp"
@@ -125,16 +129,101 @@ private:
   std::string path_;
 };
 
-/// Parses a whole file as JSON; syntax errors name the file.
+namespace json_detail {
+
+/// The shortest text that reads back as `v` (std::to_chars), for messages.
+inline std::string shown(double v) {
+  char buf[32];
+  const auto end = std::to_chars(buf, buf + sizeof buf, v).ptr;
+  return {buf, end};
+}
+
+/// The key path ("a.b[2].c") of the value being parsed, kept by nlohmann's parser callback, so
+/// that an error the parser throws (a number overflow such as 1e400) can name the key.
+class key_tracker {
+public:
+  bool operator()(int, nlohmann::json::parse_event_t event, const nlohmann::json& parsed) {
+    using e = nlohmann::json::parse_event_t;
+    switch (event) {
+    case e::object_start:
+    case e::array_start:
+      stack_.push_back({event == e::array_start, 0, ""});
+      break;
+    case e::key:
+      stack_.back().key = parsed.get<std::string>();
+      break;
+    case e::object_end:
+    case e::array_end:
+      stack_.pop_back();
+      next();
+      break;
+    case e::value:
+      next();
+      break;
+    }
+    return true;
+  }
+
+  /// The path of the value now being read ("" at the top level).
+  [[nodiscard]] std::string path() const {
+    std::string s;
+    for (const auto& level : stack_)
+      if (level.array) {
+        s += '[';
+        s += std::to_string(level.index);
+        s += ']';
+      } else if (!level.key.empty()) {
+        if (!s.empty())
+          s += '.';
+        s += level.key;
+      }
+    return s;
+  }
+
+private:
+  struct level {
+    bool array;
+    std::size_t index;
+    std::string key;
+  };
+  void next() {
+    if (!stack_.empty() && stack_.back().array)
+      ++stack_.back().index;
+  }
+  std::vector<level> stack_;
+};
+
+/// Parses `input` (a stream or text); every parser error names `source`, and the key if the
+/// parser had reached one.
+template <class Input>
+[[nodiscard]] nlohmann::json parse(Input&& input, const std::string& source) {
+  key_tracker keys;
+  try {
+    return nlohmann::json::parse(std::forward<Input>(input), std::ref(keys));
+  } catch (const nlohmann::json::out_of_range& e) { // 406: a number beyond the range of double
+    const std::string at = keys.path();
+    throw parse_error(source + ": " + (at.empty() ? "" : "key '" + at + "': ") + e.what() +
+                      " (numbers must be finite doubles, |x| < 1.8e308)");
+  } catch (const nlohmann::json::exception& e) {
+    const std::string at = keys.path();
+    throw parse_error(source + ": not valid JSON" + (at.empty() ? "" : " (at key '" + at + "')") +
+                      ": " + e.what());
+  } catch (const std::bad_alloc&) {
+    throw parse_error(source + ": out of memory reading the file");
+  }
+}
+
+} // namespace json_detail
+
+/// Parses a whole file as JSON; errors name the file (and the key where the parser was).
 [[nodiscard]] inline nlohmann::json read_json(const std::filesystem::path& file) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(file, ec))
+    throw parse_error(file.string() + ": is a directory, expected a JSON file");
   std::ifstream in(file);
   if (!in)
     throw parse_error(file.string() + ": cannot open the file");
-  try {
-    return nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw parse_error(file.string() + ": not valid JSON: " + e.what());
-  }
+  return json_detail::parse(in, file.string());
 }
 
 /// Whether a material file may omit the section of a role's parameters P (then P{} is used).
@@ -187,13 +276,7 @@ template <class Config = default_config>
 template <class Config = default_config>
 [[nodiscard]] basic_material<Config> material_from_string(std::string_view text,
                                                           const std::string& source = "string") {
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw parse_error(source + ": not valid JSON: " + e.what());
-  }
-  return basic_material_from_json<Config>(j, source);
+  return basic_material_from_json<Config>(json_detail::parse(text, source), source);
 }
 
 /// Reads and validates a material file of Config's roles.

@@ -324,6 +324,15 @@ template <class T> std::optional<T> parse_all(std::string_view text) {
 
 } // namespace options_detail
 
+/// A seed from its text: the whole of it a whole number in [0, 2⁶⁴ − 1] (no sign, no rounding,
+/// no clamping); invalid_parameter naming `name` otherwise.
+[[nodiscard]] inline std::uint64_t parse_seed(std::string_view text, std::string_view name) {
+  if (const auto v = options_detail::parse_all<std::uint64_t>(text))
+    return *v;
+  throw invalid_parameter(std::string(name) + " = " + std::string(text) +
+                          " is invalid: must be a whole number in [0, 18446744073709551615]");
+}
+
 /// Sets option `key` from its text: a number, a whole number, true/false (also yes/no, on/off)
 /// or a name, as the option's kind says.
 inline void set_option(model_settings& s, std::string_view key, std::string_view value) {
@@ -378,8 +387,9 @@ inline void set_option(model_settings& s, std::string_view key, const nlohmann::
   }
 }
 
-/// The checks between options, given which keys were set: min_relative_size ≤ ratio, and
-/// family_batch_size only with family_rule batch.
+/// The checks between options, given which keys were set: min_relative_size ≤ ratio, fragment
+/// counts of the smallest kept class within 32 bits, and family_batch_size only with family_rule
+/// batch.
 inline void check_options(const model_settings& s, const std::vector<std::string>& given) {
   using options_detail::shown;
   const auto& f = s.model.families;
@@ -387,6 +397,17 @@ inline void check_options(const model_settings& s, const std::vector<std::string
     throw invalid_parameter("min_relative_size = " + shown(f.min_relative_size) +
                             " is invalid: must be <= ratio = " + shown(f.ratio) +
                             " (at least the largest class must be kept)");
+  // The binomial trial count of a class, max(10, ⌈2μ_i⌉) with μ_i ≤ 1/D_i³ (SPEC §7), must fit
+  // in 32 bits: the smallest kept class D_n = ratio^n must not be too small.
+  const double smallest = std::pow(f.ratio, f.kept_classes());
+  if (2.0 / (smallest * smallest * smallest) > double(UINT32_MAX))
+    throw invalid_parameter(
+        "classes = " + std::to_string(f.classes) + " is invalid with ratio = " + shown(f.ratio) +
+        " and min_relative_size = " + shown(f.min_relative_size) +
+        ": the smallest kept class D = " + shown(smallest) +
+        " of the parent size could hold 1/D³ > 2³¹ fragments, beyond the 32-bit fragment counts; "
+        "use fewer classes or min_relative_size >= " +
+        shown(std::cbrt(2.0 / double(UINT32_MAX))));
   const bool batch_size_given =
       std::find(given.begin(), given.end(), "family_batch_size") != given.end();
   if (f.rule == families::rule::weighted && batch_size_given)
