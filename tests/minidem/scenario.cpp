@@ -10,6 +10,7 @@
 #include <fstream>
 #include <numbers>
 #include <string>
+#include <vector>
 
 using namespace minidem;
 
@@ -36,9 +37,10 @@ std::string scenario_text(const std::string& contact, const std::string& run = R
          run + "}";
 }
 
-std::string error_of(const std::filesystem::path& p) {
+/// The message of reading `p` with `sets` applied, "" if it reads.
+std::string error_of(const std::filesystem::path& p, const std::vector<std::string>& sets = {}) {
   try {
-    (void)scenario::read(p);
+    (void)scenario::read(p, sets);
   } catch (const std::exception& e) {
     return e.what();
   }
@@ -124,14 +126,7 @@ TEST_CASE("drop-weight balls arrive with the specific energy times the particle'
 
 TEST_CASE("--set values and the mass balance are checked, naming the pointer or key") {
   const std::filesystem::path file = MINIDEM_SOURCE_DIR "/examples/scenarios/dwt.json";
-  const auto message = [&](const std::string& set) {
-    try {
-      (void)scenario::read(file, {set});
-    } catch (const std::exception& e) {
-      return std::string(e.what());
-    }
-    return std::string();
-  };
+  const auto message = [&](const std::string& set) { return error_of(file, {set}); };
   CHECK(message("/particles/0/counts").find("'/particles/0/counts'") != std::string::npos);
   CHECK(message("/particles/0/counts=[1,1") != "");
   CHECK(message("/breakage/mass_balance=\"finest\"").find("breakage.mass_balance") !=
@@ -179,14 +174,7 @@ TEST_CASE("the breakage section takes every option of io/options.hpp by its name
 
 TEST_CASE("lattice counts: whole numbers >= 1, and no more particles than memory holds") {
   const std::filesystem::path file = MINIDEM_SOURCE_DIR "/examples/scenarios/drop.json";
-  const auto message = [&](const std::string& set) {
-    try {
-      (void)scenario::read(file, {set});
-    } catch (const std::exception& e) {
-      return std::string(e.what());
-    }
-    return std::string();
-  };
+  const auto message = [&](const std::string& set) { return error_of(file, {set}); };
   for (const char* counts : {"[2.5, 1, 1]", "[0, 1, 1]", "[-1, 1, 1]", "[1, 1]"}) {
     CAPTURE(counts);
     const auto m = message("/particles/0/counts=" + std::string(counts));
@@ -205,14 +193,7 @@ TEST_CASE("lattice counts: whole numbers >= 1, and no more particles than memory
 
 TEST_CASE("positions, lengths and speeds beyond ±1e6 are refused, naming the key") {
   const std::filesystem::path file = MINIDEM_SOURCE_DIR "/examples/scenarios/drop.json";
-  const auto message = [&](const std::string& set) {
-    try {
-      (void)scenario::read(file, {set});
-    } catch (const std::exception& e) {
-      return std::string(e.what());
-    }
-    return std::string();
-  };
+  const auto message = [&](const std::string& set) { return error_of(file, {set}); };
   CHECK(message("/particles/0/origin=[1e308, 0, 0]").find("key 'particles[0].origin'") !=
         std::string::npos);
   CHECK(message("/particles/0/spacing=1e300").find("key 'particles[0].spacing'") !=
