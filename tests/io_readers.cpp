@@ -87,42 +87,42 @@ TEST_CASE("an edited family table is refused, naming the key, the value and the 
   refused([](auto& j) { j["sets"] = nlohmann::json::array(); }, "sets", "at least one");
   refused([](auto& j) { j["classes"] = 1e30; }, "classes", "a whole number in [1, 200]");
   refused([](auto& j) { j["classes"] = 2.5; }, "classes", "a whole number in [1, 200]");
-  refused([](auto& j) {
-    j["sets"][0]["relative_sizes"][3] = 0.4; // r^4 = 0.5 }, "sets[0].relative_sizes",
+  // Class 4 is r^4 = 0.5: 0.4 is off.
+  refused([](auto& j) { j["sets"][0]["relative_sizes"][3] = 0.4; }, "sets[0].relative_sizes",
           "ratio^i");
-          refused([](auto& j) { j["sets"][0]["retained"].erase(0); }, "sets[0].retained",
-                  "10 numbers (one per class), got 9");
-          refused([](auto& j) { j["sets"][0]["fines"] = 1.5; }, "sets[0].fines", "[0, 1], got 1.5");
-          // A ratio other than the table's changes every class size.
-          refused([](auto& j) { j["ratio"] = 0.8; }, "sets[0].relative_sizes", "ratio = 0.8");
+  refused([](auto& j) { j["sets"][0]["retained"].erase(0); }, "sets[0].retained",
+          "10 numbers (one per class), got 9");
+  refused([](auto& j) { j["sets"][0]["fines"] = 1.5; }, "sets[0].fines", "[0, 1], got 1.5");
+  // A ratio other than the table's changes every class size.
+  refused([](auto& j) { j["ratio"] = 0.8; }, "sets[0].relative_sizes", "ratio = 0.8");
 }
 
 TEST_CASE("seeds: every whole number in [0, 2^64 - 1], nothing else") {
-    CHECK(io::parse_seed("0", "--seed") == 0);
-    CHECK(io::parse_seed("18446744073709551615", "--seed") == UINT64_MAX);
-    for (const char* bad : {"18446744073709551616", "-1", "1e3", "", "7x", "+3", " 1"}) {
-      CAPTURE(bad);
-      CHECK_THROWS_WITH_AS((void)io::parse_seed(bad, "--seed"),
-                           has("--seed = " + std::string(bad) + " is invalid"), invalid_parameter);
-    }
-    CHECK_THROWS_WITH_AS(
-        (void)io::options_from_json(nlohmann::json::parse(R"({"seed": 18446744073709551616})"), "s",
-                                    "breakage"),
-        doctest::Contains("s: breakage.seed = "), invalid_parameter);
-    CHECK_THROWS_WITH_AS(
-        (void)io::options_from_json(nlohmann::json::parse(R"({"seed": -1})"), "s", "breakage"),
-        doctest::Contains("s: breakage.seed = -1"), invalid_parameter);
+  CHECK(io::parse_seed("0", "--seed") == 0);
+  CHECK(io::parse_seed("18446744073709551615", "--seed") == UINT64_MAX);
+  for (const char* bad : {"18446744073709551616", "-1", "1e3", "", "7x", "+3", " 1"}) {
+    CAPTURE(bad);
+    CHECK_THROWS_WITH_AS((void)io::parse_seed(bad, "--seed"),
+                         has("--seed = " + std::string(bad) + " is invalid"), invalid_parameter);
+  }
+  CHECK_THROWS_WITH_AS(
+      (void)io::options_from_json(nlohmann::json::parse(R"({"seed": 18446744073709551616})"), "s",
+                                  "breakage"),
+      doctest::Contains("s: breakage.seed = "), invalid_parameter);
+  CHECK_THROWS_WITH_AS(
+      (void)io::options_from_json(nlohmann::json::parse(R"({"seed": -1})"), "s", "breakage"),
+      doctest::Contains("s: breakage.seed = -1"), invalid_parameter);
 }
 
 TEST_CASE("classes: the finest kept class's binomial trial count fits in 32 bits") {
-    // N_i = max(10, ⌈2μ_i⌉) with μ_i ≤ 1/D_i³ and D_n = r^n, r = 2^(−1/4): 2·2^(3n/4) ≤ 2³² − 1
-    // holds for n ≤ 41 (2^31.75) and fails for n = 42 (2^32.5).
-    CHECK(io::options_from_strings({{"classes", "41"}}).model.families.classes == 41);
-    CHECK_THROWS_WITH_AS((void)io::options_from_strings({{"classes", "42"}}),
-                         doctest::Contains("classes = 42 is invalid"), invalid_parameter);
-    CHECK_THROWS_WITH_AS((void)io::options_from_strings({{"classes", "60"}}),
-                         doctest::Contains("min_relative_size >= "), invalid_parameter);
-    // Classes below min_relative_size are fines, not counted: 60 classes are fine with 1e-3.
-    CHECK(io::options_from_strings({{"classes", "60"}, {"min_relative_size", "1e-3"}})
-              .model.families.classes == 60);
+  // N_i = max(10, ⌈2μ_i⌉) with μ_i ≤ 1/D_i³ and D_n = r^n, r = 2^(−1/4): 2·2^(3n/4) ≤ 2³² − 1
+  // holds for n ≤ 41 (2^31.75) and fails for n = 42 (2^32.5).
+  CHECK(io::options_from_strings({{"classes", "41"}}).model.families.classes == 41);
+  CHECK_THROWS_WITH_AS((void)io::options_from_strings({{"classes", "42"}}),
+                       doctest::Contains("classes = 42 is invalid"), invalid_parameter);
+  CHECK_THROWS_WITH_AS((void)io::options_from_strings({{"classes", "60"}}),
+                       doctest::Contains("min_relative_size >= "), invalid_parameter);
+  // Classes below min_relative_size are fines, not counted: 60 classes are fine with 1e-3.
+  CHECK(io::options_from_strings({{"classes", "60"}, {"min_relative_size", "1e-3"}})
+            .model.families.classes == 60);
 }

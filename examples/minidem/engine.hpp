@@ -457,7 +457,9 @@ private:
       schedule::barrier(nt);
       if (scratch_[0].error[schedule::serial])
         return;
-      const auto [first, last] = share(block_pairs_.size() - 1);
+      // Not a structured binding: the lambdas below capture them (clang before 16 cannot).
+      const auto blocks = share(block_pairs_.size() - 1);
+      const std::size_t first = blocks.first, last = blocks.second;
       const auto start = clock::now();
       s.guard(schedule::phase_1, [&] {
         for (std::size_t k = first; k < last; ++k)

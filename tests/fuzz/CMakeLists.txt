@@ -14,9 +14,11 @@ find_package(CLI11 CONFIG REQUIRED)
 
 set(_fuzz_flags -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all
   -fno-omit-frame-pointer -g)
+# clang 14 warns of `a & b ? x : y` in dembreak/host/hertz_mindlin.hpp (meant as written).
+set(_fuzz_warnings -Wno-bitwise-conditional-parentheses)
 foreach(name IN ITEMS material scenario family_table lammps_data calc_args)
   add_executable(fuzz_${name} ${name}.cpp)
-  target_compile_options(fuzz_${name} PRIVATE ${_fuzz_flags})
+  target_compile_options(fuzz_${name} PRIVATE ${_fuzz_flags} ${_fuzz_warnings})
   target_link_options(fuzz_${name} PRIVATE ${_fuzz_flags})
   target_compile_definitions(fuzz_${name} PRIVATE
     FUZZ_MATERIAL="${PROJECT_SOURCE_DIR}/examples/materials/copper_ore.json")
