@@ -14,8 +14,11 @@ find_package(CLI11 CONFIG REQUIRED)
 
 set(_fuzz_flags -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all
   -fno-omit-frame-pointer -g)
-# clang 14 warns of `a & b ? x : y` in dembreak/host/hertz_mindlin.hpp (meant as written).
-set(_fuzz_warnings -Wno-bitwise-conditional-parentheses)
+# dembreak_warnings' flags, but for clang 14's warning of `a & b ? x : y` in
+# dembreak/host/hertz_mindlin.hpp (meant as written; later -Wall would turn it back on), and its
+# `omp simd` loops that the sanitizers keep from vectorizing.
+set(_fuzz_warnings -Wall -Wextra -Wpedantic -Werror -Wno-bitwise-conditional-parentheses
+  -Wno-pass-failed)
 foreach(name IN ITEMS material scenario family_table lammps_data calc_args)
   add_executable(fuzz_${name} ${name}.cpp)
   target_compile_options(fuzz_${name} PRIVATE ${_fuzz_flags} ${_fuzz_warnings})
@@ -23,7 +26,7 @@ foreach(name IN ITEMS material scenario family_table lammps_data calc_args)
   target_compile_definitions(fuzz_${name} PRIVATE
     FUZZ_MATERIAL="${PROJECT_SOURCE_DIR}/examples/materials/copper_ore.json")
   target_link_libraries(fuzz_${name} PRIVATE
-    dembreak::dembreak dembreak_warnings nlohmann_json::nlohmann_json)
+    dembreak::dembreak nlohmann_json::nlohmann_json)
   set(_work "${CMAKE_CURRENT_BINARY_DIR}/corpus/${name}") # new inputs; the seeds stay as they are
   file(MAKE_DIRECTORY "${_work}" "${CMAKE_CURRENT_BINARY_DIR}/artifacts")
   add_test(NAME fuzz.${name}

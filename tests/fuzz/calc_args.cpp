@@ -1,7 +1,8 @@
 // libFuzzer harness: dembreak-calc's command line (tools/dembreak_calc.cpp, its main renamed).
 // The input is the argument list, one argument per line; "@M" stands for the copper-ore
-// material file and "@T" for a small family table. Inputs naming other paths, or asking for more
-// than 10⁴ of anything (samples, families, draws: slow, not wrong), are skipped.
+// material file and "@T" for a small family table; the values of --out and --in name files in the
+// scratch directory. Inputs naming other paths, or asking for more than 10⁴ of anything (samples,
+// families, draws: slow, not wrong), are skipped.
 #include <dembreak/families.hpp>
 #include <dembreak/io/families_json.hpp>
 #include <dembreak/io/json.hpp>
@@ -37,7 +38,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
                                              30.0, {}, {.t10_step = 5.0, .families = 4}, 1);
     const auto path = fuzz::scratch() / "table.json";
     dembreak::io::write_family_table(t, path);
-    std::filesystem::current_path(fuzz::scratch()); // --out NAME writes here
     std::cout.rdbuf(&nothing);
     std::cerr.rdbuf(&nothing);
     return path.string();
@@ -51,6 +51,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const double v = std::strtod(a.c_str(), &end);
     if (end != a.c_str() && std::abs(v) > 1e4 && args.back() != "--seed")
       return 0;
+    if (args.back() == "--out" || args.back() == "--in") // a name in the scratch directory
+      a = (fuzz::scratch() / a).string();
+    else if (a.rfind("--out=", 0) == 0 || a.rfind("--in=", 0) == 0)
+      a = a.substr(0, a.find('=') + 1) + (fuzz::scratch() / a.substr(a.find('=') + 1)).string();
     args.push_back(a == "@M" ? std::string(FUZZ_MATERIAL) : a == "@T" ? table : a);
   }
   std::vector<char*> argv;

@@ -4,6 +4,7 @@
 #include "common.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  fuzz::expect_clean([&] { (void)dembreak::io::material_from_string(fuzz::text(data, size), "m"); });
+  fuzz::expect_clean(
+      [&] { (void)dembreak::io::material_from_string(fuzz::text(data, size), "m"); });
   return 0;
 }
