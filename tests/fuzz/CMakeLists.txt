@@ -12,8 +12,9 @@ set(DEMBREAK_FUZZ_SECONDS 30 CACHE STRING "Seconds each fuzz.<name> test fuzzes"
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 
+# -O1: much quicker to build than -O2, and fast enough to fuzz.
 set(_fuzz_flags -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all
-  -fno-omit-frame-pointer -g)
+  -fno-omit-frame-pointer -g -O1)
 # dembreak_warnings' flags, but for clang 14's warning of `a & b ? x : y` in
 # dembreak/host/hertz_mindlin.hpp (meant as written; later -Wall would turn it back on), and its
 # `omp simd` loops that the sanitizers keep from vectorizing.
