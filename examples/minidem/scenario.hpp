@@ -75,8 +75,8 @@ struct output_options {
   bool csv = true, vtk = true, lammps = false;
 };
 
-/// Memory a particle takes in a run (bytes; measured: particles, neighbour list, contact
-/// histories and the breakage state of a settled bed, with margin).
+/// Memory a particle takes in a run (bytes): an upper estimate of its share of the particle
+/// arrays, the neighbour list and contact histories and the breakage state.
 inline constexpr std::size_t bytes_per_particle = 2048;
 
 /// The most particles a scenario may have: what this machine's physical memory holds at
