@@ -85,10 +85,12 @@ if(DEMBREAK_BUILD_TESTS)
     set_tests_properties(validation.dwt_${kwh} PROPERTIES LABELS validation
       FIXTURES_REQUIRED validation_dwt_${kwh})
   endforeach()
-  # Slow single-particle compression between platens: 200 particles of each size at each speed;
+  # Slow single-particle compression between platens: 400 particles of each size at each speed,
+  # each run with its own seed (independent Ef and families: the product check pools the runs);
   # after a 0.1 mm gap the platen travels 0.9 mm (20 mm particles) or 0.55 mm (10 mm), more than
   # the strongest particle needs, and the run lasts that long and 5 % more.
   set(slow_runs "")
+  set(slow_seed 0)
   set(slow_time_20_0.01 0.105)
   set(slow_time_20_0.1 0.0105)
   set(slow_time_10_0.01 0.0683)
@@ -103,7 +105,8 @@ if(DEMBREAK_BUILD_TESTS)
           --set "/walls/1/travel=0.00055")
       endif()
       set(name slow_${size}mm_${speed})
-      dembreak_validation_run(${name} slow_compression ${geometry}
+      math(EXPR slow_seed "${slow_seed} + 1")
+      dembreak_validation_run(${name} slow_compression ${geometry} --seed ${slow_seed}
         --set "/walls/1/velocity=[0,0,-${speed}]" --set "/run/time=${slow_time_${size}_${speed}}")
       list(APPEND slow_runs ${name})
     endforeach()
