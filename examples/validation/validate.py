@@ -259,6 +259,9 @@ def dwt(runs, band=False):
         checks.append(ledger_check(run))
         ok &= finish(run, checks)
         line = ax.plot(x * 20.6, th, lw=1.5, label=f"theory {kwh:g} kWh/t")[0]
+        if band:  # the band each sieve is tested against
+            ax.fill_between(x * 20.6, np.maximum(th - bounds, 0.1), th + bounds,
+                            color=line.get_color(), alpha=0.12, lw=0)
         ax.plot(x * 20.6, sim, "o", color=line.get_color(), label=f"minidem {kwh:g} kWh/t")
     ax.set(xscale="log", yscale="log", xlabel="size (mm, for a 20.6 mm particle)",
            ylabel="cumulative passing (%)", ylim=(1, 100))
