@@ -27,6 +27,7 @@ endforeach()
 # GCC 12's false -Wrestrict in std::string's operator+ (bug 105329), as for minidem_engine.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
   target_compile_options(test_io_readers PRIVATE -Wno-restrict)
+  target_compile_options(test_roles PRIVATE -Wno-restrict)
 endif()
 
 # --- every header of include/dembreak compiles on its own: one generated TU per header --------

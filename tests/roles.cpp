@@ -3,6 +3,7 @@
 // selection policies, and a user config read from a material file and run through the model.
 #include <dembreak/appearance/gaudin_schuhmann.hpp>
 #include <dembreak/breakage_model.hpp>
+#include <dembreak/damage/miner.hpp>
 #include <dembreak/fracture_energy/vogel_peukert.hpp>
 #include <dembreak/io/json.hpp>
 #include <dembreak/t10/shi_kojovic.hpp>
@@ -167,6 +168,9 @@ struct alternative_config : default_config {
   using fracture_energy_model = fracture_energy::vogel_peukert;
   using appearance_model = appearance::gaudin_schuhmann;
 };
+struct miner_config : default_config {
+  using damage_model = damage::miner;
+};
 struct shi_kojovic_config : alternative_config {
   using t10_model = t10::shi_kojovic;
 };
@@ -185,7 +189,8 @@ struct damage_as_appearance : default_config {
 };
 static_assert(BreakageConfig<default_config> && BreakageConfig<selectable_config>);
 static_assert(BreakageConfig<alternative_config> && BreakageConfig<typed_policies_config>);
-static_assert(BreakageConfig<shi_kojovic_config>);
+static_assert(BreakageConfig<shi_kojovic_config> && BreakageConfig<miner_config>);
+static_assert(damage::DamageModel<damage::miner>);
 static_assert(!BreakageConfig<shi_kojovic_on_lognormal>); // Shi–Kojovic needs Vogel–Peukert's Ef
 static_assert(!BreakageConfig<t10_for_lognormal_only>);
 static_assert(!BreakageConfig<damage_as_appearance>);
@@ -375,6 +380,39 @@ TEST_CASE("a user config: Vogel–Peukert and Gaudin–Schuhmann from a material
   const auto t = model.ledger().totals();
   CHECK(std::abs(t.parent - t.fragments - t.banked - t.lost) <= 1e-12 * t.parent);
   std::filesystem::remove(file);
+}
+
+TEST_CASE("Miner's damage: the capacity left is Ef·m_p less the events' energies; breaks at 0") {
+  // Three impacts of 0.4, 0.5 and 0.15 times the initial Ef·m_p: after the first two the capacity
+  // left is 0.1 Ef·m_p (Ef·m_p − ΣE), whatever III.5 would give; the third breaks it.
+  const auto m = io::material_from_string<miner_config>(
+      R"({"name": "ore", "fracture_energy": {"e_inf": 60, "d0": 0.4, "phi": 0.45,
+          "sigma_inf": 0.8}, "damage": {}, "t10": {"A": 67.7, "b_prime": 0.029},
+          "elastic": {"youngs_modulus": 7e10, "poisson_ratio": 0.25}})",
+      "miner.json");
+  CHECK_THROWS_WITH_AS((void)io::material_from_string<miner_config>(
+                           R"({"name": "x", "fracture_energy": {"e_inf": 60, "d0": 0.4,
+                               "phi": 0.45, "sigma_inf": 0.8}, "damage": {"gamma": 5},
+                               "t10": {"A": 67.7, "b_prime": 0.029}})",
+                           "miner.json"),
+                       doctest::Contains("unknown key 'damage.gamma'"), parse_error);
+  breakage_model<test::vector_store, miner_config> model({m}, {.seed = 9});
+  test::vector_store s;
+  const auto id = s.add(0.02, 2700.0);
+  model.on_particle_created(s, id, 1);
+  const double c0 = s.particles[id].state.fracture_energy * s.particles[id].mass;
+  for (const double share : {0.4, 0.5}) {
+    model.on_contact_end(s, {.first = contact_body<std::size_t>::particle(id),
+                             .second = contact_body<std::size_t>::geometry(236e9),
+                             .e_norm = share * c0});
+    CHECK(model.pending() == 0u);
+  }
+  const double left = s.particles[id].state.fracture_energy * s.particles[id].mass;
+  CHECK(left == doctest::Approx(0.1 * c0).epsilon(1e-12));
+  model.on_contact_end(s, {.first = contact_body<std::size_t>::particle(id),
+                           .second = contact_body<std::size_t>::geometry(236e9),
+                           .e_norm = 0.15 * c0});
+  CHECK(model.pending() == 1u);
 }
 
 TEST_CASE("a user config with the Shi–Kojovic t10: its section read, its t10 in the log") {
