@@ -546,7 +546,6 @@ private:
         const double frac = std::min(1.0, left / (speed * dt));
         move = frac * dt * b.wall.velocity;
         b.wall.point += move;
-        supplied_.walls += std::abs(b.ball.force.dot(move)); // |work| on the particles
         b.travelled += frac * speed * dt;
         if (frac < 1.0)
           b.wall.velocity.setZero(); // the piston has arrived
@@ -569,8 +568,7 @@ private:
   void sum_body_loads(double dt) {
     for (auto& b : bodies_) {
       b.ball.force.setZero();
-      b.load.work += 0.5 * b.load.power * dt;
-      supplied_.walls += b.motion.moves() ? std::abs(0.5 * b.load.power * dt) : 0.0;
+      supply_wall_work(b, dt);
       b.load.force.setZero(), b.load.torque.setZero(), b.load.power = 0.0;
     }
     for (const auto c : body_pairs_) {
@@ -589,10 +587,16 @@ private:
       if (b.motion.moves() || b.wall.velocity != vec3::Zero()) // else no power
         b.load.power += f.dot(b.velocity_at(q));
     }
-    for (auto& b : bodies_) { // a moving wall's |work| is supplied (pistons: move_bodies)
-      b.load.work += 0.5 * b.load.power * dt;
-      supplied_.walls += b.motion.moves() ? std::abs(0.5 * b.load.power * dt) : 0.0;
-    }
+    for (auto& b : bodies_)
+      supply_wall_work(b, dt);
+  }
+
+  /// Half a step of a wall's work (trapezoidal on its power); its magnitude is energy supplied
+  /// to the particles (supplied_energy), whether the wall is a piston or in a motion.
+  void supply_wall_work(body& b, double dt) {
+    const double half = 0.5 * b.load.power * dt;
+    b.load.work += half;
+    supplied_.walls += std::abs(half);
   }
 
   /// The unit normal of a listed pair from the positions now (from j, or the body, to i).
