@@ -271,12 +271,17 @@ def dwt(runs, band=False):
     return ok
 
 
-def hertz_work(m, wall, radius, travel):
-    """The work (J) of two platens (steel unless the wall says) closing by `travel` on a sphere:
-    each contact takes half, Hertz (SPEC §13): ∫F dδ = (8/15) E* √R δ^(5/2) per contact."""
+def e_star_wall(m, wall):
+    """E* (Pa) of material m against a wall (steel unless the wall says), SPEC §13."""
     e, nu = m["elastic"]["youngs_modulus"], m["elastic"]["poisson_ratio"]
     ew, nuw = wall.get("youngs_modulus", 2.1e11), wall.get("poisson_ratio", 0.3)
-    e_star = 1 / ((1 - nu ** 2) / e + (1 - nuw ** 2) / ew)
+    return 1 / ((1 - nu ** 2) / e + (1 - nuw ** 2) / ew)
+
+
+def hertz_work(m, wall, radius, travel):
+    """The work (J) of two platens closing by `travel` on a sphere: each contact takes half,
+    Hertz (SPEC §13): ∫F dδ = (8/15) E* √R δ^(5/2) per contact."""
+    e_star = e_star_wall(m, wall)
     delta = np.maximum(np.asarray(travel, dtype=float), 0.0) / 2
     return 2 * (8 / 15) * e_star * math.sqrt(radius) * delta ** 2.5
 
@@ -391,10 +396,9 @@ def bed_compression(run):
     hist = rows(run / "history.csv")
     e, nu = m["elastic"]["youngs_modulus"], m["elastic"]["poisson_ratio"]
     wall = next(w for w in s["walls"] if "velocity" in w)
-    ew, nuw = wall.get("youngs_modulus", 2.1e11), wall.get("poisson_ratio", 0.3)
     r_min = min(float(r["radius"]) for r in first)
     e_pp = 1 / (2 * (1 - nu ** 2) / e)
-    e_w = 1 / ((1 - nu ** 2) / e + (1 - nuw ** 2) / ew)
+    e_w = e_star_wall(m, wall)
 
     def bound(f):
         d_pp = (3 * f / (4 * e_pp * math.sqrt(r_min / 2))) ** (2 / 3)
