@@ -294,10 +294,16 @@ TEST_CASE("compression, stressing_event: E_ef adds the loaders' approach; fragme
     model.on_contact_begin(s, e);
     model.on_contact_begin(s, e);
     const double k = 0.5 * 2.1 * 3.0 * 3.0; // a 2.1 kg weight still at 3 m/s
-    model.on_compression(s, id, 0.6 * capacity, k);
+    // K given as a callable: the model asks for it only in the step the particle breaks, and
+    // only if the trigger adds it.
+    int asked = 0;
+    const auto approach = [&] { return ++asked, k; };
+    model.on_compression(s, id, 0.6 * capacity, approach);
     CHECK(model.pending() == 0u);
-    model.on_compression(s, id, 0.6 * capacity, k);
+    CHECK(asked == 0);
+    model.on_compression(s, id, 0.6 * capacity, approach);
     REQUIRE(model.pending() == 1u);
+    CHECK(asked == (trigger == compression::trigger::stressing_event ? 1 : 0));
     struct closer {
       contact_body<std::size_t> plate;
       bool close(std::span<const std::size_t> ids, contact_sink<std::size_t> sink) {
@@ -734,6 +740,15 @@ TEST_CASE("bad input from a host is rejected with a clear error and changes noth
                        doctest::Contains("compression work"), invalid_parameter);
   model.on_compression(s, id, -1e-15); // a tensile force: no work
   CHECK(s.particles[id].state.compression_energy == 0.0);
+  // A bad K is refused in the step it is asked for (the particle would break), and the step
+  // leaves nothing behind.
+  const double capacity = before.fracture_energy * s.particles[id].mass;
+  CHECK_THROWS_WITH_AS(model.on_compression(s, id, 2.0 * capacity, -1.0),
+                       doctest::Contains("approach energy"), invalid_parameter);
+  CHECK_THROWS_WITH_AS(model.on_compression(s, id, 2.0 * capacity, [] { return std::nan(""); }),
+                       doctest::Contains("approach energy"), invalid_parameter);
+  CHECK(s.particles[id].state.compression_energy == 0.0);
+  CHECK(model.pending() == 0);
   model.on_contact_end(s, e);
   model.on_contact_end(s, e);
   CHECK(s.particles[id].state.fracture_energy == before.fracture_energy);

@@ -48,6 +48,7 @@
 #include <span>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "adapter.hpp"
@@ -679,7 +680,7 @@ private:
     }
     mesh_start_[np] = std::uint32_t(mesh_near_.size());
     compression_work_.resize(model_ ? n : 0);
-    approach_.resize(model_ ? n : 0);
+    closing_.resize(model_ ? np : 0);
   }
 
   /// The blocks of the force loop for the list just built (block_start_, block_of_): with
@@ -757,12 +758,11 @@ private:
     const auto p = arrays_now();
     const std::size_t lo = block_start_[b], hi = block_start_[b + 1];
     double* const work = model_ ? compression_work_.data() : nullptr; // SPEC §10, with breakage
-    approach_sums* const approach = model_ ? approach_.data() : nullptr;
     for (std::size_t k = lo; k < hi; ++k) {
       p.force[k] = p.alive[k] ? vec3(p.mass[k] * options_.gravity) : vec3::Zero();
       p.torque[k].setZero();
       if (work)
-        work[k] = 0.0, approach[k] = {};
+        work[k] = 0.0;
     }
     // The pairs to evaluate (see evaluated), found without branches.
     auto& active = out.active;
@@ -801,11 +801,10 @@ private:
           p.force[e.i][k] += x.force[k][l];
           p.torque[e.i][k] += x.lever[k][l];
         }
-        if (work) // 0 unless loading: no branch on it, it is unpredictable
+        if (work) { // 0 unless loading: no branch on it, it is unpredictable
           work[e.i] += x.work_i[l];
-        approach_sums j_side{}; // the loaders (compression.hpp), with breakage
-        if (work && x.closing[l] > 0.0)
-          j_side = add_loaders(e, l, p, x, approach[e.i]);
+          closing_[c] = x.closing[l];
+        }
         if (e.with_body) {
           body_force_[c] = x.at(x.force, l);
         } else if (e.j < hi) {
@@ -814,9 +813,9 @@ private:
             p.torque[e.j][k] += x.lever[k][l];
           }
           if (work)
-            work[e.j] += x.work_j[l], approach[e.j].add(j_side);
+            work[e.j] += x.work_j[l];
         } else {
-          cross_[cross_slot_[c]] = {x.at(x.force, l), x.at(x.lever, l), x.work_j[l], j_side};
+          cross_[cross_slot_[c]] = {x.at(x.force, l), x.at(x.lever, l), x.work_j[l]};
         }
       }
       loaded = 0;
@@ -831,42 +830,58 @@ private:
     model_type* const model = model_.get();
     for (std::size_t k = lo; k < hi; ++k) {
       double work = 0.0; // J, of the pairs from earlier blocks (SPEC §10)
-      approach_sums loaders = model ? approach_[k] : approach_sums{};
       for (std::uint32_t q = cross_start_[k]; q < cross_start_[k + 1]; ++q) {
         auto& r = cross_[q]; // zero unless touching: cleared here for the next step
         p.force[k] -= r.force;
         p.torque[k] += r.lever;
         work += r.work;
-        loaders.add(r.approach);
         r = {};
       }
       p.torque[k] *= -p.radius[k];
       integrator::kick(p, half, k, k + 1);
       // Every particle, also with no work: a step without loading ends a stroke (SPEC §10).
       if (model && p.alive[k])
-        model->on_compression(p, k, compression_work_[k] + work, loaders.kinetic_energy());
+        model->on_compression(p, k, compression_work_[k] + work,
+                              [this, k] { return loaders_of(k).kinetic_energy(); });
     }
   }
 
-  /// Lane l's loaders (compression::approach): i's added to `i_side`, j's returned. A body is a
-  /// free loader if it has a mass (body_mass_), else in prescribed motion.
-  [[gnu::always_inline]] approach_sums add_loaders(const pair_entry& e, int l, const arrays& p,
-                                                   const contact_law::batch& x,
-                                                   approach_sums& i_side) const {
-    const double a = x.closing[l];
-    approach_sums j_side{};
-    if (e.with_body) {
-      if (x.share_i[l] > 0.0 && body_mass_[e.j] > 0.0)
-        i_side.add_free(body_mass_[e.j], a);
-      else if (x.share_i[l] > 0.0)
-        i_side.add_prescribed(a);
-      return j_side;
+  /// Particle k's loaders this step (compression::approach): its touching contacts that
+  /// compress it (share > 0), closing at closing_ (written by phase 1). The model asks for them
+  /// only when k breaks. A body is a free loader if it has a mass (body_mass_), else in
+  /// prescribed motion.
+  [[nodiscard]] approach_sums loaders_of(std::size_t k) {
+    approach_sums sum;
+    for (std::uint32_t q = list_.start[k]; q < list_.start[k + 1]; ++q) {
+      const std::uint32_t c = list_.incidence[q] >> 1;
+      const double a = closing_[c];
+      if (!list_.open[c] || !(a > 0.0))
+        continue;
+      const auto& e = list_.pairs[c];
+      if (e.with_body) {
+        if (!(body_shares_[e.j * materials_.size() + particles_.material[k]] > 0.0))
+          continue;
+        if (body_mass_[e.j] > 0.0)
+          sum.add_free(body_mass_[e.j], a);
+        else
+          sum.add_prescribed(a);
+        continue;
+      }
+      const bool as_j = (list_.incidence[q] & 1U) != 0;
+      if (compression_shares(c)[as_j ? 1 : 0] > 0.0)
+        sum.add_free(particles_.mass[as_j ? e.i : e.j], a);
     }
-    if (x.share_i[l] > 0.0)
-      i_side.add_free(p.mass[e.j], a);
-    if (x.share_j[l] > 0.0)
-      j_side.add_free(p.mass[e.i], a);
-    return j_side;
+    return sum;
+  }
+
+  /// Particle pair c's compression shares (i's, j's: SPEC §10), by kind, or the model's for
+  /// siblings (the release of the placement overlap is no compression).
+  [[nodiscard]] std::array<double, 2> compression_shares(std::uint32_t c) {
+    if (!siblings_[c])
+      return pair_shares_[kind_[c]]; // 0 without breakage
+    const auto& e = list_.pairs[c];
+    return {model_->compression_share(particles_, e.i, body_of::particle(e.j)),
+            model_->compression_share(particles_, e.j, body_of::particle(e.i))};
   }
 
   /// Puts pair c's contact into lane l; false for a body it neither touches nor touched.
@@ -877,13 +892,9 @@ private:
       const std::size_t j = e.j;
       const double r_i = p.radius[i], r_j = p.radius[j];
       double scale = 1.0;
-      auto [share_i, share_j] = pair_shares_[p.kind[c]]; // 0 without breakage
-      if (siblings_[c]) { // SPEC §9: sibling repulsion scaled; the release of the placement
-                          // overlap is no compression (the model's shares say so)
+      if (siblings_[c]) // SPEC §9: sibling repulsion scaled
         scale = model_->sibling_force_scale(particles_, i, j);
-        share_i = model_->compression_share(particles_, i, body_of::particle(j));
-        share_j = model_->compression_share(particles_, j, body_of::particle(i));
-      }
+      const auto [share_i, share_j] = compression_shares(c);
       x.load_pair(l, pair_constants_[p.kind[c]], p.position[i] - p.position[j], r_i, r_j, p.mass[i],
                   p.mass[j], p.velocity[i] - p.velocity[j],
                   r_i * p.angular_velocity[i] + r_j * p.angular_velocity[j], scale);
@@ -964,7 +975,6 @@ private:
   struct cross_result {
     vec3 force = vec3::Zero(), lever = vec3::Zero();
     double work = 0.0;
-    approach_sums approach{};
   };
   std::vector<std::uint32_t> cross_start_, cross_slot_;
   std::vector<cross_result> cross_;
@@ -974,7 +984,7 @@ private:
   balance::tracker balance_;                          // which blocks each thread runs
   std::vector<double> busy_;                          // s, per thread: its time in phases 1 and 2
   std::vector<double> compression_work_; // J, per particle this step (SPEC §10), with breakage
-  std::vector<approach_sums> approach_;  // per particle this step: its loaders (compression.hpp)
+  std::vector<double> closing_;          // m/s, per pair this step, with breakage (loaders_of)
   std::vector<double> body_mass_;        // kg, per body: a free body's mass, 0 in prescribed motion
   std::vector<std::uint32_t> body_pairs_;
   std::vector<double> body_stiffness_; // Pa, per body

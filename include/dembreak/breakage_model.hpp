@@ -166,30 +166,30 @@ public:
 
   /// This step's compression work of particle `id` (J, finite; a negative sum counts as none: Σ
   /// over its contacts of compression::work(F_n, compression_share·Δδ), SPEC §10) and the kinetic
-  /// energy of approach of its free loaders (J, ≥ 0: Σ compression::approach_energy; 0 from a host
-  /// that has only displacement-driven loaders): accumulated while it has ≥ 2 contacts; the trigger
-  /// policy decides whether it breaks, at Ef·m_p plus the particle's credit (the energy of its
-  /// parent's stressing event still arriving, which its first loading spends). Call every
-  /// step for every particle (the model ignores those with fewer contacts). It writes only `id`'s
-  /// state and, rarely, the queue under a lock: a host may call it concurrently for distinct
-  /// particles.
-  void on_compression(Store& s, id_type id, double work, double approach = 0.0) {
-    require(std::isfinite(work), "compression work", work, "finite (J)");
-    require(std::isfinite(approach) && approach >= 0.0, "approach energy", approach,
-            "finite and >= 0 (J)");
+  /// energy of approach of its free loaders (J, ≥ 0: compression::approach; 0 from a host that
+  /// has only displacement-driven loaders), either a number or a callable returning it, which the
+  /// model calls only in the step the particle breaks — so a host may compute it from its stored
+  /// contacts then, and not for every particle every step. E_comp accumulates while the particle
+  /// has ≥ 2 contacts; the trigger policy decides whether it breaks, at Ef·m_p plus the
+  /// particle's credit (the energy of its parent's stressing event still arriving, which its
+  /// first loading spends). Call every step for every particle (the model ignores those with
+  /// fewer contacts). It writes only `id`'s state and, rarely, the queue under a lock: a host may
+  /// call it concurrently for distinct particles.
+  template <class Approach = double>
+  requires std::convertible_to<Approach, double> || std::is_invocable_r_v<double, Approach&>
+  void on_compression(Store& s, id_type id, double work, Approach&& approach = 0.0) {
+    if (!std::isfinite(work)) [[unlikely]]
+      require(false, "compression work", work, "finite (J)");
     auto& st = traits::state(s, id);
     if (st.pending || st.contacts < 2)
       return;
     // A contact force may be slightly tensile at the end of unloading (SPEC §13): no work then.
     const double w = std::max(work, 0.0);
     const double cap = capacity(s, id, st) + st.credit;
-    const auto d = trigger_.step(st.compression_energy, w, approach, cap);
+    const auto d = trigger_.step(st.compression_energy, w, cap);
+    if (d.breaks) [[unlikely]]
+      queue_compression(st, id, d, cap, approach); // a bad K throws here, before any change
     st.compression_energy = d.compression_energy;
-    if (d.breaks) {
-      const std::lock_guard lock(queue_mutex_);
-      queue(st, id, d.e_ef - st.credit, d.compression_energy, cap, d.e_ef - d.compression_energy,
-            no_normal(), breakage_rule::compression);
-    }
   }
 
   /// The simulated time (s) the host is at, for the event log (breakage_record::time).
@@ -458,6 +458,24 @@ private:
       if (options_.log_events)
         log_.damages.push_back({st.uid, x, d, st.fracture_energy});
     }
+  }
+
+  /// on_compression's trigger broke particle `id`: E_ef with the loaders' K if the trigger adds
+  /// it (K asked for now, once), queued.
+  template <class Approach>
+  void queue_compression(particle_state& st, id_type id, const compression::decision& d, double cap,
+                         Approach& approach) {
+    double k = 0.0;
+    if (d.adds_approach) {
+      if constexpr (std::is_invocable_r_v<double, Approach&>)
+        k = approach();
+      else
+        k = static_cast<double>(approach);
+      require(std::isfinite(k) && k >= 0.0, "approach energy", k, "finite and >= 0 (J)");
+    }
+    const std::lock_guard lock(queue_mutex_);
+    queue(st, id, d.e_ef + k - st.credit, d.compression_energy, cap,
+          d.e_ef + k - d.compression_energy, no_normal(), breakage_rule::compression);
   }
 
   void queue(particle_state& st, id_type id, double e_ef, double absorbed, double capacity,

@@ -13,13 +13,14 @@
 // as it comes.
 //
 // The CompressionTrigger concept, with t a const T, e the particle's E_comp before this step (J),
-// w this step's work (J, ≥ 0), k the kinetic energy of approach of its free loaders this step (J,
-// ≥ 0) and c its capacity Ef·m_p (J):
+// w this step's work (J, ≥ 0) and c its capacity Ef·m_p (J). Whether it breaks depends on E_comp
+// alone; the kinetic energy K its free loaders still bring enters E_ef when the decision says so
+// (decision::adds_approach), so a host computes K only for the particles that break:
 //
 // clang-format off
 // | expression          | type     | meaning                                                      |
 // |---------------------|----------|--------------------------------------------------------------|
-// | t.step(e, w, k, c)  | decision | at a step with ≥ 2 contacts: the new E_comp; break, and E_ef  |
+// | t.step(e, w, c)     | decision | at a step with ≥ 2 contacts: the new E_comp; break, and E_ef  |
 // | t.unloaded(e, c)    | decision | the particle is back to ≤ 1 contact: break now, and E_ef      |
 // clang-format on
 #pragma once
@@ -35,14 +36,15 @@ namespace dembreak::compression {
 
 /// What a trigger decides for one particle.
 struct decision {
-  double compression_energy; // J, E_comp after the step
-  bool breaks;               // queue the particle for breakage now
-  double e_ef;               // J, the energy its t10 is computed from (when breaks)
+  double compression_energy;  // J, E_comp after the step
+  bool breaks;                // queue the particle for breakage now
+  double e_ef;                // J, the energy its t10 is computed from (when breaks), without K
+  bool adds_approach = false; // E_ef is e_ef + K, K the loaders' kinetic energy (struct approach)
 };
 
 template <class T>
-concept CompressionTrigger = requires(const T& t, double e, double w, double k, double c) {
-  { t.step(e, w, k, c) } -> std::same_as<decision>;
+concept CompressionTrigger = requires(const T& t, double e, double w, double c) {
+  { t.step(e, w, c) } -> std::same_as<decision>;
   { t.unloaded(e, c) } -> std::same_as<decision>;
 };
 
@@ -53,9 +55,9 @@ concept CompressionTrigger = requires(const T& t, double e, double w, double k, 
 /// (particle_state::credit), added to its capacity for its first loading stroke: the energy the
 /// loaders still give the fragments is the event's, already in its product.
 struct stressing_event {
-  [[nodiscard]] decision step(double e, double w, double k, double capacity) const noexcept {
+  [[nodiscard]] decision step(double e, double w, double capacity) const noexcept {
     const double next = e + w;
-    return {next, next >= capacity, next + k};
+    return {next, next >= capacity, next, true};
   }
   [[nodiscard]] decision unloaded(double, double) const noexcept { return {0.0, false, 0.0}; }
 };
@@ -63,7 +65,7 @@ struct stressing_event {
 /// SPEC §10, das Chagas's rule (and her EDEM API's): breaks at the step E_comp reaches Ef·m_p,
 /// E_ef = that E_comp.
 struct threshold {
-  [[nodiscard]] decision step(double e, double w, double, double capacity) const noexcept {
+  [[nodiscard]] decision step(double e, double w, double capacity) const noexcept {
     const double next = e + w;
     return {next, next >= capacity, next};
   }
@@ -74,7 +76,7 @@ struct threshold {
 /// no longer grows, or the particle back to ≤ 1 contact — with E_ef = the stroke's whole E_comp:
 /// the energy absorbed in the stressing event, as a drop-weight test measures it (Tavares 1999).
 struct end_of_loading {
-  [[nodiscard]] decision step(double e, double w, double, double capacity) const noexcept {
+  [[nodiscard]] decision step(double e, double w, double capacity) const noexcept {
     if (e >= capacity && !(w > 0.0))
       return {e, true, e};
     return {e + w, false, 0.0};
@@ -92,14 +94,14 @@ struct selectable {
 
   trigger choice = trigger::stressing_event;
 
-  [[nodiscard]] decision step(double e, double w, double k, double capacity) const noexcept {
+  [[nodiscard]] decision step(double e, double w, double capacity) const noexcept {
     switch (choice) {
     case trigger::threshold:
-      return threshold{}.step(e, w, k, capacity);
+      return threshold{}.step(e, w, capacity);
     case trigger::end_of_loading:
-      return end_of_loading{}.step(e, w, k, capacity);
+      return end_of_loading{}.step(e, w, capacity);
     default:
-      return stressing_event{}.step(e, w, k, capacity);
+      return stressing_event{}.step(e, w, capacity);
     }
   }
   [[nodiscard]] decision unloaded(double e, double capacity) const noexcept {
