@@ -5,6 +5,7 @@
 #include "pair_granular_dembreak.h"
 
 #include "atom.h"
+#include "comm.h"
 #include "error.h"
 #include "force.h"
 #include "memory.h"
@@ -16,43 +17,94 @@
 
 #include "history_slots.h"
 
+#include <cmath>
 #include <cstring>
 #include <limits>
+#include <numbers>
+#include <string>
 
 using namespace LAMMPS_NS;
 using namespace FixConst;
 namespace law = dembreak::host::hertz_mindlin;
 using vec3 = dembreak::host::vec3;
 
+namespace {
+constexpr const char* usage =
+    "fix dembreak/wall: ID group dembreak/wall xplane|yplane|zplane lo|hi POS Y nu e mu [move "
+    "...], or plane px py pz nx ny nz Y nu e mu [move ...], or cylinder px py pz ax ay az R "
+    "inside|outside Y nu e mu [spin OMEGA | move ...]";
+} // namespace
+
 FixDembreakWall::FixDembreakWall(LAMMPS* lmp, int narg, char** arg) : Fix(lmp, narg, arg) {
-  if (narg != 10)
-    error->all(FLERR, "fix dembreak/wall: ID group dembreak/wall xplane|yplane|zplane lo|hi POS Y "
-                      "nu e mu");
-  const std::string plane = arg[3];
-  if (plane == "xplane")
-    axis_ = 0;
-  else if (plane == "yplane")
-    axis_ = 1;
-  else if (plane == "zplane")
-    axis_ = 2;
-  else
-    error->all(FLERR, "fix dembreak/wall: unknown plane " + plane);
-  const std::string side = arg[4];
-  if (side != "lo" && side != "hi")
-    error->all(FLERR, "fix dembreak/wall: side must be lo or hi");
-  side_ = side == "lo" ? 1.0 : -1.0;
-  position_ = utils::numeric(FLERR, arg[5], false, lmp);
-  youngs_ = utils::numeric(FLERR, arg[6], false, lmp);
-  poisson_ = utils::numeric(FLERR, arg[7], false, lmp);
-  restitution_ = utils::numeric(FLERR, arg[8], false, lmp);
-  friction_ = utils::numeric(FLERR, arg[9], false, lmp);
+  if (narg < 4)
+    error->all(FLERR, usage);
+  const std::string geometry = arg[3];
+  const auto number = [&](int k) { return utils::numeric(FLERR, arg[k], false, lmp); };
+  const auto triple = [&](int k) { return vec3(number(k), number(k + 1), number(k + 2)); };
+  int iarg = 0; // the first of Y nu e mu
+  if (geometry == "xplane" || geometry == "yplane" || geometry == "zplane") {
+    if (narg < 10)
+      error->all(FLERR, usage);
+    const std::string side = arg[4];
+    if (side != "lo" && side != "hi")
+      error->all(FLERR, "fix dembreak/wall: side " + side + " is invalid: must be lo or hi");
+    const int axis = geometry[0] - 'x';
+    plane_normal0_ = vec3::Zero();
+    plane_normal0_[axis] = side == "lo" ? 1.0 : -1.0;
+    plane_point0_ = vec3::Zero();
+    plane_point0_[axis] = number(5);
+    iarg = 6;
+  } else if (geometry == "plane") {
+    if (narg < 14)
+      error->all(FLERR, usage);
+    plane_point0_ = triple(4);
+    plane_normal0_ = triple(7);
+    if (!(plane_normal0_.norm() > 0.0))
+      error->all(FLERR, "fix dembreak/wall: plane normal |n| = 0 is invalid: must be > 0");
+    plane_normal0_.normalize();
+    iarg = 10;
+  } else if (geometry == "cylinder") {
+    if (narg < 16)
+      error->all(FLERR, usage);
+    is_cylinder_ = true;
+    cylinder0_.point = triple(4);
+    cylinder0_.axis = triple(7);
+    cylinder0_.radius = number(10);
+    const std::string side = arg[11];
+    if (side != "inside" && side != "outside")
+      error->all(FLERR, "fix dembreak/wall: cylinder side " + side +
+                            " is invalid: must be inside or outside");
+    cylinder0_.inside = side == "inside";
+    try {
+      cylinder0_.validate("fix dembreak/wall cylinder");
+    } catch (const dembreak::invalid_parameter& e) {
+      error->all(FLERR, e.what());
+    }
+    iarg = 12;
+  } else {
+    error->all(FLERR, "fix dembreak/wall: wall " + geometry +
+                          " is unknown: must be xplane, yplane, zplane, plane or cylinder");
+  }
+  youngs_ = number(iarg);
+  poisson_ = number(iarg + 1);
+  restitution_ = number(iarg + 2);
+  friction_ = number(iarg + 3);
   if (!(youngs_ > 0.0 && poisson_ > -1.0 && poisson_ < 0.5 && restitution_ > 0.0 &&
         restitution_ <= 1.0 && friction_ >= 0.0))
     error->all(FLERR, "fix dembreak/wall: need Y > 0, -1 < nu < 0.5, 0 < e <= 1, mu >= 0");
+  parse_motion(narg, arg, iarg + 4);
+  time_origin_ = update->ntimestep;
+  cylinder_ = cylinder0_;
+  plane_point_ = plane_point0_;
+  plane_normal_ = plane_normal0_;
 
   scalar_flag = 1;
   extscalar = 1;
+  vector_flag = 1;
+  size_vector = 8;
+  extvector = 1;
   global_freq = 1;
+  restart_global = 1;
   restart_peratom = 1;
   create_attribute = 1;
   grow_arrays(atom->nmax);
@@ -60,6 +112,74 @@ FixDembreakWall::FixDembreakWall(LAMMPS* lmp, int narg, char** arg) : Fix(lmp, n
   atom->add_callback(Atom::RESTART);
   for (int i = 0; i < atom->nlocal; i++)
     set_arrays(i);
+}
+
+void FixDembreakWall::parse_motion(int narg, char** arg, int iarg) {
+  using kind = dembreak::host::motion::kind;
+  const auto number = [&](int k) { return utils::numeric(FLERR, arg[k], false, lmp); };
+  const auto triple = [&](int k) { return vec3(number(k), number(k + 1), number(k + 2)); };
+  const auto need = [&](int n, const std::string& what) {
+    if (iarg + n > narg)
+      error->all(FLERR, "fix dembreak/wall: " + what);
+  };
+  while (iarg < narg) {
+    if (motion_.moves())
+      error->all(FLERR, "fix dembreak/wall: one motion per wall (move or spin given twice)");
+    const std::string keyword = arg[iarg];
+    if (keyword == "spin") {
+      if (!is_cylinder_)
+        error->all(FLERR,
+                   "fix dembreak/wall: keyword spin is for a cylinder (a plane: move rotate)");
+      need(2, "spin needs 1 value: OMEGA (rad/s)");
+      motion_.type = kind::rotation;
+      motion_.pivot = cylinder0_.point;
+      motion_.axis = cylinder0_.axis;
+      motion_.angular_velocity = number(iarg + 1);
+      iarg += 2;
+    } else if (keyword == "move") {
+      need(2, "move needs a style: translate, rotate or swing");
+      const std::string style = arg[iarg + 1];
+      if (style == "translate") {
+        need(5, "move translate needs 3 values: vx vy vz (m/s)");
+        motion_.type = kind::translation;
+        motion_.velocity = triple(iarg + 2);
+        iarg += 5;
+      } else if (style == "rotate") {
+        need(9, "move rotate needs 7 values: px py pz ax ay az period (m, -, s)");
+        motion_.type = kind::rotation;
+        motion_.pivot = triple(iarg + 2);
+        motion_.axis = triple(iarg + 5);
+        const double period = number(iarg + 8);
+        if (!(period != 0.0 && std::isfinite(period)))
+          error->all(FLERR,
+                     "fix dembreak/wall: move rotate period = " + std::string(arg[iarg + 8]) +
+                         " is invalid: must be non-zero and finite (s)");
+        motion_.angular_velocity = 2.0 * std::numbers::pi / period;
+        iarg += 9;
+      } else if (style == "swing") {
+        need(11, "move swing needs 9 values: px py pz ax ay az amplitude frequency phase (m, -, "
+                 "rad, Hz, rad)");
+        motion_.type = kind::swing;
+        motion_.pivot = triple(iarg + 2);
+        motion_.axis = triple(iarg + 5);
+        motion_.amplitude = number(iarg + 8);
+        motion_.frequency = number(iarg + 9);
+        motion_.phase = number(iarg + 10);
+        iarg += 11;
+      } else {
+        error->all(FLERR, "fix dembreak/wall: move style " + style +
+                              " is unknown: must be translate, rotate or swing");
+      }
+    } else {
+      error->all(FLERR, "fix dembreak/wall: keyword " + keyword + " is unknown: must be move" +
+                            std::string(is_cylinder_ ? " or spin" : ""));
+    }
+  }
+  try {
+    motion_.validate("fix dembreak/wall move");
+  } catch (const dembreak::invalid_parameter& e) {
+    error->all(FLERR, e.what());
+  }
 }
 
 FixDembreakWall::~FixDembreakWall() {
@@ -95,8 +215,32 @@ void FixDembreakWall::setup(int vflag) {
   post_force(vflag);
 }
 
-double FixDembreakWall::gap(int i) const {
-  return side_ * (atom->x[i][axis_] - position_);
+void FixDembreakWall::place() {
+  // Positions at this step's time, velocities at the middle of the step (the particles' v at
+  // post_force is v(t − dt/2), SPEC §13's velocity Verlet); in a setup both at t.
+  const double dt = update->dt;
+  const double t = static_cast<double>(update->ntimestep - time_origin_) * dt;
+  pose_ = motion_.at(t);
+  if (update->setupflag == 0) {
+    const auto mid = motion_.at(t - 0.5 * dt);
+    pose_.velocity = mid.velocity, pose_.spin = mid.spin;
+  }
+  if (is_cylinder_) {
+    cylinder_.point = pose_.place(cylinder0_.point);
+    cylinder_.axis = pose_.rotation * cylinder0_.axis;
+  } else {
+    plane_point_ = pose_.place(plane_point0_);
+    plane_normal_ = pose_.rotation * plane_normal0_;
+  }
+}
+
+dembreak::host::cylinder_touch FixDembreakWall::contact(int i) const {
+  const vec3 x(atom->x[i][0], atom->x[i][1], atom->x[i][2]);
+  const double r = atom->radius[i];
+  if (is_cylinder_)
+    return cylinder_.contact_with(x, r);
+  const double gap = (x - plane_point_).dot(plane_normal_);
+  return {.overlap = r - gap, .normal = plane_normal_, .point = x - gap * plane_normal_};
 }
 
 void FixDembreakWall::post_force(int) {
@@ -108,19 +252,24 @@ void FixDembreakWall::post_force(int) {
   const double* rmass = atom->rmass;
   const int* mask = atom->mask;
   const double dt = update->dt;
+  place();
+  const bool moves = motion_.moves();
+  // The loads' centre: the motion's pivot, else the wall's point.
+  const vec3 centre =
+      motion_.turns() ? pose_.centre : (is_cylinder_ ? cylinder_.point : plane_point_);
   // A wall: E* and G* with the wall's constants, R → ∞, m → ∞ (SPEC §13).
-  vec3 n = vec3::Zero();
-  n[axis_] = side_; // from the wall to the particle
   const double k_wall = youngs_ / (1.0 - poisson_ * poisson_);
   using event = FixDembreak::event;
   const bool setup = update->setupflag != 0;
   // This step's compression work per atom (SPEC §10), summed with the pair style's; none in setup.
   double* work = fix_ != nullptr && !setup ? fix_->compression_work() : nullptr;
+  load_.fill(0.0);
 
   const auto wall = FixDembreak::body_type::geometry(k_wall);
   // The contacts go through the contact law eight at a time (the host kit's hertz_mindlin::batch).
   law::batch lanes{};
   int atoms[law::batch::lanes];
+  dembreak::host::cylinder_touch touches[law::batch::lanes];
   int loaded = 0;
   // A run's setup is no time step: contacts open and close, forces come from the stored
   // state, but δ_t and the energies do not advance (dt = 0). Contacts that begin in the setup
@@ -130,6 +279,7 @@ void FixDembreakWall::post_force(int) {
     law::evaluate(lanes, setup ? 0.0 : dt, baseline);
     for (int l = 0; l < loaded; l++) {
       const int i = atoms[l];
+      const vec3& n = touches[l].normal;
       double* s = &slots_[static_cast<std::size_t>(i) * slot_size];
       const bool touching = s[slot_size - 1] != 0.0;
       if (lanes.touching[l] == 0.0) { // the contact ends (SPEC §11)
@@ -151,12 +301,22 @@ void FixDembreakWall::post_force(int) {
       s[slot_size - 1] = 1.0;
       if (work != nullptr && lanes.share_i[l] > 0.0) { // SPEC §10: the whole overlap
         work[i] += lanes.work_i[l];
-        fix_->compression_approach()[i].add_prescribed(lanes.closing[l]); // a fixed wall
+        fix_->compression_approach()[i].add_prescribed(lanes.closing[l]); // prescribed motion
       }
+      const vec3 force = law::batch::at(lanes.force, l); // on the particle
       for (int k = 0; k < 3; ++k) {
-        f[i][k] += lanes.force[k][l];
+        f[i][k] += force[k];
         torque[i][k] -= radius[i] * lanes.lever[k][l];
       }
+      // The wall's loads (the reaction) and the power it gives the particle.
+      const vec3 arm = touches[l].point - centre;
+      const vec3 on_wall_torque = -arm.cross(force);
+      for (int k = 0; k < 3; ++k) {
+        load_[k] -= force[k];
+        load_[3 + k] += on_wall_torque[k];
+      }
+      if (moves)
+        load_[6] += force.dot(pose_.velocity_at(touches[l].point));
     }
     loaded = 0;
   };
@@ -165,23 +325,30 @@ void FixDembreakWall::post_force(int) {
     if (!(mask[i] & groupbit))
       continue;
     const double* s = &slots_[static_cast<std::size_t>(i) * slot_size];
-    const double overlap = radius[i] - gap(i);
+    const auto touch = contact(i);
     const bool touching = s[slot_size - 1] != 0.0;
-    if (overlap <= 0.0 && !touching)
+    if (touch.overlap <= 0.0 && !touching)
       continue;
     const int l = loaded;
-    lanes.load_body(l, constants_[atom->type[i]], n, overlap, radius[i], rmass[i],
-                    vec3(v[i][0], v[i][1], v[i][2]),
+    // The relative velocity: the particle's less the wall's at the contact point (SPEC §13).
+    const vec3 wall_velocity = moves ? pose_.velocity_at(touch.point) : vec3::Zero();
+    lanes.load_body(l, constants_[atom->type[i]], touch.normal, touch.overlap, radius[i], rmass[i],
+                    vec3(v[i][0], v[i][1], v[i][2]) - wall_velocity,
                     radius[i] * vec3(omega[i][0], omega[i][1], omega[i][2]));
     lanes.share_i[l] = work != nullptr ? fix_->wall_share(atom->type[i]) : 0.0;
     lanes.share_j[l] = 0.0;
     lanes.load_history(l, dembreak_lammps::load_history(s, touching));
     atoms[l] = i;
+    touches[l] = touch;
     if (++loaded == law::batch::lanes)
       finish();
   }
   if (loaded > 0)
     finish();
+  // The work by the trapezoidal rule on the power (a setup starts the next step's trapezoid).
+  if (!setup)
+    work_ += 0.5 * dt * (last_power_ + load_[6]);
+  last_power_ = load_[6];
 }
 
 double FixDembreakWall::compute_scalar() {
@@ -190,10 +357,40 @@ double FixDembreakWall::compute_scalar() {
   return total;
 }
 
+double FixDembreakWall::compute_vector(int n) {
+  if (reduced_step_ != update->ntimestep) { // one reduction per step for all entries
+    std::array<double, 8> local{};
+    std::copy(load_.begin(), load_.end(), local.begin());
+    local[7] = work_;
+    MPI_Allreduce(local.data(), total_.data(), 8, MPI_DOUBLE, MPI_SUM, world);
+    reduced_step_ = update->ntimestep;
+  }
+  return total_[static_cast<std::size_t>(n)];
+}
+
+void FixDembreakWall::write_restart(FILE* fp) {
+  // The motion's time origin and the work summed over ranks (rank 0 writes).
+  double local = work_, total = 0.0;
+  MPI_Allreduce(&local, &total, 1, MPI_DOUBLE, MPI_SUM, world);
+  if (comm->me == 0) {
+    const double data[2] = {static_cast<double>(time_origin_), total};
+    const int size = sizeof(data);
+    fwrite(&size, sizeof(int), 1, fp);
+    fwrite(data, sizeof(double), 2, fp);
+  }
+}
+
+void FixDembreakWall::restart(char* buf) {
+  const auto* data = reinterpret_cast<const double*>(buf);
+  time_origin_ = static_cast<bigint>(data[0]);
+  work_ = comm->me == 0 ? data[1] : 0.0; // the sum over ranks stays the total
+  last_power_ = 0.0;
+}
+
 long FixDembreakWall::count_overlaps() const {
   long count = 0;
   for (int i = 0; i < atom->nlocal; i++)
-    if ((atom->mask[i] & groupbit) && atom->radius[i] - gap(i) > 0.0 &&
+    if ((atom->mask[i] & groupbit) && contact(i).overlap > 0.0 &&
         (fix_ == nullptr || fix_->body(i).is_particle()))
       count++;
   return count;
@@ -203,8 +400,7 @@ void FixDembreakWall::close_contact(int i, const dembreak::contact_sink<int>& si
   double* s = &slots_[static_cast<std::size_t>(i) * slot_size];
   if (s[slot_size - 1] == 0.0)
     return;
-  vec3 n = vec3::Zero();
-  n[axis_] = side_;
+  const vec3 n = contact(i).normal;
   FixDembreak::event e{.first = fix_->body(i),
                        .second =
                            FixDembreak::body_type::geometry(youngs_ / (1.0 - poisson_ * poisson_)),
