@@ -122,4 +122,17 @@ list(APPEND LAMMPS_TESTS lammps.breakage_ranks)
 add_test(NAME lammps.same_physics_as_minidem
   COMMAND "${RUN}" engines --np-list 1 2 --minidem "${MINIDEM}" ${COMMON})
 list(APPEND LAMMPS_TESTS lammps.same_physics_as_minidem)
+# Moving walls of fix dembreak/wall against hand-computed velocities (tests/walls.py, scipy: the
+# interpreter is Debian's).
+if(NOT DEMBREAK_PYTHON3)
+  find_program(DEMBREAK_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+endif()
+set(WALLS "${DEMBREAK_PYTHON3}" "${TESTS}/walls.py")
+add_test(NAME lammps.wall_rotating_plate COMMAND ${WALLS} plate ${COMMON})
+add_test(NAME lammps.wall_swinging_plate COMMAND ${WALLS} swing --np-list 1 2 ${COMMON})
+add_test(NAME lammps.wall_rotating_drum COMMAND ${WALLS} drum ${COMMON})
+add_test(NAME lammps.wall_power COMMAND ${WALLS} power ${COMMON})
+add_test(NAME lammps.wall_bad_input COMMAND ${WALLS} errors ${COMMON})
+list(APPEND LAMMPS_TESTS lammps.wall_rotating_plate lammps.wall_swinging_plate
+  lammps.wall_rotating_drum lammps.wall_power lammps.wall_bad_input)
 set_tests_properties(${LAMMPS_TESTS} PROPERTIES LABELS lammps TIMEOUT 300)

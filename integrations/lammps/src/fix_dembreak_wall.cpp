@@ -264,6 +264,7 @@ void FixDembreakWall::post_force(int) {
   // This step's compression work per atom (SPEC §10), summed with the pair style's; none in setup.
   double* work = fix_ != nullptr && !setup ? fix_->compression_work() : nullptr;
   load_.fill(0.0);
+  reduced_step_ = -1; // compute_vector reduces the new loads
 
   const auto wall = FixDembreak::body_type::geometry(k_wall);
   // The contacts go through the contact law eight at a time (the host kit's hertz_mindlin::batch).
@@ -358,7 +359,7 @@ double FixDembreakWall::compute_scalar() {
 }
 
 double FixDembreakWall::compute_vector(int n) {
-  if (reduced_step_ != update->ntimestep) { // one reduction per step for all entries
+  if (reduced_step_ != update->ntimestep) { // one reduction per force evaluation
     std::array<double, 8> local{};
     std::copy(load_.begin(), load_.end(), local.begin());
     local[7] = work_;

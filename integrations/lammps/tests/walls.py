@@ -1,0 +1,386 @@
+#!/usr/bin/env python3
+"""Tests of fix dembreak/wall's moving walls (ctest label `lammps`), against velocities computed
+by hand from rigid-body mechanics and the contact law of SPEC §13.
+
+  walls.py plate    --lmp LMP --plugin SO --root REPO
+      a sphere resting on a plate that turns about the vertical at Ω (gravity, friction):
+      (a) not rotating (fix nve): it sticks and moves with the plate, v = Ω ẑ × x;
+      (b) rolling (fix nve/sphere): no slip at the contact, v + ω × (−r ẑ) = Ω ẑ × q, and its
+          velocity turns at (2/7) Ω at constant speed (m dv/dt = F, I dω/dt = −r ẑ × F,
+          I = (2/5) m r², differentiate the no-slip condition: dv/dt = (2/7) Ω ẑ × v).
+  walls.py swing    --lmp LMP --plugin SO --root REPO [--np-list 1 2]
+      two spheres thrown at a plate swinging about the z axis (θ = A sin 2πft), one where the
+      plate comes towards it, one where it recedes (on 2 ranks, one on each rank); μ = 0:
+      v' = v − (1 + e) ((v − u)·n) n with u = ω × (q − c), ω = 2πfA cos(2πft) at the middle of
+      the contact; the wall's work = kinetic energy gained + dissipated; the same on each
+      number of ranks (1e-12).
+  walls.py drum     --lmp LMP --plugin SO --root REPO
+      a sphere inside a cylinder of radius R spinning at Ω, no gravity, thrown along the wall
+      at v0: (a) not rotating: it reaches the wall's surface velocity ΩR; (b) rolling: the
+      tangential impulse J gives m(v − v0) = J, I ω = r J and no slip v + ω r = ΩR, so
+      v = (5 v0 + 2 ΩR)/7 and ω r = ΩR − v (v = Ω(R − r), ω = Ω is the co-rotating case).
+  walls.py power    --lmp LMP --plugin SO --root REPO
+      a plane moving down at u presses a sphere against a fixed plane: the wall's power is
+      F·v = F_n u with F_n = (4/3) E* √r δ^(3/2) + 2 √(5/6) β √(S_n m) v_n from the positions,
+      its force (0, 0, F_n) and torque about its point (0, −x F_n, 0).
+  walls.py errors   --lmp LMP --plugin SO --root REPO
+      bad keywords and values: LAMMPS errors naming the keyword and the valid values.
+"""
+import argparse
+import math
+import os
+import subprocess
+import sys
+import tempfile
+
+from scipy.optimize import brentq
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from run import HEADER, HERE, results, run_lammps  # noqa: E402
+
+LAW = """plugin load ${plugin}
+pair_style granular/dembreak
+pair_coeff * * 5e9 0.25 0.5 0.5
+fix B all dembreak ${material} seed 1
+"""
+E_P, NU_P, RHO = 5e9, 0.25, 4000.0  # the particles (pair_coeff, unbreakable.json)
+E_W, NU_W = 210e9, 0.3  # the walls
+
+
+def e_star():
+    return 1.0 / ((1 - NU_P ** 2) / E_P + (1 - NU_W ** 2) / E_W)
+
+
+def beta(e):
+    return math.log(e) / math.sqrt(math.log(e) ** 2 + math.pi ** 2)
+
+
+def mass(r):
+    return RHO * 4.0 / 3.0 * math.pi * r ** 3
+
+
+def common(args):
+    return {"plugin": args.plugin, "material": os.path.join(HERE, "materials", "unbreakable.json")}
+
+
+def check(ok, message):
+    print(("ok   " if ok else "FAIL ") + message)
+    return ok
+
+
+PLATE = HEADER + """boundary f f f
+region box block -1 1 -1 1 -0.1 0.1
+create_box 1 box
+create_atoms 1 single ${rho0} 0 ${z0}
+set atom * diameter ${d}
+set atom * density 4000
+""" + LAW + """fix W all dembreak/wall plane 0 0 0 0 0 1 210e9 0.3 0.5 0.5 move rotate 0 0 0 0 0 1 ${period}
+fix G all gravity 9.81 vector 0 0 -1
+${integrate}
+compute om all property/atom omegax omegay omegaz
+compute w all reduce sum c_om[1] c_om[2] c_om[3]
+thermo_style custom step c_w[1] c_w[2] c_w[3]
+timestep 2e-6
+thermo 0
+run 25000
+print "RESULT t $(time:%.17g) x $(x[1]:%.17g) y $(y[1]:%.17g) z $(z[1]:%.17g) vx $(vx[1]:%.17g) vy $(vy[1]:%.17g) vz $(vz[1]:%.17g) wx $(c_w[1]:%.17g) wy $(c_w[2]:%.17g) wz $(c_w[3]:%.17g)"
+run 100000
+print "RESULT t $(time:%.17g) x $(x[1]:%.17g) y $(y[1]:%.17g) z $(z[1]:%.17g) vx $(vx[1]:%.17g) vy $(vy[1]:%.17g) vz $(vz[1]:%.17g) wx $(c_w[1]:%.17g) wy $(c_w[2]:%.17g) wz $(c_w[3]:%.17g)"
+"""
+
+
+def plate(args):
+    d, rho0, period = 0.02, 0.05, 2.0
+    r, omega = d / 2, 2 * math.pi / period
+    m = mass(r)
+    delta = (3 * m * 9.81 / (4 * e_star() * math.sqrt(r))) ** (2 / 3)  # resting overlap
+    ok = True
+    for name, integrate in (("sticking", "fix I all nve"), ("rolling", "fix I all nve/sphere")):
+        with tempfile.TemporaryDirectory() as w:
+            rows = results(run_lammps(args, 1, PLATE, w, {
+                **common(args), "d": d, "rho0": rho0, "z0": r - delta, "period": period,
+                "integrate": integrate}))
+        for row in rows:
+            x, y, vx, vy = row["x"], row["y"], row["vx"], row["vy"]
+            if name == "sticking":  # the plate's velocity at the centre
+                ux, uy = -omega * y, omega * x
+                slip = math.hypot(vx - ux, vy - uy) / (omega * math.hypot(x, y))
+                ok &= check(slip < 1e-3, f"{name} t = {row['t']:.3f} s: v = ({vx:.6g}, {vy:.6g}), "
+                            f"Ω ẑ × x = ({ux:.6g}, {uy:.6g}), relative difference {slip:.2g} (< 1e-3)")
+            else:  # no slip: v + ω × (−r ẑ) = Ω ẑ × q, q = (x, y, 0)
+                cx, cy = vx - r * row["wy"], vy + r * row["wx"]
+                ux, uy = -omega * y, omega * x
+                slip = math.hypot(cx - ux, cy - uy) / (omega * math.hypot(x, y))
+                ok &= check(slip < 1e-3, f"{name} t = {row['t']:.3f} s: contact point velocity "
+                            f"({cx:.6g}, {cy:.6g}), plate's ({ux:.6g}, {uy:.6g}), relative "
+                            f"difference {slip:.2g} (< 1e-3)")
+        if name == "rolling":
+            a, b = rows
+            turned = math.atan2(b["vy"], b["vx"]) - math.atan2(a["vy"], a["vx"])
+            turned = (turned + math.pi) % (2 * math.pi) - math.pi
+            expected = 2.0 / 7.0 * omega * (b["t"] - a["t"])
+            speeds = math.hypot(a["vx"], a["vy"]), math.hypot(b["vx"], b["vy"])
+            ok &= check(abs(turned / expected - 1) < 1e-3,
+                        f"rolling: velocity turned {turned:.6g} rad in {b['t'] - a['t']:.3f} s, "
+                        f"(2/7) Ω Δt = {expected:.6g} (1e-3)")
+            ok &= check(abs(speeds[1] / speeds[0] - 1) < 1e-3,
+                        f"rolling: speed {speeds[0]:.6g} then {speeds[1]:.6g} m/s (constant, 1e-3)")
+        else:
+            a, b = rows
+            turned = math.atan2(b["y"], b["x"]) - math.atan2(a["y"], a["x"])
+            expected = omega * (b["t"] - a["t"])
+            ok &= check(abs(turned / expected - 1) < 1e-3,
+                        f"sticking: turned {turned:.6g} rad about the axis, Ω Δt = {expected:.6g}")
+    if not ok:
+        raise SystemExit("FAIL")
+    print("PASS")
+
+
+SWING = HEADER + """boundary f f f
+processors 1 ${npy} 1
+region box block -0.1 0.2 -0.2 0.2 -0.1 0.1
+create_box 1 box
+create_atoms 1 single ${x0} ${L} 0
+create_atoms 1 single ${x0} -${L} 0
+set atom * diameter ${d}
+set atom * density 4000
+set atom * vx ${v0}
+""" + LAW + """fix W all dembreak/wall plane 0 0 0 1 0 0 210e9 0.3 ${e} 0.0 move swing 0 0 0 0 0 1 ${A} ${f} ${phase}
+fix I all nve/sphere
+timestep ${dt}
+compute ke all ke
+compute rot all erotate/sphere
+variable ek equal c_ke+c_rot
+thermo_style custom step v_ek f_W f_W[1] f_W[2] f_W[7] f_W[8]
+thermo 1000
+run 0
+variable k0 equal ${ek}
+run ${n}
+print "RESULT v1x $(vx[1]:%.17g) v1y $(vy[1]:%.17g) v2x $(vx[2]:%.17g) v2y $(vy[2]:%.17g) k0 ${k0} ek $(v_ek:%.17g) dissipated $(f_W:%.17g) work $(f_W[8]:%.17g) fx $(f_W[1]:%.17g) power $(f_W[7]:%.17g) ends $(f_B[7])"
+"""
+
+
+def swing(args):
+    runs = {np: swing_on(args, np) for np in args.np_list}
+    base = args.np_list[0]
+    for np in args.np_list[1:]:
+        worst = max(abs(runs[np][k] - v) / max(abs(v), 1e-300) for k, v in runs[base].items()
+                    if v != 0.0)
+        if not check(worst <= 1e-12, f"{np} vs {base} rank(s): largest relative difference "
+                     f"{worst:.2g} (1e-12)"):
+            raise SystemExit("FAIL")
+    print("PASS")
+
+
+DT = 2.5e-7  # s, 1 % of the spheres' Rayleigh time (SPEC §13)
+
+
+def swing_on(args, np):
+    d, L, gap, v0, e, A, f, phase = 0.01, 0.1, 0.002, -1.0, 0.5, 0.1, 2.0, 0.0
+    r = d / 2
+    m = mass(r)
+    x0 = r + gap
+    with tempfile.TemporaryDirectory() as w:
+        got = results(run_lammps(args, np, SWING, w, {
+            **common(args), "d": d, "L": L, "x0": x0, "v0": v0, "e": e, "A": A, "f": f,
+            "phase": phase, "n": round(6e-3 / DT), "npy": np, "dt": DT}))[-1]
+    theta = lambda t: A * math.sin(2 * math.pi * f * t + phase)
+    rate = lambda t: 2 * math.pi * f * A * math.cos(2 * math.pi * f * t + phase)
+    normal = lambda t: (math.cos(theta(t)), math.sin(theta(t)))
+    ok = True
+    for k, y in ((1, L), (2, -L)):
+        # First touch: (x(t) − c)·n(t) = r with the sphere in free flight, then half the Hertz
+        # contact time t_c = 2.868 (m*² / (R* E*² w))^(1/5) (w the closing speed).
+        gap_at = lambda t: (x0 + v0 * t) * normal(t)[0] + y * normal(t)[1] - r
+        t0 = brentq(gap_at, 0.0, 5e-3)
+        nx, ny = normal(t0)
+        q = (x0 + v0 * t0 - r * nx, y - r * ny)
+        u = (-rate(t0) * q[1], rate(t0) * q[0])  # ω ẑ × (q − c)
+        closing = -((v0 - u[0]) * nx + (0.0 - u[1]) * ny)
+        t_mid = t0 + 0.5 * 2.868 * (m * m / (r * e_star() ** 2 * closing)) ** 0.2
+        nx, ny = normal(t_mid)
+        q = (x0 + v0 * t_mid - r * nx, y - r * ny)
+        u = (-rate(t_mid) * q[1], rate(t_mid) * q[0])
+        vn = (v0 - u[0]) * nx + (0.0 - u[1]) * ny
+        ex, ey = v0 - (1 + e) * vn * nx, -(1 + e) * vn * ny
+        gx, gy = got[f"v{k}x"], got[f"v{k}y"]
+        un = u[0] * nx + u[1] * ny
+        gn = gx * nx + gy * ny
+        ok &= check(abs(gn / (ex * nx + ey * ny) - 1) < 1e-3 and abs(gy - ey) < 1e-3 * abs(v0),
+                    f"sphere {k} (y = {y:+g}): plate's normal velocity at the contact "
+                    f"{un:+.6g} m/s; v' = ({gx:.6g}, {gy:.6g}), expected ({ex:.6g}, {ey:.6g}); "
+                    f"normal {gn:.6g} vs {ex * nx + ey * ny:.6g} (1e-3; a fixed plate: "
+                    f"{-e * v0:.6g})")
+    gained = got["ek"] - got["k0"]
+    balance = abs(got["work"] - gained - got["dissipated"]) / got["k0"]
+    ok &= check(balance < 1e-3, f"wall work {got['work']:.9g} J = kinetic energy gained "
+                f"{gained:.9g} + dissipated {got['dissipated']:.9g} J: off by {balance:.2g} of the "
+                f"initial kinetic energy (< 1e-3)")
+    ok &= check(got["ends"] == 2, f"contact ends {got['ends']:g} (2)")
+    if not ok:
+        raise SystemExit(f"FAIL on {np} rank(s)")
+    return got
+
+
+DRUM = HEADER + """boundary f f f
+region box block -0.1 0.1 -0.1 0.1 -0.05 0.05
+create_box 1 box
+create_atoms 1 single ${x0} 0 0
+set atom * diameter ${d}
+set atom * density 4000
+set atom * vy ${v0}
+""" + LAW + """fix W all dembreak/wall cylinder 0 0 0 0 0 1 ${R} inside 210e9 0.3 0.5 1.0 spin ${Omega}
+${integrate}
+compute om all property/atom omegax omegay omegaz
+compute w all reduce sum c_om[1] c_om[2] c_om[3]
+thermo_style custom step c_w[1] c_w[2] c_w[3]
+timestep 1e-6
+thermo 0
+run ${n}
+print "RESULT x $(x[1]:%.17g) y $(y[1]:%.17g) vx $(vx[1]:%.17g) vy $(vy[1]:%.17g) wz $(c_w[3]:%.17g) ends $(f_B[7])"
+"""
+
+
+def drum(args):
+    d, R, surface, v0 = 0.01, 0.05, 5.0, 2.0
+    r, omega = d / 2, surface / R
+    ok = True
+    for name, integrate in (("sticking", "fix I all nve"), ("rolling", "fix I all nve/sphere")):
+        with tempfile.TemporaryDirectory() as w:
+            got = results(run_lammps(args, 1, DRUM, w, {
+                **common(args), "d": d, "R": R, "x0": R - r, "v0": v0, "Omega": omega,
+                "integrate": integrate, "n": 60000}))[-1]
+        rho = math.hypot(got["x"], got["y"])
+        et = (-got["y"] / rho, got["x"] / rho)  # the tangent, in the sense of the spin
+        vt = got["vx"] * et[0] + got["vy"] * et[1]
+        vr = (got["vx"] * got["x"] + got["vy"] * got["y"]) / rho
+        expected = surface if name == "sticking" else (5 * v0 + 2 * surface) / 7
+        ok &= check(abs(vt / expected - 1) < 1e-3 and abs(vr) < 1e-3 * surface,
+                    f"{name}: centre at radius {rho:.6g} m (R − r = {R - r:g}), tangential "
+                    f"velocity {vt:.6g} m/s, expected {expected:.6g} (1e-3); radial {vr:.2g}")
+        if name == "rolling":
+            spin = surface - vt
+            ok &= check(abs(r * got["wz"] / spin - 1) < 1e-3,
+                        f"rolling: ω r = {r * got['wz']:.6g} m/s, ΩR − v = {spin:.6g} (1e-3)")
+        ok &= check(got["ends"] == 0, f"{name}: the contact stays closed (ends {got['ends']:g})")
+    if not ok:
+        raise SystemExit("FAIL")
+    print("PASS")
+
+
+POWER = HEADER + """boundary f f f
+region box block -0.1 0.1 -0.1 0.1 -0.01 0.1
+create_box 1 box
+create_atoms 1 single ${x0} 0 ${r}
+set atom * diameter ${d}
+set atom * density 4000
+""" + LAW + """fix F all dembreak/wall zplane lo 0.0 210e9 0.3 ${e} 0.5
+fix T all dembreak/wall plane 0 0 ${d} 0 0 -1 210e9 0.3 ${e} 0.5 move translate 0 0 -${u}
+fix I all nve/sphere
+timestep 1e-6
+thermo_style custom step f_T[3] f_T[7] f_T[8]
+thermo 1000
+run ${n}
+print "RESULT t $(time:%.17g) z $(z[1]:%.17g) vz $(vz[1]:%.17g) fx $(f_T[1]:%.17g) fy $(f_T[2]:%.17g) fz $(f_T[3]:%.17g) tx $(f_T[4]:%.17g) ty $(f_T[5]:%.17g) tz $(f_T[6]:%.17g) power $(f_T[7]:%.17g) work $(f_T[8]:%.17g) fixed_power $(f_F[7]:%.17g)"
+"""
+
+
+def power(args):
+    d, x0, u, e = 0.02, 0.03, 0.01, 0.5
+    r = d / 2
+    m = mass(r)
+    with tempfile.TemporaryDirectory() as w:
+        got = results(run_lammps(args, 1, POWER, w, {
+            **common(args), "d": d, "r": r, "x0": x0, "u": u, "e": e, "n": 10000}))[-1]
+    wall = d - u * got["t"]  # the moving plane's z
+    delta = r - (wall - got["z"])
+    vn = -(got["vz"] + u)  # (v − v_wall)·n, n = −ẑ
+    s_n = 2 * e_star() * math.sqrt(r * delta)
+    f_n = (4 / 3 * e_star() * math.sqrt(r) * delta ** 1.5 +
+           2 * math.sqrt(5 / 6) * beta(e) * math.sqrt(s_n * m) * vn)
+    ok = check(abs(got["power"] / (f_n * u) - 1) < 1e-4,
+               f"overlap {delta:.6g} m, F_n = {f_n:.9g} N: power {got['power']:.9g} W, "
+               f"F_n u = {f_n * u:.9g} W (1e-4)")
+    ok &= check(abs(got["fz"] / f_n - 1) < 1e-4 and abs(got["fx"]) + abs(got["fy"]) < 1e-9 * f_n,
+                f"force on the wall ({got['fx']:.3g}, {got['fy']:.3g}, {got['fz']:.9g}) N, "
+                f"expected (0, 0, {f_n:.9g})")
+    ok &= check(abs(got["ty"] / (-x0 * f_n) - 1) < 1e-4 and
+                abs(got["tx"]) + abs(got["tz"]) < 1e-9 * f_n,
+                f"torque about the wall's point ({got['tx']:.3g}, {got['ty']:.9g}, "
+                f"{got['tz']:.3g}) N·m, expected (0, {-x0 * f_n:.9g}, 0)")
+    ok &= check(got["fixed_power"] == 0.0, f"fixed wall's power {got['fixed_power']:g} (0)")
+    # The work so far: at least the elastic energy stored in both contacts, (8/15) E* √r δ^(5/2)
+    # each (plus kinetic and dissipated energy, small at this speed).
+    bottom = r - got["z"]
+    elastic = 8 / 15 * e_star() * math.sqrt(r) * (delta ** 2.5 + bottom ** 2.5)
+    ok &= check(got["work"] >= elastic and got["work"] < 1.05 * elastic,
+                f"work {got['work']:.9g} J, elastic energy of both contacts {elastic:.9g} J "
+                f"(work ≥ elastic, within 5 %)")
+    if not ok:
+        raise SystemExit("FAIL")
+    print("PASS")
+
+
+ERROR_CASE = HEADER + """boundary f f f
+region box block -0.1 0.1 -0.1 0.1 -0.1 0.1
+create_box 1 box
+create_atoms 1 single 0 0 0
+set atom * diameter 0.01
+set atom * density 4000
+plugin load ${plugin}
+pair_style granular/dembreak
+pair_coeff * * 5e9 0.25 0.5 0.5
+fix W all dembreak/wall ${wall}
+"""
+
+BAD = [
+    ("zplane lo 0 210e9 0.3 0.5 0.5 move wobble 1 2 3", "move style wobble is unknown: must be "
+     "translate, rotate or swing"),
+    ("zplane lo 0 210e9 0.3 0.5 0.5 turn 3", "keyword turn is unknown: must be move"),
+    ("cone 0 0 0 0 0 1 1 210e9 0.3 0.5 0.5", "wall cone is unknown: must be xplane, yplane, "
+     "zplane, plane or cylinder"),
+    ("cylinder 0 0 0 0 0 1 0.05 above 210e9 0.3 0.5 0.5", "cylinder side above is invalid: "
+     "must be inside or outside"),
+    ("cylinder 0 0 0 0 0 1 -0.05 inside 210e9 0.3 0.5 0.5", "cylinder.radius = -0.050000000000000003 is invalid: must be > 0"),
+    ("plane 0 0 0 0 0 1 210e9 0.3 0.5 0.5 spin 3", "keyword spin is for a cylinder"),
+    ("plane 0 0 0 0 0 1 210e9 0.3 0.5 0.5 move swing 0 0 0 1 0 0 4 1 0",
+     "amplitude = 4 is invalid: must be in (0, π) (rad)"),
+    ("plane 0 0 0 0 0 1 210e9 0.3 0.5 0.5 move rotate 0 0 0 0 0 0 1",
+     "axis |a| = 0 is invalid"),
+    ("plane 0 0 0 0 0 1 210e9 0.3 0.5 0.5 move translate 1 0", "move translate needs 3 values"),
+]
+
+
+def errors(args):
+    ok = True
+    for wall, message in BAD:
+        with tempfile.TemporaryDirectory() as w:
+            path = os.path.join(w, "in.lmp")
+            with open(path, "w") as f:
+                f.write(ERROR_CASE)
+            out = subprocess.run([args.lmp, "-in", path, "-log", "none", "-echo", "none",
+                                  "-var", "plugin", args.plugin, "-var", "wall", wall],
+                                 cwd=w, capture_output=True, text=True)
+        text = out.stdout + out.stderr
+        line = next((s for s in text.splitlines() if "ERROR" in s), "")
+        ok &= check(out.returncode != 0 and message in line, f"`{wall}`: {line.strip()}")
+    if not ok:
+        raise SystemExit("FAIL")
+    print("PASS")
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("case", choices=["plate", "swing", "drum", "power", "errors"])
+    ap.add_argument("--lmp", required=True)
+    ap.add_argument("--plugin", required=True)
+    ap.add_argument("--root", required=True)
+    ap.add_argument("--np", type=int, default=1)
+    ap.add_argument("--np-list", type=int, nargs="+", default=[1],
+                    help="swing: run on each and compare")
+    args = ap.parse_args()
+    {"plate": plate, "swing": swing, "drum": drum, "power": power, "errors": errors}[args.case](args)
+
+
+if __name__ == "__main__":
+    main()
