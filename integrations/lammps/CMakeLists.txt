@@ -133,6 +133,7 @@ add_test(NAME lammps.wall_swinging_plate COMMAND ${WALLS} swing --np-list 1 2 ${
 add_test(NAME lammps.wall_rotating_drum COMMAND ${WALLS} drum ${COMMON})
 add_test(NAME lammps.wall_power COMMAND ${WALLS} power ${COMMON})
 add_test(NAME lammps.wall_bad_input COMMAND ${WALLS} errors ${COMMON})
+add_test(NAME lammps.wall_restart COMMAND ${WALLS} restart --np-list 1 2 ${COMMON})
 list(APPEND LAMMPS_TESTS lammps.wall_rotating_plate lammps.wall_swinging_plate
-  lammps.wall_rotating_drum lammps.wall_power lammps.wall_bad_input)
+  lammps.wall_rotating_drum lammps.wall_power lammps.wall_bad_input lammps.wall_restart)
 set_tests_properties(${LAMMPS_TESTS} PROPERTIES LABELS lammps TIMEOUT 300)

@@ -346,10 +346,14 @@ void FixDembreakWall::post_force(int) {
   }
   if (loaded > 0)
     finish();
-  // The work by the trapezoidal rule on the power (a setup starts the next step's trapezoid).
-  if (!setup)
+  // The work by the trapezoidal rule on the power over the steps; a run's setup (forces from the
+  // full-step velocities) starts the trapezoid only before the first step.
+  if (!setup) {
     work_ += 0.5 * dt * (last_power_ + load_[6]);
-  last_power_ = load_[6];
+    stepped_ = true;
+  }
+  if (!setup || !stepped_)
+    last_power_ = load_[6];
 }
 
 double FixDembreakWall::compute_scalar() {
@@ -370,22 +374,27 @@ double FixDembreakWall::compute_vector(int n) {
 }
 
 void FixDembreakWall::write_restart(FILE* fp) {
-  // The motion's time origin and the work summed over ranks (rank 0 writes).
-  double local = work_, total = 0.0;
-  MPI_Allreduce(&local, &total, 1, MPI_DOUBLE, MPI_SUM, world);
+  // The motion's time origin, the work and the last step's power summed over ranks, and whether
+  // a step was made (rank 0 writes).
+  const double local[2] = {work_, last_power_};
+  double total[2] = {0.0, 0.0};
+  MPI_Allreduce(local, total, 2, MPI_DOUBLE, MPI_SUM, world);
   if (comm->me == 0) {
-    const double data[2] = {static_cast<double>(time_origin_), total};
+    const double data[4] = {static_cast<double>(time_origin_), total[0], total[1],
+                            stepped_ ? 1.0 : 0.0};
     const int size = sizeof(data);
     fwrite(&size, sizeof(int), 1, fp);
-    fwrite(data, sizeof(double), 2, fp);
+    fwrite(data, sizeof(double), 4, fp);
   }
 }
 
 void FixDembreakWall::restart(char* buf) {
   const auto* data = reinterpret_cast<const double*>(buf);
   time_origin_ = static_cast<bigint>(data[0]);
-  work_ = comm->me == 0 ? data[1] : 0.0; // the sum over ranks stays the total
-  last_power_ = 0.0;
+  const bool root = comm->me == 0; // the sums over ranks stay the totals
+  work_ = root ? data[1] : 0.0;
+  last_power_ = root ? data[2] : 0.0;
+  stepped_ = data[3] != 0.0;
 }
 
 long FixDembreakWall::count_overlaps() const {

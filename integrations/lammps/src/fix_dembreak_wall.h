@@ -94,6 +94,7 @@ private:
   // far (J); the power of the force evaluation before (trapezoidal rule).
   std::array<double, 7> load_{};
   double work_ = 0.0, last_power_ = 0.0;
+  bool stepped_ = false;          // a time step has been made (the trapezoid continues across runs)
   std::array<double, 8> total_{}; // summed over ranks at step reduced_step_
   bigint reduced_step_ = -1;
   double youngs_ = 0.0, poisson_ = 0.0, restitution_ = 1.0, friction_ = 0.0;

@@ -23,6 +23,9 @@ by hand from rigid-body mechanics and the contact law of SPEC §13.
       a plane moving down at u presses a sphere against a fixed plane: the wall's power is
       F·v = F_n u with F_n = (4/3) E* √r δ^(3/2) + 2 √(5/6) β √(S_n m) v_n from the positions,
       its force (0, 0, F_n) and torque about its point (0, −x F_n, 0).
+  walls.py restart  --lmp LMP --plugin SO --root REPO [--np-list 1 2]
+      the swinging plate split by write_restart / read_restart during a contact: the same
+      velocities, loads and work as one run.
   walls.py errors   --lmp LMP --plugin SO --root REPO
       bad keywords and values: LAMMPS errors naming the keyword and the valid values.
 """
@@ -268,6 +271,68 @@ def drum(args):
     print("PASS")
 
 
+SWING_FIX = ("fix W all dembreak/wall plane 0 0 0 1 0 0 210e9 0.3 0.5 0.0 "
+             "move swing 0 0 0 0 0 1 0.1 2.0 0.0\n")
+SWING_RUN = """fix I all nve/sphere
+timestep 2.5e-7
+thermo_style custom step f_W[1] f_W[7] f_W[8]
+thermo 500
+"""
+SWING_END = """print "RESULT v1x $(vx[1]:%.17g) v2x $(vx[2]:%.17g) x1 $(x[1]:%.17g) x2 $(x[2]:%.17g) fx $(f_W[1]:%.17g) power $(f_W[7]:%.17g) work $(f_W[8]:%.17g) dissipated $(f_W:%.17g)"
+"""
+SWING_START = SWING.split(LAW)[0].replace("processors 1 ${npy} 1\n", "")
+RESTART_AFTER = """plugin load ${plugin}
+read_restart ${file}
+newton off
+comm_modify vel yes
+pair_style granular/dembreak
+pair_coeff * * 5e9 0.25 0.5 0.5
+fix B all dembreak ${material} seed 1
+"""
+
+
+def restart(args):
+    """The swinging plate through write_restart / read_restart at a step where one sphere is in
+    contact (7250: the plate's time origin, the work and the contact's history must travel)
+    against the same two runs in one input: the same velocities, positions, loads and work
+    (1e-12). Both differ from one run by the second run's setup, whose forces come from the
+    full-step velocities (the damping), as for any velocity-dependent force in LAMMPS: velocities
+    and positions 1e-5, the work 1e-5 of the kinetic energy."""
+    split, steps = 7250, 12000
+    values = {"d": 0.01, "L": 0.1, "x0": 0.007, "v0": -1.0}
+    start = SWING_START + LAW + SWING_FIX + SWING_RUN
+    ok = True
+
+    def differs(a, b):
+        return max(abs(a[k] - v) / max(abs(v), 1e-300) for k, v in b.items() if v)
+
+    for np in args.np_list:
+        with tempfile.TemporaryDirectory() as w:
+            run = lambda text, more={}: results(run_lammps(args, np, text, w, {
+                **common(args), **values, **more}))[-1]
+            one = run(start + f"run {steps}\n" + SWING_END)
+            two = run(start + f"run {split}\nrun {steps - split}\n" + SWING_END)
+            first = run(start + f"run {split}\n" + SWING_END + "write_restart ${file}\n",
+                        {"file": "r.bin"})
+            second = run(RESTART_AFTER + SWING_FIX + SWING_RUN + f"run {steps - split}\n" +
+                         SWING_END, {"file": "r.bin"})
+        ok &= check(first["fx"] != 0.0 and differs(second, two) <= 1e-12,
+                    f"{np} rank(s): force on the wall at the restart {first['fx']:.6g} N (in "
+                    f"contact); restarted vs two runs in one input: largest relative difference "
+                    f"{differs(second, two):.2g} (1e-12); work {second['work']:.9g} J")
+        # The work (a small net of the two spheres' works) relative to the kinetic energy.
+        k0 = 2 * 0.5 * mass(values["d"] / 2) * values["v0"] ** 2
+        motion = {k: v for k, v in one.items() if k.startswith(("v", "x"))}
+        work = abs(second["work"] - one["work"]) / k0
+        ok &= check(differs(second, motion) <= 1e-5 and work <= 1e-5,
+                    f"{np} rank(s): restarted vs one run: velocities and positions "
+                    f"{differs(second, motion):.2g} (1e-5), work {work:.2g} of the initial "
+                    f"kinetic energy (1e-5)")
+    if not ok:
+        raise SystemExit("FAIL")
+    print("PASS")
+
+
 POWER = HEADER + """boundary f f f
 region box block -0.1 0.1 -0.1 0.1 -0.01 0.1
 create_box 1 box
@@ -371,7 +436,7 @@ def errors(args):
 
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("case", choices=["plate", "swing", "drum", "power", "errors"])
+    ap.add_argument("case", choices=["plate", "swing", "drum", "power", "errors", "restart"])
     ap.add_argument("--lmp", required=True)
     ap.add_argument("--plugin", required=True)
     ap.add_argument("--root", required=True)
@@ -379,7 +444,8 @@ def main():
     ap.add_argument("--np-list", type=int, nargs="+", default=[1],
                     help="swing: run on each and compare")
     args = ap.parse_args()
-    {"plate": plate, "swing": swing, "drum": drum, "power": power, "errors": errors}[args.case](args)
+    {"plate": plate, "swing": swing, "drum": drum, "power": power, "errors": errors,
+     "restart": restart}[args.case](args)
 
 
 if __name__ == "__main__":
