@@ -14,6 +14,7 @@
 #include "utils.h"
 
 #include <dembreak/host/hertz_mindlin.hpp>
+#include <dembreak/host/stl.hpp>
 
 #include "history_slots.h"
 
@@ -32,7 +33,7 @@ namespace {
 constexpr const char* usage =
     "fix dembreak/wall: ID group dembreak/wall xplane|yplane|zplane lo|hi POS Y nu e mu [move "
     "...], or plane px py pz nx ny nz Y nu e mu [move ...], or cylinder px py pz ax ay az R "
-    "inside|outside Y nu e mu [spin OMEGA | move ...]";
+    "inside|outside Y nu e mu [spin OMEGA | move ...], or mesh FILE SCALE Y nu e mu [move ...]";
 } // namespace
 
 FixDembreakWall::FixDembreakWall(LAMMPS* lmp, int narg, char** arg) : Fix(lmp, narg, arg) {
@@ -66,7 +67,7 @@ FixDembreakWall::FixDembreakWall(LAMMPS* lmp, int narg, char** arg) : Fix(lmp, n
   } else if (geometry == "cylinder") {
     if (narg < 16)
       error->all(FLERR, usage);
-    is_cylinder_ = true;
+    shape_ = shape::cylinder;
     cylinder0_.point = triple(4);
     cylinder0_.axis = triple(7);
     cylinder0_.radius = number(10);
@@ -81,9 +82,21 @@ FixDembreakWall::FixDembreakWall(LAMMPS* lmp, int narg, char** arg) : Fix(lmp, n
       error->all(FLERR, e.what());
     }
     iarg = 12;
+  } else if (geometry == "mesh") {
+    if (narg < 10)
+      error->all(FLERR, usage);
+    shape_ = shape::mesh;
+    try {
+      const std::string file = arg[4];
+      mesh_ = std::make_unique<const dembreak::host::mesh_surface>(
+          dembreak::host::stl::read(file, number(5)), file);
+    } catch (const dembreak::error& e) {
+      error->all(FLERR, std::string("fix dembreak/wall mesh: ") + e.what());
+    }
+    iarg = 6;
   } else {
     error->all(FLERR, "fix dembreak/wall: wall " + geometry +
-                          " is unknown: must be xplane, yplane, zplane, plane or cylinder");
+                          " is unknown: must be xplane, yplane, zplane, plane, cylinder or mesh");
   }
   youngs_ = number(iarg);
   poisson_ = number(iarg + 1);
@@ -127,7 +140,7 @@ void FixDembreakWall::parse_motion(int narg, char** arg, int iarg) {
       error->all(FLERR, "fix dembreak/wall: one motion per wall (move or spin given twice)");
     const std::string keyword = arg[iarg];
     if (keyword == "spin") {
-      if (!is_cylinder_)
+      if (shape_ != shape::cylinder)
         error->all(FLERR,
                    "fix dembreak/wall: keyword spin is for a cylinder (a plane: move rotate)");
       need(2, "spin needs 1 value: OMEGA (rad/s)");
@@ -172,7 +185,7 @@ void FixDembreakWall::parse_motion(int narg, char** arg, int iarg) {
       }
     } else {
       error->all(FLERR, "fix dembreak/wall: keyword " + keyword + " is unknown: must be move" +
-                            std::string(is_cylinder_ ? " or spin" : ""));
+                            std::string(shape_ == shape::cylinder ? " or spin" : ""));
     }
   }
   try {
@@ -225,10 +238,10 @@ void FixDembreakWall::place() {
     const auto mid = motion_.at(t - 0.5 * dt);
     pose_.velocity = mid.velocity, pose_.spin = mid.spin;
   }
-  if (is_cylinder_) {
+  if (shape_ == shape::cylinder) {
     cylinder_.point = pose_.place(cylinder0_.point);
     cylinder_.axis = pose_.rotation * cylinder0_.axis;
-  } else {
+  } else if (shape_ == shape::plane) {
     plane_point_ = pose_.place(plane_point0_);
     plane_normal_ = pose_.rotation * plane_normal0_;
   }
@@ -237,8 +250,16 @@ void FixDembreakWall::place() {
 dembreak::host::cylinder_touch FixDembreakWall::contact(int i) const {
   const vec3 x(atom->x[i][0], atom->x[i][1], atom->x[i][2]);
   const double r = atom->radius[i];
-  if (is_cylinder_)
+  if (shape_ == shape::cylinder)
     return cylinder_.contact_with(x, r);
+  if (shape_ == shape::mesh) { // the closest point within 2r of the centre, else apart
+    const auto s = mesh_->closest(pose_.reference(x), 2.0 * r);
+    if (!s)
+      return {.overlap = -r, .normal = pose_.rotation * mesh_->normal(0), .point = x};
+    return {.overlap = r - s->distance,
+            .normal = pose_.rotation * s->normal,
+            .point = pose_.place(s->point)};
+  }
   const double gap = (x - plane_point_).dot(plane_normal_);
   return {.overlap = r - gap, .normal = plane_normal_, .point = x - gap * plane_normal_};
 }
@@ -255,8 +276,10 @@ void FixDembreakWall::post_force(int) {
   place();
   const bool moves = motion_.moves();
   // The loads' centre: the motion's pivot, else the wall's point.
-  const vec3 centre =
-      motion_.turns() ? pose_.centre : (is_cylinder_ ? cylinder_.point : plane_point_);
+  const vec3 centre = motion_.turns()             ? pose_.centre
+                      : shape_ == shape::cylinder ? cylinder_.point
+                      : shape_ == shape::plane    ? plane_point_
+                                                  : vec3::Zero();
   // A wall: E* and G* with the wall's constants, R → ∞, m → ∞ (SPEC §13).
   const double k_wall = youngs_ / (1.0 - poisson_ * poisson_);
   using event = FixDembreak::event;

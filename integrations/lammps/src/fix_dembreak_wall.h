@@ -8,20 +8,23 @@
 //   fix ID group dembreak/wall plane px py pz nx ny nz Y nu e mu [move ...]
 //   fix ID group dembreak/wall cylinder px py pz ax ay az R inside|outside Y nu e mu
 //                              [spin OMEGA | move ...]
+//   fix ID group dembreak/wall mesh FILE SCALE Y nu e mu [move ...]
 //   move translate vx vy vz | move rotate px py pz ax ay az period
 //        | move swing px py pz ax ay az amplitude frequency phase
 //
 // lo: the plane bounds the particles from below (they stay at coordinate > POS); hi: from above.
 // plane: through p with the normal n pointing to the particles. cylinder: axis through p along
 // a, radius R, particles inside (a drum) or outside; spin: turning about its own axis at Ω
-// (rad/s, right-handed about a). The motion's time is counted from the step the fix is defined.
-// Per-atom contact history migrates with atoms and goes to restart files, the motion's time
-// origin and the work too. Global scalar: the dissipated energy (J) of the wall contacts that
-// have ended. Global vector (8), this step's loads: 1–3 force on the wall (N), 4–6 torque on the
-// wall about its centre (N·m: the pivot of rotate/swing, else the plane's point or the
-// cylinder's axis point), 7 power Σ F·v (W: force on each particle · wall velocity at its
-// contact), 8 work ∫ power dt (J, trapezoidal: the energy the wall gave the particles). All
-// summed over ranks, once per step when asked.
+// (rad/s, right-handed about a). mesh: an STL file (host/stl.hpp, coordinates × SCALE), a
+// two-sided surface with one contact per sphere at its closest point (host/mesh.hpp). The motion's
+// time is counted from the step the fix is defined. Per-atom contact history migrates with atoms
+// and goes to restart files, the motion's time origin and the work too. Global scalar: the
+// dissipated energy (J) of the wall contacts that have ended. Global vector (8), this step's loads:
+// 1–3 force on the wall (N), 4–6 torque on the wall about its centre (N·m: the pivot of
+// rotate/swing, else the plane's point, the cylinder's axis point or the origin for a mesh), 7
+// power Σ F·v (W: force on each particle · wall velocity at its contact), 8 work ∫ power dt (J,
+// trapezoidal: the energy the wall gave the particles). All summed over ranks, once per step when
+// asked.
 #pragma once
 
 #include "fix.h"
@@ -30,9 +33,11 @@
 
 #include <dembreak/concepts.hpp>
 #include <dembreak/host/cylinder.hpp>
+#include <dembreak/host/mesh.hpp>
 #include <dembreak/host/motion.hpp>
 
 #include <array>
+#include <memory>
 
 #include <vector>
 
@@ -83,10 +88,12 @@ private:
   void parse_motion(int narg, char** arg, int iarg);
   void place(); // the wall's pose at this step (pose_, plane_point_, plane_normal_, now_)
 
-  bool is_cylinder_ = false;
+  enum class shape { plane, cylinder, mesh };
+  shape shape_ = shape::plane;
   vec3 plane_point0_ = vec3::Zero(), plane_normal0_{0.0, 0.0, 1.0}; // plane, reference pose
   vec3 plane_point_ = vec3::Zero(), plane_normal_{0.0, 0.0, 1.0};   // plane, now
   dembreak::host::cylinder cylinder0_{}, cylinder_{};               // reference pose, now
+  std::unique_ptr<const dembreak::host::mesh_surface> mesh_;        // mesh, reference pose
   dembreak::host::motion motion_{};
   dembreak::host::motion::pose pose_{}; // now; velocities at the middle of the step
   bigint time_origin_ = 0;              // step at which the motion's time is 0

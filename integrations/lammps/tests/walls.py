@@ -7,13 +7,14 @@ by hand from rigid-body mechanics and the contact law of SPEC §13.
       (a) not rotating (fix nve): it sticks and moves with the plate, v = Ω ẑ × x;
       (b) rolling (fix nve/sphere): no slip at the contact, v + ω × (−r ẑ) = Ω ẑ × q, and its
           velocity turns at (2/7) Ω at constant speed (m dv/dt = F, I dω/dt = −r ẑ × F,
-          I = (2/5) m r², differentiate the no-slip condition: dv/dt = (2/7) Ω ẑ × v).
+          I = (2/5) m r², differentiate the no-slip condition: dv/dt = (2/7) Ω ẑ × v);
+      both with the plate as a plane and as a triangle mesh (STL), the mesh equal to the plane.
   walls.py swing    --lmp LMP --plugin SO --root REPO [--np-list 1 2]
       two spheres thrown at a plate swinging about the z axis (θ = A sin 2πft), one where the
       plate comes towards it, one where it recedes (on 2 ranks, one on each rank); μ = 0:
       v' = v − (1 + e) ((v − u)·n) n with u = ω × (q − c), ω = 2πfA cos(2πft) at the middle of
       the contact; the wall's work = kinetic energy gained + dissipated; the same on each
-      number of ranks (1e-12).
+      number of ranks (1e-12); the plate as a plane and as a triangle mesh (1e-9).
   walls.py drum     --lmp LMP --plugin SO --root REPO
       a sphere inside a cylinder of radius R spinning at Ω, no gravity, thrown along the wall
       at v0: (a) not rotating: it reaches the wall's surface velocity ΩR; (b) rolling: the
@@ -77,7 +78,7 @@ create_box 1 box
 create_atoms 1 single ${rho0} 0 ${z0}
 set atom * diameter ${d}
 set atom * density 4000
-""" + LAW + """fix W all dembreak/wall plane 0 0 0 0 0 1 210e9 0.3 0.5 0.5 move rotate 0 0 0 0 0 1 ${period}
+""" + LAW + """fix W all dembreak/wall ${wall} 210e9 0.3 0.5 0.5 move rotate 0 0 0 0 0 1 ${period}
 fix G all gravity 9.81 vector 0 0 -1
 ${integrate}
 compute om all property/atom omegax omegay omegaz
@@ -92,20 +93,61 @@ print "RESULT t $(time:%.17g) x $(x[1]:%.17g) y $(y[1]:%.17g) z $(z[1]:%.17g) vx
 """
 
 
+# A square plate of two triangles in z = 0, ±H (ASCII STL; the facet normals are ignored).
+SQUARE_STL = """solid plate
+facet normal 0 0 1
+outer loop
+vertex -{h} -{h} 0
+vertex {h} -{h} 0
+vertex {h} {h} 0
+endloop
+endfacet
+facet normal 0 0 1
+outer loop
+vertex -{h} -{h} 0
+vertex {h} {h} 0
+vertex -{h} {h} 0
+endloop
+endfacet
+endsolid plate
+"""
+
+
 def plate(args):
+    """The plane, then the same plate as a triangle mesh (STL): the hand checks for both, and
+    the mesh the same as the plane (the closest point of a flat mesh is the plane's)."""
+    got = {}
+    with tempfile.TemporaryDirectory() as w:
+        stl = os.path.join(w, "plate.stl")
+        with open(stl, "w") as f:
+            f.write(SQUARE_STL.format(h=0.4))
+        for wall in ("plane 0 0 0 0 0 1", f"mesh {stl} 1.0"):
+            got[wall.split()[0]] = plate_with(args, wall)
+    worst = max(abs(a[k] - v) / max(abs(v), 1e-300)
+                for p, m in zip(got["plane"], got["mesh"]) for a, b in zip(m, p)
+                for k, v in b.items() if v)
+    if not check(worst <= 1e-9, f"mesh vs plane: largest relative difference {worst:.2g} (1e-9)"):
+        raise SystemExit("FAIL")
+    print("PASS")
+
+
+def plate_with(args, wall):
     d, rho0, period = 0.02, 0.05, 2.0
     r, omega = d / 2, 2 * math.pi / period
     m = mass(r)
     delta = (3 * m * 9.81 / (4 * e_star() * math.sqrt(r))) ** (2 / 3)  # resting overlap
     ok = True
+    runs = []
     for name, integrate in (("sticking", "fix I all nve"), ("rolling", "fix I all nve/sphere")):
+        name = f"{wall.split()[0]}, {name}"
         with tempfile.TemporaryDirectory() as w:
             rows = results(run_lammps(args, 1, PLATE, w, {
                 **common(args), "d": d, "rho0": rho0, "z0": r - delta, "period": period,
-                "integrate": integrate}))
+                "integrate": integrate, "wall": wall}))
+        runs.append(rows)
         for row in rows:
             x, y, vx, vy = row["x"], row["y"], row["vx"], row["vy"]
-            if name == "sticking":  # the plate's velocity at the centre
+            if "sticking" in name:  # the plate's velocity at the centre
                 ux, uy = -omega * y, omega * x
                 slip = math.hypot(vx - ux, vy - uy) / (omega * math.hypot(x, y))
                 ok &= check(slip < 1e-3, f"{name} t = {row['t']:.3f} s: v = ({vx:.6g}, {vy:.6g}), "
@@ -117,26 +159,25 @@ def plate(args):
                 ok &= check(slip < 1e-3, f"{name} t = {row['t']:.3f} s: contact point velocity "
                             f"({cx:.6g}, {cy:.6g}), plate's ({ux:.6g}, {uy:.6g}), relative "
                             f"difference {slip:.2g} (< 1e-3)")
-        if name == "rolling":
-            a, b = rows
+        a, b = rows
+        if "rolling" in name:
             turned = math.atan2(b["vy"], b["vx"]) - math.atan2(a["vy"], a["vx"])
             turned = (turned + math.pi) % (2 * math.pi) - math.pi
             expected = 2.0 / 7.0 * omega * (b["t"] - a["t"])
             speeds = math.hypot(a["vx"], a["vy"]), math.hypot(b["vx"], b["vy"])
             ok &= check(abs(turned / expected - 1) < 1e-3,
-                        f"rolling: velocity turned {turned:.6g} rad in {b['t'] - a['t']:.3f} s, "
+                        f"{name}: velocity turned {turned:.6g} rad in {b['t'] - a['t']:.3f} s, "
                         f"(2/7) Ω Δt = {expected:.6g} (1e-3)")
             ok &= check(abs(speeds[1] / speeds[0] - 1) < 1e-3,
-                        f"rolling: speed {speeds[0]:.6g} then {speeds[1]:.6g} m/s (constant, 1e-3)")
+                        f"{name}: speed {speeds[0]:.6g} then {speeds[1]:.6g} m/s (constant, 1e-3)")
         else:
-            a, b = rows
             turned = math.atan2(b["y"], b["x"]) - math.atan2(a["y"], a["x"])
             expected = omega * (b["t"] - a["t"])
             ok &= check(abs(turned / expected - 1) < 1e-3,
-                        f"sticking: turned {turned:.6g} rad about the axis, Ω Δt = {expected:.6g}")
+                        f"{name}: turned {turned:.6g} rad about the axis, Ω Δt = {expected:.6g}")
     if not ok:
         raise SystemExit("FAIL")
-    print("PASS")
+    return runs
 
 
 SWING = HEADER + """boundary f f f
@@ -148,7 +189,7 @@ create_atoms 1 single ${x0} -${L} 0
 set atom * diameter ${d}
 set atom * density 4000
 set atom * vx ${v0}
-""" + LAW + """fix W all dembreak/wall plane 0 0 0 1 0 0 210e9 0.3 ${e} 0.0 move swing 0 0 0 0 0 1 ${A} ${f} ${phase}
+""" + LAW + """fix W all dembreak/wall ${wall} 210e9 0.3 ${e} 0.0 move swing 0 0 0 0 0 1 ${A} ${f} ${phase}
 fix I all nve/sphere
 timestep ${dt}
 compute ke all ke
@@ -163,14 +204,43 @@ print "RESULT v1x $(vx[1]:%.17g) v1y $(vy[1]:%.17g) v2x $(vx[2]:%.17g) v2y $(vy[
 """
 
 
+# The plate x = 0 as two triangles, |y| ≤ H, |z| ≤ H/2 (ASCII STL).
+WALL_STL = """solid plate
+facet normal 1 0 0
+outer loop
+vertex 0 -{h} -{z}
+vertex 0 {h} -{z}
+vertex 0 {h} {z}
+endloop
+endfacet
+facet normal 1 0 0
+outer loop
+vertex 0 -{h} -{z}
+vertex 0 {h} {z}
+vertex 0 -{h} {z}
+endloop
+endfacet
+endsolid plate
+"""
+
+
 def swing(args):
-    runs = {np: swing_on(args, np) for np in args.np_list}
-    base = args.np_list[0]
-    for np in args.np_list[1:]:
-        worst = max(abs(runs[np][k] - v) / max(abs(v), 1e-300) for k, v in runs[base].items()
-                    if v != 0.0)
-        if not check(worst <= 1e-12, f"{np} vs {base} rank(s): largest relative difference "
-                     f"{worst:.2g} (1e-12)"):
+    """The plate as a plane and as a triangle mesh (STL), on each number of ranks: the hand
+    checks for each, and all the same (1e-12 between ranks, 1e-9 mesh vs plane)."""
+    runs = {}
+    with tempfile.TemporaryDirectory() as w:
+        stl = os.path.join(w, "plate.stl")
+        with open(stl, "w") as f:
+            f.write(WALL_STL.format(h=0.3, z=0.15))
+        for np in args.np_list:
+            for wall in ("plane 0 0 0 1 0 0", f"mesh {stl} 1.0"):
+                runs[np, wall.split()[0]] = swing_on(args, np, wall)
+    base = args.np_list[0], "plane"
+    for key, got in runs.items():
+        worst = max(abs(got[k] - v) / max(abs(v), 1e-300) for k, v in runs[base].items() if v)
+        limit = 1e-12 if key[1] == "plane" else 1e-9
+        if key != base and not check(worst <= limit, f"{key[1]} on {key[0]} rank(s) vs plane on "
+                                     f"{base[0]}: largest relative difference {worst:.2g} ({limit:g})"):
             raise SystemExit("FAIL")
     print("PASS")
 
@@ -178,7 +248,7 @@ def swing(args):
 DT = 2.5e-7  # s, 1 % of the spheres' Rayleigh time (SPEC §13)
 
 
-def swing_on(args, np):
+def swing_on(args, np, wall):
     d, L, gap, v0, e, A, f, phase = 0.01, 0.1, 0.002, -1.0, 0.5, 0.1, 2.0, 0.0
     r = d / 2
     m = mass(r)
@@ -186,7 +256,7 @@ def swing_on(args, np):
     with tempfile.TemporaryDirectory() as w:
         got = results(run_lammps(args, np, SWING, w, {
             **common(args), "d": d, "L": L, "x0": x0, "v0": v0, "e": e, "A": A, "f": f,
-            "phase": phase, "n": round(6e-3 / DT), "npy": np, "dt": DT}))[-1]
+            "phase": phase, "n": round(6e-3 / DT), "npy": np, "dt": DT, "wall": wall}))[-1]
     theta = lambda t: A * math.sin(2 * math.pi * f * t + phase)
     rate = lambda t: 2 * math.pi * f * A * math.cos(2 * math.pi * f * t + phase)
     normal = lambda t: (math.cos(theta(t)), math.sin(theta(t)))
@@ -210,7 +280,7 @@ def swing_on(args, np):
         un = u[0] * nx + u[1] * ny
         gn = gx * nx + gy * ny
         ok &= check(abs(gn / (ex * nx + ey * ny) - 1) < 1e-3 and abs(gy - ey) < 1e-3 * abs(v0),
-                    f"sphere {k} (y = {y:+g}): plate's normal velocity at the contact "
+                    f"{wall.split()[0]}, {np} rank(s), sphere {k} (y = {y:+g}): plate's normal velocity at the contact "
                     f"{un:+.6g} m/s; v' = ({gx:.6g}, {gy:.6g}), expected ({ex:.6g}, {ey:.6g}); "
                     f"normal {gn:.6g} vs {ex * nx + ey * ny:.6g} (1e-3; a fixed plate: "
                     f"{-e * v0:.6g})")
@@ -403,7 +473,9 @@ BAD = [
      "translate, rotate or swing"),
     ("zplane lo 0 210e9 0.3 0.5 0.5 turn 3", "keyword turn is unknown: must be move"),
     ("cone 0 0 0 0 0 1 1 210e9 0.3 0.5 0.5", "wall cone is unknown: must be xplane, yplane, "
-     "zplane, plane or cylinder"),
+     "zplane, plane, cylinder or mesh"),
+    ("mesh missing.stl 1.0 210e9 0.3 0.5 0.5", "fix dembreak/wall mesh: missing.stl: cannot "
+     "read the file"),
     ("cylinder 0 0 0 0 0 1 0.05 above 210e9 0.3 0.5 0.5", "cylinder side above is invalid: "
      "must be inside or outside"),
     ("cylinder 0 0 0 0 0 1 -0.05 inside 210e9 0.3 0.5 0.5", "cylinder.radius = -0.050000000000000003 is invalid: must be > 0"),
