@@ -144,7 +144,7 @@ endif()
 # --- host kit tests: tests/host/<name>.cpp, label "host" (Release ctest only) -----------------
 # The contact benchmarks (Chung & Ooi 2011, SPEC §13) with minidem's floating-point options; the
 # measured points go to contact_benchmarks.csv here (tools/plot_contact_benchmarks.py).
-foreach(name IN ITEMS contact_benchmarks)
+foreach(name IN ITEMS contact_benchmarks cylinder)
   add_executable(test_host_${name} host/${name}.cpp)
   target_include_directories(test_host_${name} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
   target_compile_definitions(test_host_${name} PRIVATE

@@ -9,6 +9,7 @@
 #include <dembreak/errors.hpp>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include <cmath>
 #include <string>
@@ -31,16 +32,19 @@ struct cylinder {
   double radius = 1.0;       // m
   bool inside = true;        // true: the particles are inside (a drum)
 
-  /// The contact with a sphere of centre x and radius r. A centre on the axis (undefined
-  /// normal) takes a direction perpendicular to the axis.
+  /// The contact with a sphere of centre x and radius r. A centre on the axis (within 1e-12 R:
+  /// the normal is undefined) takes a direction perpendicular to the axis.
   [[nodiscard]] cylinder_touch contact_with(const vec3& x, double r) const {
     const vec3 d = x - point;
     vec3 radial = d - d.dot(axis) * axis; // from the axis to the centre
+    radial -= radial.dot(axis) * axis;    // again: a d nearly along the axis leaves rounding
     double rho = radial.norm();           // m, the centre's distance from the axis
-    if (rho > 0.0)
+    if (rho > 1e-12 * radius) {
       radial /= rho;
-    else
+    } else { // on the axis, to rounding
       radial = axis.unitOrthogonal();
+      rho = 0.0;
+    }
     const double gap = inside ? radius - rho : rho - radius; // centre to surface, into the domain
     cylinder_touch t;
     t.overlap = r - gap;
