@@ -51,6 +51,13 @@ E_P, NU_P, RHO = 5e9, 0.25, 4000.0  # the particles (pair_coeff, unbreakable.jso
 E_W, NU_W = 210e9, 0.3  # the walls
 
 
+def spheres(block, *centres, more=""):
+    """A closed box (`region block` bounds) with spheres of diameter ${d} at the centres."""
+    atoms = "".join(f"create_atoms 1 single {c}\n" for c in centres)
+    return (HEADER + f"boundary f f f\n{more}region box block {block}\ncreate_box 1 box\n" + atoms +
+            "set atom * diameter ${d}\nset atom * density 4000\n")
+
+
 def e_star():
     return 1.0 / ((1 - NU_P ** 2) / E_P + (1 - NU_W ** 2) / E_W)
 
@@ -72,13 +79,18 @@ def check(ok, message):
     return ok
 
 
-PLATE = HEADER + """boundary f f f
-region box block -1 1 -1 1 -0.1 0.1
-create_box 1 box
-create_atoms 1 single ${rho0} 0 ${z0}
-set atom * diameter ${d}
-set atom * density 4000
-""" + LAW + """fix W all dembreak/wall ${wall} 210e9 0.3 0.5 0.5 move rotate 0 0 0 0 0 1 ${period}
+def finish(ok):
+    if not ok:
+        raise SystemExit("FAIL")
+    print("PASS")
+
+
+def differs(a, b):
+    """The largest relative difference of a's values from b's (b's non-zero ones)."""
+    return max(abs(a[k] - v) / abs(v) for k, v in b.items() if v)
+
+
+PLATE = spheres("-1 1 -1 1 -0.1 0.1", "${rho0} 0 ${z0}") + LAW + """fix W all dembreak/wall ${wall} 210e9 0.3 0.5 0.5 move rotate 0 0 0 0 0 1 ${period}
 fix G all gravity 9.81 vector 0 0 -1
 ${integrate}
 compute om all property/atom omegax omegay omegaz
@@ -123,9 +135,7 @@ def plate(args):
             f.write(SQUARE_STL.format(h=0.4))
         for wall in ("plane 0 0 0 0 0 1", f"mesh {stl} 1.0"):
             got[wall.split()[0]] = plate_with(args, wall)
-    worst = max(abs(a[k] - v) / max(abs(v), 1e-300)
-                for p, m in zip(got["plane"], got["mesh"]) for a, b in zip(m, p)
-                for k, v in b.items() if v)
+    worst = max(differs(a, b) for p, m in zip(got["plane"], got["mesh"]) for a, b in zip(m, p))
     if not check(worst <= 1e-9, f"mesh vs plane: largest relative difference {worst:.2g} (1e-9)"):
         raise SystemExit("FAIL")
     print("PASS")
@@ -180,16 +190,8 @@ def plate_with(args, wall):
     return runs
 
 
-SWING = HEADER + """boundary f f f
-processors 1 ${npy} 1
-region box block -0.1 0.2 -0.2 0.2 -0.1 0.1
-create_box 1 box
-create_atoms 1 single ${x0} ${L} 0
-create_atoms 1 single ${x0} -${L} 0
-set atom * diameter ${d}
-set atom * density 4000
-set atom * vx ${v0}
-""" + LAW + """fix W all dembreak/wall ${wall} 210e9 0.3 ${e} 0.0 move swing 0 0 0 0 0 1 ${A} ${f} ${phase}
+SWING = spheres("-0.1 0.2 -0.2 0.2 -0.1 0.1", "${x0} ${L} 0", "${x0} -${L} 0",
+                more="processors 1 ${npy} 1\n") + "set atom * vx ${v0}\n" + LAW + """fix W all dembreak/wall ${wall} 210e9 0.3 ${e} 0.0 move swing 0 0 0 0 0 1 ${A} ${f} ${phase}
 fix I all nve/sphere
 timestep ${dt}
 compute ke all ke
@@ -237,7 +239,7 @@ def swing(args):
                 runs[np, wall.split()[0]] = swing_on(args, np, wall)
     base = args.np_list[0], "plane"
     for key, got in runs.items():
-        worst = max(abs(got[k] - v) / max(abs(v), 1e-300) for k, v in runs[base].items() if v)
+        worst = differs(got, runs[base])
         limit = 1e-12 if key[1] == "plane" else 1e-9
         if key != base and not check(worst <= limit, f"{key[1]} on {key[0]} rank(s) vs plane on "
                                      f"{base[0]}: largest relative difference {worst:.2g} ({limit:g})"):
@@ -295,14 +297,7 @@ def swing_on(args, np, wall):
     return got
 
 
-DRUM = HEADER + """boundary f f f
-region box block -0.1 0.1 -0.1 0.1 -0.05 0.05
-create_box 1 box
-create_atoms 1 single ${x0} 0 0
-set atom * diameter ${d}
-set atom * density 4000
-set atom * vy ${v0}
-""" + LAW + """fix W all dembreak/wall cylinder 0 0 0 0 0 1 ${R} inside 210e9 0.3 0.5 1.0 spin ${Omega}
+DRUM = spheres("-0.1 0.1 -0.1 0.1 -0.05 0.05", "${x0} 0 0") + "set atom * vy ${v0}\n" + LAW + """fix W all dembreak/wall cylinder 0 0 0 0 0 1 ${R} inside 210e9 0.3 0.5 1.0 spin ${Omega}
 ${integrate}
 compute om all property/atom omegax omegay omegaz
 compute w all reduce sum c_om[1] c_om[2] c_om[3]
@@ -336,9 +331,7 @@ def drum(args):
             ok &= check(abs(r * got["wz"] / spin - 1) < 1e-3,
                         f"rolling: ω r = {r * got['wz']:.6g} m/s, ΩR − v = {spin:.6g} (1e-3)")
         ok &= check(got["ends"] == 0, f"{name}: the contact stays closed (ends {got['ends']:g})")
-    if not ok:
-        raise SystemExit("FAIL")
-    print("PASS")
+    finish(ok)
 
 
 SWING_FIX = ("fix W all dembreak/wall plane 0 0 0 1 0 0 210e9 0.3 0.5 0.0 "
@@ -373,9 +366,6 @@ def restart(args):
     start = SWING_START + LAW + SWING_FIX + SWING_RUN
     ok = True
 
-    def differs(a, b):
-        return max(abs(a[k] - v) / max(abs(v), 1e-300) for k, v in b.items() if v)
-
     for np in args.np_list:
         with tempfile.TemporaryDirectory() as w:
             run = lambda text, more={}: results(run_lammps(args, np, text, w, {
@@ -398,18 +388,10 @@ def restart(args):
                     f"{np} rank(s): restarted vs one run: velocities and positions "
                     f"{differs(second, motion):.2g} (1e-5), work {work:.2g} of the initial "
                     f"kinetic energy (1e-5)")
-    if not ok:
-        raise SystemExit("FAIL")
-    print("PASS")
+    finish(ok)
 
 
-POWER = HEADER + """boundary f f f
-region box block -0.1 0.1 -0.1 0.1 -0.01 0.1
-create_box 1 box
-create_atoms 1 single ${x0} 0 ${r}
-set atom * diameter ${d}
-set atom * density 4000
-""" + LAW + """fix F all dembreak/wall zplane lo 0.0 210e9 0.3 ${e} 0.5
+POWER = spheres("-0.1 0.1 -0.1 0.1 -0.01 0.1", "${x0} 0 ${r}") + LAW + """fix F all dembreak/wall zplane lo 0.0 210e9 0.3 ${e} 0.5
 fix T all dembreak/wall plane 0 0 ${d} 0 0 -1 210e9 0.3 ${e} 0.5 move translate 0 0 -${u}
 fix I all nve/sphere
 timestep 1e-6
@@ -451,18 +433,10 @@ def power(args):
     ok &= check(got["work"] >= elastic and got["work"] < 1.05 * elastic,
                 f"work {got['work']:.9g} J, elastic energy of both contacts {elastic:.9g} J "
                 f"(work ≥ elastic, within 5 %)")
-    if not ok:
-        raise SystemExit("FAIL")
-    print("PASS")
+    finish(ok)
 
 
-ERROR_CASE = HEADER + """boundary f f f
-region box block -0.1 0.1 -0.1 0.1 -0.1 0.1
-create_box 1 box
-create_atoms 1 single 0 0 0
-set atom * diameter 0.01
-set atom * density 4000
-plugin load ${plugin}
+ERROR_CASE = spheres("-0.1 0.1 -0.1 0.1 -0.1 0.1", "0 0 0") + """plugin load ${plugin}
 pair_style granular/dembreak
 pair_coeff * * 5e9 0.25 0.5 0.5
 fix W all dembreak/wall ${wall}
@@ -496,14 +470,13 @@ def errors(args):
             with open(path, "w") as f:
                 f.write(ERROR_CASE)
             out = subprocess.run([args.lmp, "-in", path, "-log", "none", "-echo", "none",
-                                  "-var", "plugin", args.plugin, "-var", "wall", wall],
+                                  "-var", "plugin", args.plugin, "-var", "wall", wall,
+                                  "-var", "d", "0.01"],
                                  cwd=w, capture_output=True, text=True)
         text = out.stdout + out.stderr
         line = next((s for s in text.splitlines() if "ERROR" in s), "")
         ok &= check(out.returncode != 0 and message in line, f"`{wall}`: {line.strip()}")
-    if not ok:
-        raise SystemExit("FAIL")
-    print("PASS")
+    finish(ok)
 
 
 def main():
