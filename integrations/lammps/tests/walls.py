@@ -90,13 +90,15 @@ def differs(a, b):
     return max(abs(a[k] - v) / abs(v) for k, v in b.items() if v)
 
 
-PLATE = spheres("-1 1 -1 1 -0.1 0.1", "${rho0} 0 ${z0}") + LAW + """fix W all dembreak/wall ${wall} 210e9 0.3 0.5 0.5 move rotate 0 0 0 0 0 1 ${period}
-fix G all gravity 9.81 vector 0 0 -1
-${integrate}
+# The integrator, and the spin of sphere 1 as c_w[1..3] (current at the end of each run).
+SPIN_OUT = """${integrate}
 compute om all property/atom omegax omegay omegaz
 compute w all reduce sum c_om[1] c_om[2] c_om[3]
 thermo_style custom step c_w[1] c_w[2] c_w[3]
-timestep 2e-6
+"""
+PLATE = spheres("-1 1 -1 1 -0.1 0.1", "${rho0} 0 ${z0}") + LAW + """fix W all dembreak/wall ${wall} 210e9 0.3 0.5 0.5 move rotate 0 0 0 0 0 1 ${period}
+fix G all gravity 9.81 vector 0 0 -1
+""" + SPIN_OUT + """timestep 2e-6
 thermo 0
 run 25000
 print "RESULT t $(time:%.17g) x $(x[1]:%.17g) y $(y[1]:%.17g) z $(z[1]:%.17g) vx $(vx[1]:%.17g) vy $(vy[1]:%.17g) vz $(vz[1]:%.17g) wx $(c_w[1]:%.17g) wy $(c_w[2]:%.17g) wz $(c_w[3]:%.17g)"
@@ -298,11 +300,7 @@ def swing_on(args, np, wall):
 
 
 DRUM = spheres("-0.1 0.1 -0.1 0.1 -0.05 0.05", "${x0} 0 0") + "set atom * vy ${v0}\n" + LAW + """fix W all dembreak/wall cylinder 0 0 0 0 0 1 ${R} inside 210e9 0.3 0.5 1.0 spin ${Omega}
-${integrate}
-compute om all property/atom omegax omegay omegaz
-compute w all reduce sum c_om[1] c_om[2] c_om[3]
-thermo_style custom step c_w[1] c_w[2] c_w[3]
-timestep 1e-6
+""" + SPIN_OUT + """timestep 1e-6
 thermo 0
 run ${n}
 print "RESULT x $(x[1]:%.17g) y $(y[1]:%.17g) vx $(vx[1]:%.17g) vy $(vy[1]:%.17g) wz $(c_w[3]:%.17g) ends $(f_B[7])"
