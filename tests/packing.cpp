@@ -1,11 +1,15 @@
-// Tests of packing.hpp: SPEC §9 placement properties.
+// Tests of packing.hpp and packing/uniform.hpp: SPEC §9 placement properties.
 #include <dembreak/packing.hpp>
+#include <dembreak/packing/uniform.hpp>
 
 #include <doctest/doctest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <iterator>
 #include <vector>
+
+#include "reference/packing_values.hpp"
 
 using namespace dembreak;
 
@@ -17,9 +21,9 @@ struct placed {
 };
 
 /// 1–30 fragments of random radii in [smallest, largest]·r_p, placed by `packer`.
-placed place(const packing::overlap& packer, std::uint64_t key, const Eigen::Vector3d& c_p,
-             double r_p, const Eigen::Vector3d& normal, double smallest = 0.1,
-             double largest = 0.9) {
+template <packing::Packer K>
+placed place(const K& packer, std::uint64_t key, const Eigen::Vector3d& c_p, double r_p,
+             const Eigen::Vector3d& normal, double smallest = 0.1, double largest = 0.9) {
   random::stream rng(key, 1, 0);
   placed p;
   const int n = 1 + int(rng.uniform() * 30);
@@ -95,5 +99,79 @@ TEST_CASE("invalid packing parameters are rejected by name") {
   CHECK_THROWS_WITH_AS(packing::overlap({.candidates = 0}), doctest::Contains("packing.candidates"),
                        invalid_parameter);
   CHECK_THROWS_WITH_AS(packing::overlap({.in_plane = 4}), doctest::Contains("packing.in_plane"),
+                       invalid_parameter);
+}
+
+// A packer that cannot be built from packing::params is not a Packer.
+struct unparameterised_packer {
+  void place(const Eigen::Vector3d&, double, const Eigen::Vector3d&, std::span<const double>,
+             random::stream&, std::span<Eigen::Vector3d>) const {}
+};
+static_assert(packing::Packer<packing::uniform>);
+static_assert(!packing::Packer<unparameterised_packer>);
+
+TEST_CASE("uniform: centres inside their balls, mass centre at the parent's, same for a seed") {
+  const packing::uniform packer;
+  const Eigen::Vector3d c_p(0.3, -1.0, 2.0);
+  const double r_p = 0.01;
+  std::size_t off_plane = 0; // of the largest three: no plane ⟂ n holds them
+  for (std::uint64_t key = 0; key < 2000; ++key) {
+    const Eigen::Vector3d n(0, 0, 1);
+    const auto p = place(packer, key, c_p, r_p, n);
+    Eigen::Vector3d moment = Eigen::Vector3d::Zero();
+    for (std::size_t j = 0; j < p.radii.size(); ++j) {
+      REQUIRE((p.centres[j] - c_p).norm() <= (r_p - p.radii[j]) * (1 + 1e-12));
+      moment += std::pow(p.radii[j], 3) * (p.centres[j] - c_p);
+    }
+    double mass = 0.0;
+    for (const double r : p.radii)
+      mass += r * r * r;
+    REQUIRE(moment.norm() <= 1e-12 * mass * r_p); // mass centre at c_p, 1e-12 of r_p
+    const auto again = place(packer, key, c_p, r_p, n);
+    REQUIRE(again.centres == p.centres);
+    if (p.radii.size() >= 2 && std::abs((p.centres[1] - c_p).dot(n)) > 1e-6 * r_p)
+      ++off_plane;
+  }
+  CHECK(off_plane > 1000);
+  const auto a = place(packer, 1, c_p, r_p, {0, 0, 1}, 0.1, 0.2);
+  const auto b = place(packer, 1001, c_p, r_p, {0, 0, 1}, 0.1, 0.2);
+  CHECK(a.centres != b.centres);
+  // A lone fragment lands on the parent's centre.
+  const double lone[] = {0.003};
+  Eigen::Vector3d centre;
+  random::stream rng(1, 1, 1);
+  packer.place(c_p, r_p, {0, 0, 1}, std::span(lone), rng, std::span(&centre, 1));
+  CHECK((centre - c_p).norm() <= 1e-15);
+}
+
+TEST_CASE("uniform: small fragments' radial positions follow (ρ/ρ_max)³ (KS at 1 %)") {
+  // One large fragment, r_0³ = R_p³ − n·r³, and n = 2000 small ones of r = 0.01 R_p: the mass
+  // centre shift is at most the large one's reach R_p − r_0 ≈ 6.7e-4 R_p (its mass dominates)
+  // plus ~1e-5 R_p from the small ones, which moves their CDF by ≲ 3·6.7e-4/0.99 ≈ 2e-3, far
+  // below the KS critical value (scipy, tests/reference/packing_reference.py).
+  const auto& ks = reference::packing_ks;
+  const double r_p = 1.0, r = 0.01;
+  std::vector<double> radii(std::size_t(ks.n) + 1, r);
+  radii[0] = std::cbrt(1.0 - ks.n * r * r * r);
+  std::vector<Eigen::Vector3d> centres(radii.size());
+  random::stream rng(42, 7, 0);
+  const Eigen::Vector3d c_p(1.0, 2.0, 3.0);
+  packing::uniform{}.place(c_p, r_p, {0, 0, 1}, radii, rng, centres);
+  std::vector<double> u; // F(ρ) = (ρ/ρ_max)³ of each small fragment
+  for (std::size_t j = 1; j < radii.size(); ++j)
+    u.push_back(std::pow((centres[j] - c_p).norm() / (r_p - r), 3));
+  std::sort(u.begin(), u.end());
+  const double n = double(u.size());
+  double d = 0.0;
+  for (std::size_t i = 0; i < u.size(); ++i)
+    d = std::max({d, double(i + 1) / n - u[i], u[i] - double(i) / n});
+  CAPTURE(d);
+  CHECK(d < ks.critical);
+}
+
+TEST_CASE("uniform: invalid packing parameters are rejected by name") {
+  CHECK_THROWS_WITH_AS(packing::uniform({.candidates = 0}), doctest::Contains("packing.candidates"),
+                       invalid_parameter);
+  CHECK_THROWS_WITH_AS(packing::uniform({.in_plane = 1}), doctest::Contains("packing.in_plane"),
                        invalid_parameter);
 }

@@ -50,6 +50,39 @@ struct params {
   return sum;
 }
 
+/// Largest allowed distance of a fragment centre from the parent's.
+[[nodiscard]] inline double reach(double r_p, double r) {
+  return std::max(0.0, r_p - r);
+}
+
+/// Moves the mass centre of fragments at `offsets` from c_p onto c_p by shifting the offsets from
+/// `first` on (mass ∝ r³), then shrinks all offsets until every centre is within its bound
+/// (this keeps the mass centre). Shared by every packer.
+inline void centre_mass(double r_p, std::span<const double> radii,
+                        std::span<Eigen::Vector3d> offsets, std::size_t first) {
+  Eigen::Vector3d moment = Eigen::Vector3d::Zero();
+  double shifted = 0.0;
+  for (std::size_t j = 0; j < radii.size(); ++j) {
+    const double m = radii[j] * radii[j] * radii[j];
+    moment += m * offsets[j];
+    if (j >= first)
+      shifted += m;
+  }
+  const Eigen::Vector3d shift = moment / shifted;
+  double scale = 1.0;
+  for (std::size_t j = 0; j < radii.size(); ++j) {
+    if (j >= first)
+      offsets[j] -= shift;
+    const double bound = reach(r_p, radii[j]);
+    const double d2 = offsets[j].squaredNorm();
+    if (d2 > bound * bound)
+      scale = std::min(scale, bound / std::sqrt(d2));
+  }
+  if (scale < 1.0)
+    for (auto& o : offsets)
+      o *= scale;
+}
+
 class overlap {
 public:
   overlap() : overlap(params{}) {}
@@ -90,9 +123,6 @@ private:
                    z = Eigen::Array4i::Zero();
   };
   static constexpr std::int64_t side = std::int64_t{1} << 21;
-
-  /// Largest allowed distance of a fragment centre from the parent's.
-  static double reach(double r_p, double r) { return std::max(0.0, r_p - r); }
 
   /// The offset for the last of `radii` given the `placed` offsets of the others: the candidate
   /// of least overlap sum with them, the earlier on a tie (so the first without overlap wins).
@@ -145,33 +175,6 @@ private:
       t += x * x + y * y + z * z <= side * side ? 1 : 0;
     }
     return c;
-  }
-
-  /// Moves the mass centre onto the parent's by shifting `offsets` from `first` on (mass ∝ r³),
-  /// then shrinks all offsets until every centre is within its bound (this keeps the mass centre).
-  static void centre_mass(double r_p, std::span<const double> radii,
-                          std::span<Eigen::Vector3d> offsets, std::size_t first) {
-    Eigen::Vector3d moment = Eigen::Vector3d::Zero();
-    double shifted = 0.0;
-    for (std::size_t j = 0; j < radii.size(); ++j) {
-      const double m = radii[j] * radii[j] * radii[j];
-      moment += m * offsets[j];
-      if (j >= first)
-        shifted += m;
-    }
-    const Eigen::Vector3d shift = moment / shifted;
-    double scale = 1.0;
-    for (std::size_t j = 0; j < radii.size(); ++j) {
-      if (j >= first)
-        offsets[j] -= shift;
-      const double bound = reach(r_p, radii[j]);
-      const double d2 = offsets[j].squaredNorm();
-      if (d2 > bound * bound)
-        scale = std::min(scale, bound / std::sqrt(d2));
-    }
-    if (scale < 1.0)
-      for (auto& o : offsets)
-        o *= scale;
   }
 
   params p_;
