@@ -6,6 +6,7 @@
 #include <dembreak/damage/miner.hpp>
 #include <dembreak/fracture_energy/vogel_peukert.hpp>
 #include <dembreak/io/json.hpp>
+#include <dembreak/packing/uniform.hpp>
 #include <dembreak/t10/shi_kojovic.hpp>
 
 #include <doctest/doctest.h>
@@ -171,6 +172,9 @@ struct alternative_config : default_config {
 struct miner_config : default_config {
   using damage_model = damage::miner;
 };
+struct uniform_packer_config : default_config {
+  using packer_model = packing::uniform;
+};
 struct shi_kojovic_config : alternative_config {
   using t10_model = t10::shi_kojovic;
 };
@@ -191,6 +195,7 @@ static_assert(BreakageConfig<default_config> && BreakageConfig<selectable_config
 static_assert(BreakageConfig<alternative_config> && BreakageConfig<typed_policies_config>);
 static_assert(BreakageConfig<shi_kojovic_config> && BreakageConfig<miner_config>);
 static_assert(damage::DamageModel<damage::miner>);
+static_assert(BreakageConfig<uniform_packer_config> && packing::Packer<packing::uniform>);
 static_assert(!BreakageConfig<shi_kojovic_on_lognormal>); // Shi–Kojovic needs Vogel–Peukert's Ef
 static_assert(!BreakageConfig<t10_for_lognormal_only>);
 static_assert(!BreakageConfig<damage_as_appearance>);
@@ -413,6 +418,43 @@ TEST_CASE("Miner's damage: the capacity left is Ef·m_p less the events' energie
                            .second = contact_body<std::size_t>::geometry(236e9),
                            .e_norm = 0.15 * c0});
   CHECK(model.pending() == 1u);
+}
+
+TEST_CASE("the uniform packer in a config: fragments inside the parent, mass kept, ledger") {
+  // A 20 mm copper-ore particle hit at 20 times its Ef·m_p against steel along z breaks; the
+  // config's packer (packing::uniform) places its fragments, so the largest two do not both lie
+  // in the plane z = z_p that packing::overlap would put them in.
+  breakage_model<test::vector_store, uniform_packer_config> model({test::copper_ore()},
+                                                                  {.seed = 3});
+  test::vector_store s;
+  const auto id = s.add(0.02, 2700.0);
+  s.particles[id].position = {0.1, -0.2, 0.3};
+  model.on_particle_created(s, id, 1);
+  const auto& p = s.particles[id];
+  const double parent_mass = p.mass;
+  model.on_contact_end(s, {.first = contact_body<std::size_t>::particle(id),
+                           .second = contact_body<std::size_t>::geometry(236e9),
+                           .e_norm = 20.0 * p.state.fracture_energy * p.mass,
+                           .normal = {0, 0, 1}});
+  REQUIRE(model.apply_pending(s) == 1);
+  REQUIRE(s.particles.size() > 3);
+  double mass = 0.0;
+  double dz = 0.0;
+  for (std::size_t j = 1; j < s.particles.size(); ++j) {
+    const auto& f = s.particles[j];
+    const auto& parent = s.particles[f.parent];
+    REQUIRE(f.parent == id);
+    const double bound = std::max(0.0, 0.5 * (parent.diameter - f.diameter));
+    CHECK((f.position - parent.position).norm() <= bound * (1 + 1e-12) + 1e-15);
+    mass += f.mass;
+    if (j <= 2)
+      dz = std::max(dz, std::abs(f.position.z() - parent.position.z()));
+  }
+  CHECK(dz > 1e-9);
+  const auto t = model.ledger().totals();
+  CHECK(close(t.parent, parent_mass, 1e-12));
+  CHECK(close(t.fragments, mass, 1e-12));
+  CHECK(std::abs(t.parent - t.fragments - t.banked - t.lost) <= 1e-12 * t.parent);
 }
 
 TEST_CASE("a user config with the Shi–Kojovic t10: its section read, its t10 in the log") {
