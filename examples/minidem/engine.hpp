@@ -374,7 +374,14 @@ public:
     return k;
   }
 
+  /// Moves the event log's records out of the model (none without breakage), for a host that
+  /// writes them as it goes.
+  [[nodiscard]] dembreak::event_log take_log() {
+    return model_ ? model_->take_log() : dembreak::event_log{};
+  }
+
 private:
+  friend struct checkpoint_access; // checkpoint.hpp: saves and restores the whole state
   struct geometry {
     const contact_law::pair_constants* constants;
     double r_star, m_star;

@@ -1,6 +1,7 @@
 // minidem: the reference DEM engine of dembreak (issue 5, DESIGN "The reference mini-DEM").
 //
 //   minidem run SCENARIO.json --out DIR [--threads N] [--seed S] [--set /json/pointer=VALUE]...
+//   minidem resume DIR/checkpoint --out DIR2 [--threads N]
 //
 // Exit status 0; 2 on bad input (the command line, a scenario, material or data file), a failed
 // write or a run that blows up (its energy balance, checked at each snapshot or every 1000 steps).
@@ -10,7 +11,12 @@
 // (the fines bank), with "cycles" DIR/cycles.csv (originals broken after each impact), with
 // output.history DIR/history.csv (particles, broken, forces on and travel of bodies), with walls
 // DIR/walls.csv (force, torque and power of each plane and mesh at each snapshot); optionally
-// DIR/final.data (LAMMPS data, atom_style sphere). A progress line goes to stderr.
+// DIR/final.data (LAMMPS data, atom_style sphere); with output.checkpoint DIR/checkpoint
+// (checkpoint.hpp), from which `resume` continues the run into DIR2 with the same results: the
+// files written as the run goes are DIR's cut at the checkpoint, continued. The event log is
+// appended to breakages.csv and damages.csv at each energy check and checkpoint. A progress line
+// goes to stderr.
+#include "checkpoint.hpp"
 #include "lammps_data.hpp"
 #include "output.hpp"
 #include "scenario.hpp"
@@ -20,6 +26,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <deque>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -30,41 +37,112 @@
 
 namespace {
 
-int run(const std::string& file, const std::filesystem::path& out, int threads,
-        std::optional<std::uint64_t> seed, const std::vector<std::string>& sets) {
-  using clock = std::chrono::steady_clock;
-  auto s = minidem::scenario::read(file, sets);
-  if (threads > 0)
-    s.engine.threads = threads;
-  if (seed)
-    s.model.seed = *seed;
+namespace fs = std::filesystem;
+
+/// Makes directory `out`, or throws naming it.
+void make_directory(const fs::path& out) {
   std::error_code ec;
-  std::filesystem::create_directories(out, ec);
-  if (!std::filesystem::is_directory(out))
+  fs::create_directories(out, ec);
+  if (!fs::is_directory(out))
     throw std::invalid_argument("--out " + out.string() + " is not a directory that can be made" +
                                 (ec ? " (" + ec.message() + ")" : ""));
+}
+
+/// A file the run appends to as it goes (walls.csv, history.csv, breakages.csv, ...).
+struct stream {
+  std::string name;
+  std::ofstream out;
+};
+
+/// The first `length` bytes of checkpoint directory `from`'s file `name` into `out`'s (cut in
+/// place when they are the same file): the streamed files as they were at the checkpoint.
+void restore_file(const fs::path& from, const fs::path& out, const std::string& name,
+                  std::uint64_t length) {
+  const auto src = from / name, dst = out / name;
+  std::error_code ec;
+  const auto size = fs::file_size(src, ec);
+  if (ec || size < length)
+    throw dembreak::parse_error(src.string() + ": " +
+                                (ec ? "cannot be read (" + ec.message() + ")"
+                                    : "is " + std::to_string(size) + " bytes, the checkpoint " +
+                                          "needs its first " + std::to_string(length)) +
+                                ", so the run cannot resume");
+  if (fs::exists(dst) && fs::equivalent(src, dst)) {
+    fs::resize_file(dst, length);
+    return;
+  }
+  std::ifstream in(src, std::ios::binary);
+  std::ofstream o(dst, std::ios::binary | std::ios::trunc);
+  std::vector<char> buffer(1 << 16);
+  for (std::uint64_t left = length; left > 0 && in && o;) {
+    const auto n = std::streamsize(std::min<std::uint64_t>(left, buffer.size()));
+    in.read(buffer.data(), n);
+    o.write(buffer.data(), in.gcount());
+    left -= std::uint64_t(in.gcount());
+  }
+  o.close();
+  if (!in || !o)
+    throw std::runtime_error("minidem: copying " + src.string() + " to " + dst.string() +
+                             " failed");
+}
+
+/// Runs the scenario of `run` into `out`: from its start, or from checkpoint `from` (read
+/// from directory `from_dir`, whose streamed files it continues).
+int execute(minidem::run_state& run, const fs::path& out,
+            const dembreak::io::checkpoint::file* from, const fs::path& from_dir) {
+  using clock = std::chrono::steady_clock;
+  const auto json = nlohmann::json::parse(run.scenario);
+  auto s = minidem::scenario::from_json(run.scenario_file, json);
+  if (run.threads > 0)
+    s.engine.threads = int(run.threads);
+  if (run.has_seed)
+    s.model.seed = run.seed;
+  make_directory(out);
   { // The scenario as run (after --set), material files by absolute path, for post-processing.
-    auto j = minidem::scenario::load(file, sets);
+    auto j = json;
     for (auto& m : j["materials"])
-      m["file"] = std::filesystem::absolute(std::filesystem::path(file).parent_path() /
-                                            m["file"].get<std::string>())
-                      .lexically_normal()
-                      .string();
+      m["file"] =
+          fs::absolute(fs::path(run.scenario_file).parent_path() / m["file"].get<std::string>())
+              .lexically_normal()
+              .string();
     minidem::output::write_text((out / "scenario.json").string(), j.dump(2) + '\n');
   }
   auto eng = minidem::scenario::build(s);
-  const std::size_t start_count = eng.store().count();
-  const std::size_t steps =
-      s.duration ? std::size_t(std::ceil(*s.duration / eng.time_step())) : s.steps;
-
-  std::ofstream walls;
-  if (minidem::output::has_walls(eng)) {
-    walls = minidem::output::open((out / "walls.csv").string());
-    minidem::output::write_walls_header(walls);
+  if (from) {
+    minidem::checkpoint_access::restore(*from, eng);
+  } else {
+    run.start_count = eng.store().count();
+    run.steps = s.duration ? std::size_t(std::ceil(*s.duration / eng.time_step())) : s.steps;
   }
+  const std::size_t steps = run.steps;
+
+  // The files written as the run goes; resumed, cut where the checkpoint was and appended to.
+  std::deque<stream> streams; // open() returns references into it
+  const auto open = [&](const std::string& name, const auto& header) -> std::ofstream& {
+    auto& st = streams.emplace_back(stream{name, {}});
+    const auto file = (out / name).string();
+    if (!from) {
+      st.out = minidem::output::open(file);
+      header(st.out);
+      return st.out;
+    }
+    const auto at = std::find_if(run.files.begin(), run.files.end(),
+                                 [&](const auto& f) { return f.first == name; });
+    if (at == run.files.end())
+      throw dembreak::parse_error(from->source() + ": the checkpoint has no length of " + name);
+    restore_file(from_dir, out, name, at->second);
+    st.out.open(file, std::ios::app);
+    if (!st.out)
+      throw std::runtime_error("minidem: cannot write " + file);
+    st.out.precision(10);
+    return st.out;
+  };
+  std::ofstream* walls = nullptr;
+  if (minidem::output::has_walls(eng))
+    walls = &open("walls.csv", minidem::output::write_walls_header);
   const auto snapshot = [&] {
-    if (walls.is_open())
-      minidem::output::write_walls_rows(walls, eng);
+    if (walls)
+      minidem::output::write_walls_rows(*walls, eng);
     if (s.output.csv)
       minidem::output::write_csv(minidem::output::numbered(out, "particles", eng.steps(), "csv"),
                                  eng.store());
@@ -72,30 +150,45 @@ int run(const std::string& file, const std::filesystem::path& out, int threads,
       minidem::output::write_vtk(minidem::output::numbered(out, "particles", eng.steps(), "vtk"),
                                  eng.store(), eng.time());
   };
-  snapshot();
+  if (!from)
+    snapshot();
 
   // Repeated impacts (SPEC §12 IV.2): the original particles and how they started.
   std::vector<std::pair<std::size_t, minidem::particle_init>> originals;
   for (std::size_t k = 0; k < s.particles.size(); ++k)
     originals.emplace_back(k, s.particles[k]); // build() gave them ids 0..n−1 in this order
-  std::ofstream cycles;
-  if (s.cycles > 0) {
-    cycles = minidem::output::open((out / "cycles.csv").string());
-    cycles << "cycle,time,broken,total\n";
+  std::ofstream* cycles = nullptr;
+  if (s.cycles > 0)
+    cycles = &open("cycles.csv", [](std::ofstream& o) { o << "cycle,time,broken,total\n"; });
+  std::ofstream* history = nullptr;
+  if (s.output.history > 0)
+    history = &open("history.csv",
+                    [&](std::ofstream& o) { minidem::output::write_history_header(o, eng); });
+  // The event log, appended as the run goes (the model keeps none of it).
+  std::ofstream *breakages = nullptr, *damages = nullptr;
+  if (eng.model()) {
+    breakages = &open("breakages.csv", dembreak::event_log::write_breakages_header);
+    damages = &open("damages.csv", dembreak::event_log::write_damages_header);
   }
-  std::ofstream history;
-  if (s.output.history > 0) {
-    history = minidem::output::open((out / "history.csv").string());
-    minidem::output::write_history_header(history, eng);
-  }
-  std::size_t cycle = 0;
+  const auto flush = [&] {
+    if (breakages) {
+      const auto log = eng.take_log();
+      log.write_breakages_rows(*breakages);
+      log.write_damages_rows(*damages);
+    }
+    for (auto& st : streams)
+      if (!st.out.flush())
+        throw std::runtime_error("minidem: writing " + (out / st.name).string() +
+                                 " failed (disk full?)");
+  };
+  std::uint64_t& cycle = run.cycle;
   const auto end_cycle = [&] {
     eng.break_pending(); // those queued in the cycle's last step
     std::size_t intact = 0;
     for (const auto& [id, init] : originals)
       intact += eng.store().alive[id] && eng.store().state[id].uid == id + 1 ? 1 : 0;
-    cycles << ++cycle << ',' << eng.time() << ',' << originals.size() - intact << ','
-           << originals.size() << '\n';
+    *cycles << ++cycle << ',' << eng.time() << ',' << originals.size() - intact << ','
+            << originals.size() << '\n';
     const auto& p = eng.store();
     for (std::size_t k = 0; k < p.slots(); ++k)
       if (p.alive[k] && !p.state[k].pending && p.state[k].uid > originals.size())
@@ -104,26 +197,40 @@ int run(const std::string& file, const std::filesystem::path& out, int threads,
       if (p.alive[id] && p.state[id].uid == id + 1)
         eng.relocate(id, init.position, init.velocity, init.angular_velocity);
   };
+  const auto save = [&](std::size_t next) {
+    flush();
+    run.next = next;
+    run.files.clear();
+    for (const auto& st : streams)
+      run.files.emplace_back(st.name, fs::file_size(out / st.name));
+    minidem::write_checkpoint(out, eng, run);
+  };
 
-  eng.run(s.warmup); // untimed (benchmarks)
+  if (!from)
+    eng.run(s.warmup); // untimed (benchmarks)
   const auto t0 = clock::now();
   auto last = t0;
-  std::size_t particle_steps = 0, last_step = eng.steps();
+  std::size_t last_step = eng.steps();
   const bool tty = isatty(2) != 0;
-  // The energy balance is checked at each snapshot, or every 1000 steps without (and at the end).
+  // The energy balance is checked (and the event log written out) at each snapshot, or every
+  // 1000 steps without (and at the end).
   const std::size_t check_every =
       s.output.every > 0 ? std::min<std::size_t>(s.output.every, 1000) : 1000;
-  for (std::size_t k = 0; (s.duration ? eng.time() < *s.duration : k < steps); ++k) {
-    particle_steps += eng.store().count();
+  for (std::size_t k = run.next; (s.duration ? eng.time() < *s.duration : k < steps); ++k) {
+    run.particle_steps += eng.store().count();
     eng.step();
-    if (eng.steps() % check_every == 0)
+    if (eng.steps() % check_every == 0) {
       eng.check_energy();
+      flush();
+    }
     if (s.cycles > 0 && eng.time() >= double(cycle + 1) * s.cycle_period)
       end_cycle();
     if (s.output.every > 0 && eng.steps() % s.output.every == 0)
       snapshot();
     if (s.output.history > 0 && eng.steps() % s.output.history == 0)
-      minidem::output::write_history_row(history, eng);
+      minidem::output::write_history_row(*history, eng);
+    if (s.output.checkpoint > 0 && eng.steps() % s.output.checkpoint == 0)
+      save(k + 1);
     const auto now = clock::now();
     if (now - last > std::chrono::seconds(1)) {
       const double dt = std::chrono::duration<double>(now - last).count();
@@ -150,26 +257,36 @@ int run(const std::string& file, const std::filesystem::path& out, int threads,
     minidem::lammps_data::write(out / "final.data", eng.store(), int(eng.materials().size()),
                                 s.box_lo, s.box_hi, densities);
   }
-  if (cycles.is_open())
-    minidem::output::close(cycles, (out / "cycles.csv").string());
-  if (history.is_open())
-    minidem::output::close(history, (out / "history.csv").string());
-  if (const auto* m = eng.model()) {
-    const auto breakages = (out / "breakages.csv").string(),
-               damages = (out / "damages.csv").string();
-    auto b = minidem::output::open(breakages), d = minidem::output::open(damages);
-    m->log().write_breakages_csv(b);
-    m->log().write_damages_csv(d);
-    minidem::output::close(b, breakages);
-    minidem::output::close(d, damages);
+  flush();
+  for (auto& st : streams)
+    minidem::output::close(st.out, (out / st.name).string());
+  if (const auto* m = eng.model())
     minidem::output::write_fines_csv((out / "fines.csv").string(), m->fines(), eng.materials());
-  }
-  const auto summary = minidem::output::summary(eng, start_count, wall, particle_steps);
+  const auto summary = minidem::output::summary(eng, run.start_count, wall, run.particle_steps);
   minidem::output::write_text((out / "summary.json").string(), summary.dump(2) + '\n');
   std::cout << summary.dump() << '\n' << std::flush;
   if (!std::cout)
     throw std::runtime_error("writing the summary to stdout failed");
   return 0;
+}
+
+int run(const std::string& file, const fs::path& out, int threads,
+        std::optional<std::uint64_t> seed, const std::vector<std::string>& sets) {
+  minidem::run_state run;
+  run.scenario_file = fs::absolute(file).lexically_normal().string();
+  run.scenario = minidem::scenario::load(file, sets).dump();
+  run.threads = std::uint64_t(std::max(threads, 0));
+  run.has_seed = seed.has_value();
+  run.seed = seed.value_or(0);
+  return execute(run, out, nullptr, {});
+}
+
+int resume(const fs::path& checkpoint, const fs::path& out, int threads) {
+  const auto f = minidem::read_checkpoint(checkpoint);
+  auto run = minidem::checkpoint_access::run_of(f);
+  if (threads > 0)
+    run.threads = std::uint64_t(threads);
+  return execute(run, out, &f, checkpoint.parent_path());
 }
 
 } // namespace
@@ -202,6 +319,15 @@ int main(int argc, char** argv) {
   cmd->add_option("--set", sets,
                   "replace a scenario value first: /json/pointer=VALUE (JSON), e.g. "
                   "/particles/0/counts=[50,40,1]");
+  auto* again = app.add_subcommand("resume", "continue a run from its checkpoint");
+  std::string checkpoint_file, resume_out;
+  int resume_threads = 0;
+  again->add_option("checkpoint", checkpoint_file, "checkpoint file (DIR/checkpoint)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  again->add_option("--out", resume_out, "output directory (may be the checkpoint's)")->required();
+  again->add_option("--threads", resume_threads, "threads of the force loop (default: the run's)")
+      ->check(CLI::Range(1, 1024));
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -211,6 +337,8 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
+    if (again->parsed())
+      return resume(checkpoint_file, resume_out, resume_threads);
     return run(scenario_file, out_dir, threads,
                seed_opt->count() ? std::optional<std::uint64_t>(seed) : std::nullopt, sets);
   } catch (const std::exception& e) {

@@ -156,6 +156,7 @@ public:
   }
 
 private:
+  friend struct checkpoint_access; // checkpoint.hpp
   int cell_coord(double x, int axis) const {
     const int c = static_cast<int>(std::floor((x - origin_[axis]) / cell_));
     return std::clamp(c, 0, dims_[axis] - 1);

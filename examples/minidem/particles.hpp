@@ -19,6 +19,8 @@
 
 namespace minidem {
 
+struct checkpoint_access;
+
 /// Positions beyond ±coordinate_limit (m) are refused, in scenarios and in a run (a particle
 /// that far has blown up); lengths, speeds and accelerations of a scenario have the same bound.
 inline constexpr double coordinate_limit = 1e6;
@@ -124,6 +126,7 @@ public:
   }
 
 private:
+  friend struct checkpoint_access; // checkpoint.hpp: saves and restores every member
   void resize(std::size_t n) {
     position.resize(n);
     velocity.resize(n);

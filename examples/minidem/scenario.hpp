@@ -52,7 +52,11 @@
 //                  each period fragments are removed and the surviving original particles are
 //                  put back where they started, with their initial velocities (SPEC §12 IV.2)
 //   "output": {"every": 100, "csv": true, "vtk": true, "lammps_data": false,
-//              "history": 0},  steps between rows of history.csv (0: none)
+//              "history": 0,  steps between rows of history.csv (0: none)
+//              "checkpoint": 0},  steps between checkpoints (0: none): DIR/checkpoint holds the
+//                  whole state, written atomically; `minidem resume DIR/checkpoint --out DIR2`
+//                  continues the run to its end with the same results (README "Checkpoint and
+//                  resume")
 //   "breakage": {"enabled": true, "seed": 1, "min_size": 0.0, "min_relative_size": 0.0,
 //                "sibling_coefficient": 0.2, "families_per_t10": 100,
 //                "family_batch_size": 10, "family_batch_tolerance": 0.05,  (SPEC §7)
@@ -94,8 +98,9 @@ namespace minidem::scenario {
 using dembreak::io::json_object;
 
 struct output_options {
-  std::size_t every = 0;   // steps between snapshots (0: only the last)
-  std::size_t history = 0; // steps between rows of history.csv (0: none)
+  std::size_t every = 0;      // steps between snapshots (0: only the last)
+  std::size_t history = 0;    // steps between rows of history.csv (0: none)
+  std::size_t checkpoint = 0; // steps between checkpoints, DIR/checkpoint (0: none)
   bool csv = true, vtk = true, lammps = false;
 };
 
@@ -259,14 +264,25 @@ inline dembreak::host::motion read_motion(const json_object& m) {
 
 namespace detail {
 [[nodiscard]] inline scenario read_checked(const std::filesystem::path& file,
-                                           const std::vector<std::string>& sets);
+                                           const nlohmann::json& j);
+}
+
+/// The scenario of JSON `j` (as load gives it), its paths relative to `file`'s directory, which
+/// names it in errors (minidem resume: the scenario kept in a checkpoint).
+[[nodiscard]] inline scenario from_json(const std::filesystem::path& file,
+                                        const nlohmann::json& j) {
+  try {
+    return detail::read_checked(file, j);
+  } catch (const std::bad_alloc&) {
+    throw dembreak::parse_error(file.string() + ": out of memory while reading the scenario");
+  }
 }
 
 /// Reads a scenario file, with `sets` applied first (see load). Errors name the file and key.
 [[nodiscard]] inline scenario read(const std::filesystem::path& file,
                                    const std::vector<std::string>& sets = {}) {
   try {
-    return detail::read_checked(file, sets);
+    return detail::read_checked(file, load(file, sets));
   } catch (const std::bad_alloc&) {
     throw dembreak::parse_error(file.string() + ": out of memory while reading the scenario");
   }
@@ -274,9 +290,8 @@ namespace detail {
 
 /// The scenario of `file` (read).
 [[nodiscard]] inline scenario detail::read_checked(const std::filesystem::path& file,
-                                                   const std::vector<std::string>& sets) {
+                                                   const nlohmann::json& j) {
   using namespace detail;
-  const auto j = load(file, sets);
   const std::string src = file.string();
   const auto dir = file.parent_path();
   const json_object top(j, src, "");
@@ -521,9 +536,10 @@ namespace detail {
 
   if (top.has("output")) {
     const auto o = top.object("output");
-    o.allow_only({"every", "csv", "vtk", "lammps_data", "history"});
+    o.allow_only({"every", "csv", "vtk", "lammps_data", "history", "checkpoint"});
     s.output.every = count(o, "every", 1e15, 0);
     s.output.history = count(o, "history", 1e15, 0);
+    s.output.checkpoint = count(o, "checkpoint", 1e15, 0);
     s.output.csv = flag(o, "csv", true);
     s.output.vtk = flag(o, "vtk", true);
     s.output.lammps = flag(o, "lammps_data", false);

@@ -25,8 +25,10 @@
 #include <cmath>
 #include <concepts>
 #include <cstdint>
+#include <istream>
 #include <limits>
 #include <mutex>
+#include <ostream>
 #include <span>
 #include <stdexcept>
 #include <string>
@@ -45,6 +47,7 @@
 #include "event_log.hpp"
 #include "families.hpp"
 #include "fracture_energy.hpp"
+#include "io/checkpoint.hpp"
 #include "mass_balance.hpp"
 #include "material.hpp"
 #include "model_options.hpp"
@@ -300,6 +303,191 @@ public:
     st.pending = false;
   }
 
+  /// Writes the state the model holds between steps (docs/checkpoint.md): the fingerprint of
+  /// its materials and options, the pending queue, the ledger, the fines bank, the event log not
+  /// yet taken and the time, bit-exact, in an io::checkpoint file of kind
+  /// "dembreak.breakage_model". Not saved, as the constructor rebuilds them from the same materials
+  /// and options: the family tables (from options.seed), the trigger's choice, the mass-balance
+  /// policy. The per-particle state (particle_state, with each particle's random-stream counter
+  /// `events`) is in the host's store: the host saves it (io::checkpoint::put). Call between steps.
+  void save_state(std::ostream& out) const {
+    namespace ck = io::checkpoint;
+    ck::file f;
+    ck::writer w;
+    w.value(fingerprint());
+    w.u64(materials_.size());
+    f.add("fingerprint", w);
+    w = {};
+    w.each(pending_, [](ck::writer& o, const pending_break& p) {
+      o.u64(p.uid);
+      o.u64(std::uint64_t(p.id));
+      for (const double x : {p.e_ef, p.absorbed, p.capacity, p.arriving, p.normal[0], p.normal[1],
+                             p.normal[2], p.deepest})
+        o.f64(x);
+      o.value(std::uint8_t(p.rule));
+    });
+    f.add("pending", w);
+    w = {};
+    for (const auto& sum : ledger_.sums())
+      for (const double x : sum.parts())
+        w.f64(x);
+    w.u64(ledger_.events());
+    f.add("ledger", w);
+    w = {};
+    w.u64(fines_.materials());
+    for (std::size_t m = 0; m < fines_.materials(); ++m) {
+      const auto mass = fines_.mass(m);
+      w.values(std::vector<double>(mass.begin(), mass.end()));
+    }
+    f.add("bank", w);
+    w = {};
+    w.each(log_.breakages, [](ck::writer& o, const breakage_record& b) {
+      o.u64(b.uid);
+      o.u64(b.material);
+      for (const double x : {b.size, b.mass, b.e_ef, b.t10, b.table_t10})
+        o.f64(x);
+      o.u64(b.family);
+      o.u64(b.fragments);
+      for (const double x : {b.mass_error, b.max_sibling_overlap, b.sibling_energy})
+        o.f64(x);
+      o.value(std::uint8_t(b.rule));
+      for (const double x : {b.time, b.absorbed, b.capacity})
+        o.f64(x);
+    });
+    w.each(log_.damages, [](ck::writer& o, const damage_record& d) {
+      o.u64(d.uid);
+      for (const double x : {d.ratio, d.damage, d.fracture_energy})
+        o.f64(x);
+    });
+    f.add("log", w);
+    w = {};
+    w.f64(time_);
+    f.add("time", w);
+    ck::write_file(out, "dembreak.breakage_model", f);
+  }
+
+  /// Restores what save_state wrote, from `in` (`source` names it in messages). The whole is read
+  /// and verified first — checksum, version, and the fingerprint of the materials and options,
+  /// which must be this model's — and only then swapped in: on any error (io::checkpoint's
+  /// parse_error naming the source and what is wrong) the model is unchanged.
+  void load_state(std::istream& in, const std::string& source = "checkpoint") {
+    namespace ck = io::checkpoint;
+    const auto f = ck::read_file(in, source, "dembreak.breakage_model");
+    auto r = f.section("fingerprint");
+    const auto print = r.value<std::uint32_t>();
+    const auto count = r.u64();
+    r.finish();
+    if (count != materials_.size() || print != fingerprint())
+      r.fail("written by a model of other materials or options (" + std::to_string(count) +
+             " materials, fingerprint " + std::to_string(print) + "; this model: " +
+             std::to_string(materials_.size()) + ", " + std::to_string(fingerprint()) + ")");
+    r = f.section("pending");
+    auto pending = r.each<pending_break>([](ck::reader& i) {
+      pending_break p{};
+      p.uid = i.u64();
+      p.id = static_cast<id_type>(i.u64());
+      p.e_ef = i.f64(), p.absorbed = i.f64(), p.capacity = i.f64(), p.arriving = i.f64();
+      p.normal = {i.f64(), i.f64(), i.f64()};
+      p.deepest = i.f64();
+      p.rule = rule_from(i);
+      return p;
+    });
+    r.finish();
+    r = f.section("ledger");
+    std::array<mass_balance::exact_sum, 4> sums;
+    for (auto& sum : sums) {
+      std::array<double, 2> parts{};
+      parts[0] = r.f64(), parts[1] = r.f64();
+      sum = mass_balance::exact_sum::from_parts(parts);
+    }
+    const auto ledger = mass_balance::ledger::from_sums(sums, r.u64());
+    r.finish();
+    r = f.section("bank");
+    if (r.u64() != fines_.materials())
+      r.fail("the fines bank has another number of materials");
+    auto fines = fines_;
+    for (std::size_t m = 0; m < fines.materials(); ++m) {
+      const auto mass = r.values<double>();
+      if (mass.size() != fines.mass(m).size())
+        r.fail("material " + std::to_string(m) + " has " + std::to_string(mass.size()) +
+               " classes, this model's bank " + std::to_string(fines.mass(m).size()));
+      fines.restore(m, mass);
+    }
+    r.finish();
+    r = f.section("log");
+    event_log log;
+    log.breakages = r.each<breakage_record>([](ck::reader& i) {
+      breakage_record b{};
+      b.uid = i.u64();
+      b.material = std::size_t(i.u64());
+      b.size = i.f64(), b.mass = i.f64(), b.e_ef = i.f64(), b.t10 = i.f64();
+      b.table_t10 = i.f64();
+      b.family = std::size_t(i.u64());
+      b.fragments = std::size_t(i.u64());
+      b.mass_error = i.f64(), b.max_sibling_overlap = i.f64(), b.sibling_energy = i.f64();
+      b.rule = rule_from(i);
+      b.time = i.f64(), b.absorbed = i.f64(), b.capacity = i.f64();
+      return b;
+    });
+    log.damages = r.each<damage_record>([](ck::reader& i) {
+      damage_record d{};
+      d.uid = i.u64();
+      d.ratio = i.f64(), d.damage = i.f64(), d.fracture_energy = i.f64();
+      return d;
+    });
+    r.finish();
+    r = f.section("time");
+    const double time = r.f64();
+    r.finish();
+    // Everything read: swap it in.
+    pending_ = std::move(pending);
+    ledger_ = ledger;
+    fines_ = std::move(fines);
+    log_ = std::move(log);
+    time_ = time;
+    plan_.clear();
+  }
+
+  /// A CRC-32 of what the materials and options make the model do: per material its name,
+  /// stiffness, Ef's distribution at four sizes, a damage, a t10 and a family drawn from its
+  /// table; the options the model reads at run time; the mass-balance choice if it has one.
+  [[nodiscard]] std::uint32_t fingerprint() const {
+    io::checkpoint::writer w;
+    for (const auto& mm : materials_) {
+      w.text(mm.parameters.name);
+      w.f64(mm.stiffness);
+      for (const double d : {1e-4, 1e-3, 1e-2, 1e-1}) {
+        const auto at = mm.fracture_energy.at(d);
+        w.f64(at.sample(0.1));
+        w.f64(at.sample(0.5));
+        w.f64(mm.t10.t10(100.0, at));
+      }
+      w.f64(mm.damage.solve(0.5));
+      random::stream rng(1, 1, 1);
+      const auto choice = mm.table.select(0.5 * mm.t10.max_t10(), rng);
+      w.f64(choice.set->t10());
+      w.u64(choice.family);
+      for (const auto c : choice.set->counts(choice.family))
+        w.u64(c);
+    }
+    const auto& o = options_;
+    w.u64(o.seed);
+    for (const double x : {o.min_size, o.sibling_coefficient, o.bank.top_size, o.families.ratio})
+      w.f64(x);
+    w.u64(std::uint64_t(o.bank.classes));
+    for (const bool b : {o.sibling_energy_breaks, o.damage_under_compression, o.log_events})
+      w.boolean(b);
+    w.u64(std::uint64_t(o.compression_trigger));
+    if constexpr (requires(const mass_balance_type& m) {
+                    m.choice;
+                    m.keep_surplus;
+                  }) {
+      w.u64(std::uint64_t(mass_balance_.choice));
+      w.boolean(mass_balance_.keep_surplus);
+    }
+    return io::checkpoint::crc32(w.bytes());
+  }
+
   [[nodiscard]] std::size_t pending() const noexcept { return pending_.size(); }
   [[nodiscard]] const mass_balance::ledger& ledger() const noexcept { return ledger_; }
   [[nodiscard]] const mass_balance::bank& fines() const noexcept { return fines_; }
@@ -467,6 +655,13 @@ private:
       st.credit = 0.0; // spent: it was part of the capacity
     pending_.push_back({st.uid, id, e_ef, absorbed, capacity, arriving, normal, rule,
                         -std::numeric_limits<double>::infinity()});
+  }
+
+  static breakage_rule rule_from(io::checkpoint::reader& r) {
+    const auto v = r.value<std::uint8_t>();
+    if (v > std::uint8_t(breakage_rule::compression))
+      r.fail("a breakage rule of " + std::to_string(v));
+    return breakage_rule(v);
   }
 
   /// Energy (J) reaching a particle, less what its credit still covers (the credit shrinks by it).

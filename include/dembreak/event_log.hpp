@@ -45,8 +45,24 @@ struct event_log {
   std::vector<damage_record> damages;
 
   void write_breakages_csv(std::ostream& out) const {
+    write_breakages_header(out);
+    write_breakages_rows(out);
+  }
+  void write_damages_csv(std::ostream& out) const {
+    write_damages_header(out);
+    write_damages_rows(out);
+  }
+
+  // The header and the rows apart, for a host that appends the records as it takes them
+  // (breakage_model::take_log) instead of keeping them all.
+  static void write_breakages_header(std::ostream& out) {
     out << "uid,material,size,mass,e_ef,t10,table_t10,family,fragments,mass_error,"
            "max_sibling_overlap,sibling_energy,rule,time,e_absorbed,capacity\n";
+  }
+  static void write_damages_header(std::ostream& out) {
+    out << "uid,ratio,damage,fracture_energy\n";
+  }
+  void write_breakages_rows(std::ostream& out) const {
     out.precision(17);
     for (const auto& b : breakages)
       out << b.uid << ',' << b.material << ',' << b.size << ',' << b.mass << ',' << b.e_ef << ','
@@ -55,8 +71,7 @@ struct event_log {
           << (b.rule == breakage_rule::impact ? "impact" : "compression") << ',' << b.time << ','
           << b.absorbed << ',' << b.capacity << '\n';
   }
-  void write_damages_csv(std::ostream& out) const {
-    out << "uid,ratio,damage,fracture_energy\n";
+  void write_damages_rows(std::ostream& out) const {
     out.precision(17);
     for (const auto& d : damages)
       out << d.uid << ',' << d.ratio << ',' << d.damage << ',' << d.fracture_energy << '\n';

@@ -11,6 +11,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <concepts>
 #include <cstdint>
@@ -34,6 +35,13 @@ public:
     sum_ = t;
   }
   [[nodiscard]] double value() const noexcept { return sum_ + compensation_; }
+  /// The running sum and its compensation, bit for bit (for a checkpoint), and back.
+  [[nodiscard]] std::array<double, 2> parts() const noexcept { return {sum_, compensation_}; }
+  static exact_sum from_parts(const std::array<double, 2>& p) noexcept {
+    exact_sum s;
+    s.sum_ = p[0], s.compensation_ = p[1];
+    return s;
+  }
 
 private:
   double sum_ = 0.0;
@@ -67,6 +75,16 @@ public:
     return {parent_.value(), fragments_.value(), banked_.value(), lost_.value()};
   }
   [[nodiscard]] std::uint64_t events() const noexcept { return events_; }
+  /// The sums of parent, fragments, banked, lost (for a checkpoint), and a ledger from them.
+  [[nodiscard]] std::array<exact_sum, 4> sums() const noexcept {
+    return {parent_, fragments_, banked_, lost_};
+  }
+  static ledger from_sums(const std::array<exact_sum, 4>& s, std::uint64_t events) noexcept {
+    ledger l;
+    l.parent_ = s[0], l.fragments_ = s[1], l.banked_ = s[2], l.lost_ = s[3];
+    l.events_ = events;
+    return l;
+  }
 
 private:
   exact_sum parent_, fragments_, banked_, lost_;
