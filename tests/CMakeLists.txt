@@ -139,6 +139,11 @@ if(DEMBREAK_BUILD_EXAMPLES)
     COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/minidem/cli.sh" $<TARGET_FILE:minidem>
       "${PROJECT_SOURCE_DIR}")
   set_tests_properties(minidem.cli PROPERTIES LABELS minidem)
+  # minidem resume: split runs and a SIGKILLed one give the same files (tests/minidem/resume.sh).
+  add_test(NAME minidem.resume
+    COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/minidem/resume.sh" $<TARGET_FILE:minidem>
+      "${PROJECT_SOURCE_DIR}")
+  set_tests_properties(minidem.resume PROPERTIES LABELS minidem)
 endif()
 
 # --- host kit tests: tests/host/<name>.cpp, label "host" (Release ctest only) -----------------
