@@ -21,7 +21,7 @@ find_package(nlohmann_json 3 REQUIRED)
 
 foreach(name IN ITEMS material fracture_energy energy_split damage t10 appearance random families
     concepts breakage_model packing
-    mass_balance io_options io_readers roles no_mass_made)
+    mass_balance io_options io_readers roles no_mass_made checkpoint)
   dembreak_add_unit_test(${name})
 endforeach()
 # GCC 12's false -Wrestrict in std::string's operator+ (bug 105329), as for minidem_engine.
