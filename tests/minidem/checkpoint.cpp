@@ -66,16 +66,6 @@ void run_to_end(engine& e, const scenario::scenario& s) {
     e.step();
 }
 
-/// The message of what f throws (empty if nothing).
-template <class F> std::string error_of(const F& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return {};
-}
-
 } // namespace
 
 TEST_CASE("a run split at awkward steps continues bit-identically, on 1 and 2 threads") {
@@ -138,33 +128,32 @@ TEST_CASE("truncated, corrupted, foreign and wrong-material checkpoints are refu
     for (const std::size_t keep :
          {std::size_t(0), std::size_t(5), std::size_t(20), bytes.size() / 2, bytes.size() - 1}) {
       CAPTURE(keep);
-      const auto message = error_of([&] { (void)file_of(bytes.substr(0, keep), "cut.ckpt"); });
-      CHECK(message.find("cut.ckpt: not a valid checkpoint: truncated") != std::string::npos);
+      CHECK_THROWS_WITH((void)file_of(bytes.substr(0, keep), "cut.ckpt"),
+                        doctest::Contains("cut.ckpt: not a valid checkpoint: truncated"));
     }
   }
   SUBCASE("a bit flipped in the payload") {
     for (const std::size_t at : {bytes.size() / 3, bytes.size() - 1}) {
       auto bad = bytes;
       bad[at] = char(bad[at] ^ 0x10);
-      CHECK(error_of([&] { (void)file_of(bad, "flip.ckpt"); }) ==
-            "flip.ckpt: not a valid checkpoint: checksum mismatch (the file is corrupted)");
+      CHECK_THROWS_WITH(
+          (void)file_of(bad, "flip.ckpt"),
+          "flip.ckpt: not a valid checkpoint: checksum mismatch (the file is corrupted)");
     }
   }
   SUBCASE("another format version, magic or writer") {
     auto bad = bytes;
     bad[8] = char(bad[8] + 1); // the version's low byte (little-endian machines)
-    CHECK(error_of([&] { (void)file_of(bad, "v.ckpt"); })
-              .find("v.ckpt: not a valid checkpoint: "
-                    "format version 2") == 0);
+    CHECK_THROWS_WITH((void)file_of(bad, "v.ckpt"),
+                      "v.ckpt: not a valid checkpoint: format version 2, this program reads "
+                      "version 1");
     bad = bytes;
     bad[0] = 'X';
-    CHECK(error_of([&] { (void)file_of(bad, "m.ckpt"); }).find("no checkpoint magic") !=
-          std::string::npos);
+    CHECK_THROWS_WITH((void)file_of(bad, "m.ckpt"), doctest::Contains("no checkpoint magic"));
     std::istringstream in(bytes);
-    CHECK(error_of([&] {
-            (void)ck::read_file(in, "k.ckpt", "minidem 9.9.9");
-          }).find("written by '" + checkpoint_kind() + "', expected 'minidem 9.9.9'") !=
-          std::string::npos);
+    const auto expected = "written by '" + checkpoint_kind() + "', expected 'minidem 9.9.9'";
+    CHECK_THROWS_WITH((void)ck::read_file(in, "k.ckpt", "minidem 9.9.9"),
+                      doctest::Contains(expected.c_str()));
   }
   SUBCASE("another material or model: refused, the engine's model unchanged") {
     for (const std::string set : {"/breakage/seed=2", "/breakage/mass_balance=\"to_finest\""}) {
@@ -175,10 +164,9 @@ TEST_CASE("truncated, corrupted, foreign and wrong-material checkpoints are refu
         b.step();
       std::ostringstream before;
       b.model()->save_state(before);
-      const auto message =
-          error_of([&] { checkpoint_access::restore(file_of(bytes, "o.ckpt"), b); });
-      CHECK(message.find("o.ckpt: section 'model': section 'fingerprint': written by a model of "
-                         "other materials or options") == 0);
+      CHECK_THROWS_WITH(checkpoint_access::restore(file_of(bytes, "o.ckpt"), b),
+                        doctest::Contains("o.ckpt: section 'model': section 'fingerprint': "
+                                          "written by a model of other materials or options"));
       std::ostringstream after;
       b.model()->save_state(after);
       CHECK(before.str() == after.str());
