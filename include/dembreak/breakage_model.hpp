@@ -450,7 +450,8 @@ public:
 
   /// A CRC-32 of what the materials and options make the model do: per material its name,
   /// stiffness, Ef's distribution at four sizes, a damage, a t10 and a family drawn from its
-  /// table; the options the model reads at run time; the mass-balance choice if it has one.
+  /// table; the energy split and the packing for fixed inputs; the options the model reads at
+  /// run time; the mass-balance choice if it has one.
   [[nodiscard]] std::uint32_t fingerprint() const {
     io::checkpoint::writer w;
     for (const auto& mm : materials_) {
@@ -470,6 +471,20 @@ public:
       for (const auto c : choice.set->counts(choice.family))
         w.u64(c);
     }
+    // The energy split and the packing, by what they give for fixed inputs.
+    const double factor =
+        split_.factor(materials_[0].stiffness, {.stiffness = 2e11, .same_material = false});
+    w.f64(factor);
+    w.f64(split_.e_ef(factor, 1.0, 0.5));
+    w.boolean(split_.ignored(1e-6, 1e-6));
+    const std::array<double, 3> radii{0.5, 0.3, 0.3};
+    std::array<Eigen::Vector3d, 3> centres;
+    random::stream rng(1, 2, 3);
+    packer_.place(Eigen::Vector3d::Zero(), 1.0, Eigen::Vector3d(0.0, 0.0, 1.0), radii, rng,
+                  centres);
+    for (const auto& c : centres)
+      for (int k = 0; k < 3; ++k)
+        w.f64(c[k]);
     const auto& o = options_;
     w.u64(o.seed);
     for (const double x : {o.min_size, o.sibling_coefficient, o.bank.top_size, o.families.ratio})
