@@ -21,7 +21,7 @@ find_package(nlohmann_json 3 REQUIRED)
 
 foreach(name IN ITEMS material fracture_energy energy_split damage t10 appearance random families
     concepts breakage_model packing
-    mass_balance io_options io_readers roles no_mass_made)
+    mass_balance io_options io_readers roles no_mass_made checkpoint)
   dembreak_add_unit_test(${name})
 endforeach()
 # GCC 12's false -Wrestrict in std::string's operator+ (bug 105329), as for minidem_engine.
@@ -125,7 +125,7 @@ endif()
 # minidem_engine (examples/CMakeLists.txt, added after tests/) gives the engine's include path,
 # OpenMP and compiler options.
 if(DEMBREAK_BUILD_EXAMPLES)
-  foreach(name IN ITEMS balance contact_law engine scenario mesh)
+  foreach(name IN ITEMS balance contact_law engine scenario mesh checkpoint)
     add_executable(test_minidem_${name} minidem/${name}.cpp)
     target_compile_definitions(test_minidem_${name} PRIVATE
       MINIDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -139,6 +139,11 @@ if(DEMBREAK_BUILD_EXAMPLES)
     COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/minidem/cli.sh" $<TARGET_FILE:minidem>
       "${PROJECT_SOURCE_DIR}")
   set_tests_properties(minidem.cli PROPERTIES LABELS minidem)
+  # minidem resume: split runs and a SIGKILLed one give the same files (tests/minidem/resume.sh).
+  add_test(NAME minidem.resume
+    COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/minidem/resume.sh" $<TARGET_FILE:minidem>
+      "${PROJECT_SOURCE_DIR}")
+  set_tests_properties(minidem.resume PROPERTIES LABELS minidem)
 endif()
 
 # --- host kit tests: tests/host/<name>.cpp, label "host" (Release ctest only) -----------------
