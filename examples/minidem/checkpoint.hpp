@@ -102,8 +102,6 @@ template <class A, class B> void put(ck::writer& w, const std::pair<A, B>& x);
 template <class A, class B> void get(ck::reader& r, std::pair<A, B>& x);
 inline void put(ck::writer& w, const contact_law::history& x);
 inline void get(ck::reader& r, contact_law::history& x);
-inline void put(ck::writer& w, const dembreak::compression::approach& x);
-inline void get(ck::reader& r, dembreak::compression::approach& x);
 // Structs, by a list of their fields (fields_of below).
 template <class T>
 requires requires(saver& s, T& x) {
@@ -182,9 +180,6 @@ template <class Io, class H> void history_fields(Io& io, H& x) {
   io(x.tangential_displacement, x.e_norm, x.e_tang, x.overlap, x.baseline, x.normal_damping_force,
      x.tangential_force);
 }
-template <class Io, class A> void approach_fields(Io& io, A& x) {
-  io(x.mass, x.momentum, x.energy, x.backing);
-}
 inline void put(ck::writer& w, const contact_law::history& x) {
   saver s{w};
   history_fields(s, x);
@@ -192,14 +187,6 @@ inline void put(ck::writer& w, const contact_law::history& x) {
 inline void get(ck::reader& r, contact_law::history& x) {
   loader l{r};
   history_fields(l, x);
-}
-inline void put(ck::writer& w, const dembreak::compression::approach& x) {
-  saver s{w};
-  approach_fields(s, x);
-}
-inline void get(ck::reader& r, dembreak::compression::approach& x) {
-  loader l{r};
-  approach_fields(l, x);
 }
 template <class T>
 requires requires(saver& s, T& x) {
@@ -258,12 +245,13 @@ struct checkpoint_access {
   template <class Io, class E> static void engine_part(Io& io, E& e) {
     io(e.kind_, e.siblings_, e.pair_shares_, e.body_shares_, e.block_start_, e.block_of_,
        e.block_pairs_, e.cross_start_, e.cross_slot_, e.mesh_start_, e.mesh_near_,
-       e.compression_work_, e.approach_, e.body_pairs_, e.dissipated_, e.supplied_.kinetic,
-       e.supplied_.stored, e.supplied_.walls, e.supplied_.potential_in, e.supplied_.potential_out,
-       e.time_, e.dt_, e.set_up_, e.added_mass_, e.removed_mass_, e.steps_, e.broken_, e.next_uid_,
+       e.compression_work_, e.body_pairs_, e.dissipated_, e.supplied_.kinetic, e.supplied_.stored,
+       e.supplied_.walls, e.supplied_.potential_in, e.supplied_.potential_out, e.time_, e.dt_,
+       e.set_up_, e.added_mass_, e.removed_mass_, e.steps_, e.broken_, e.next_uid_,
        e.structure_changed_);
     length_only(io, e.cross_);      // zero between steps (finish_block clears each slot)
     length_only(io, e.body_force_); // of one step: read only for pairs it set in that step
+    length_only(io, e.closing_);    // of one step: phase 1 sets what phase 2 reads
   }
   /// A vector whose elements are all default values between steps or are set before they are
   /// read in the next: only its length.
