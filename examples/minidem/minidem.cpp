@@ -9,8 +9,12 @@
 // last), DIR/summary.json, with breakage DIR/breakages.csv, DIR/damages.csv and DIR/fines.csv
 // (the fines bank), with "cycles" DIR/cycles.csv (originals broken after each impact), with
 // output.history DIR/history.csv (particles, broken, forces on and travel of bodies), with walls
-// DIR/walls.csv (force, torque and power of each plane and mesh at each snapshot); optionally
+// DIR/walls.csv (force, torque and power of each plane and mesh at each snapshot), with a feed
+// DIR/feed.csv (each particle fed), with a discharge DIR/product.csv (each particle that left as
+// product, discharge.hpp) and the flow keys of summary.json; optionally
 // DIR/final.data (LAMMPS data, atom_style sphere). A progress line goes to stderr.
+#include "discharge.hpp"
+#include "feed.hpp"
 #include "lammps_data.hpp"
 #include "output.hpp"
 #include "scenario.hpp"
@@ -105,6 +109,32 @@ int run(const std::string& file, const std::filesystem::path& out, int threads,
         eng.relocate(id, init.position, init.velocity, init.angular_velocity);
   };
 
+  // Feed and discharge (feed.hpp, discharge.hpp), between steps.
+  std::optional<minidem::feed> feed;
+  std::optional<minidem::discharge> discharge;
+  std::ofstream fed, product;
+  minidem::flow_window window;
+  if (s.feed) {
+    feed.emplace(*s.feed, *s.materials[s.feed->material].density);
+    fed = minidem::output::open((out / "feed.csv").string());
+    minidem::feed::write_header(fed);
+    feed->insert(eng, std::cerr, &fed);
+  }
+  if (s.discharge) {
+    discharge.emplace(*s.discharge);
+    product = minidem::output::open((out / "product.csv").string());
+    minidem::discharge::write_header(product);
+    minidem::mark_window(window, eng, *discharge);
+  }
+  const auto flow = [&] {
+    if (discharge) {
+      discharge->remove(eng, product);
+      minidem::mark_window(window, eng, *discharge);
+    }
+    if (feed)
+      feed->insert(eng, std::cerr, &fed);
+  };
+
   eng.run(s.warmup); // untimed (benchmarks)
   const auto t0 = clock::now();
   auto last = t0;
@@ -116,6 +146,7 @@ int run(const std::string& file, const std::filesystem::path& out, int threads,
   for (std::size_t k = 0; (s.duration ? eng.time() < *s.duration : k < steps); ++k) {
     particle_steps += eng.store().count();
     eng.step();
+    flow();
     if (eng.steps() % check_every == 0)
       eng.check_energy();
     if (s.cycles > 0 && eng.time() >= double(cycle + 1) * s.cycle_period)
@@ -164,7 +195,23 @@ int run(const std::string& file, const std::filesystem::path& out, int threads,
     minidem::output::close(d, damages);
     minidem::output::write_fines_csv((out / "fines.csv").string(), m->fines(), eng.materials());
   }
-  const auto summary = minidem::output::summary(eng, start_count, wall, particle_steps);
+  auto summary = minidem::output::summary(eng, start_count, wall, particle_steps);
+  if (feed) {
+    minidem::output::close(fed, (out / "feed.csv").string());
+    summary["feed"] = {{"mass", feed->mass()},
+                       {"particles", feed->count()},
+                       {"waiting_steps", feed->waiting_steps()}};
+  }
+  if (discharge) {
+    minidem::output::close(product, (out / "product.csv").string());
+    minidem::add_flow_summary(summary, eng, *discharge, window);
+  }
+  if (const auto* m = eng.model()) {
+    std::size_t impact = 0, compression = 0;
+    for (const auto& b : m->log().breakages)
+      (b.rule == dembreak::breakage_rule::impact ? impact : compression) += 1;
+    summary["breakages_by_rule"] = {{"impact", impact}, {"compression", compression}};
+  }
   minidem::output::write_text((out / "summary.json").string(), summary.dump(2) + '\n');
   std::cout << summary.dump() << '\n' << std::flush;
   if (!std::cout)

@@ -47,6 +47,22 @@
 //                 {"type": "list", "particles": [{"position": [..], "radius": .., "velocity": [..],
 //                  "material": 0}]},
 //                 {"type": "lammps_data", "file": "bed.data", "material": 0}],
+//   "feed": {"rate": 0.5,                                       kg/s (feed.hpp)
+//            "classes": [{"lower": 0.025, "upper": 0.0315, "mass_fraction": 0.5}, ..],
+//                       diameters (m); mass fractions, normalised to sum 1
+//            | "sizes": [0.03, 0.04, ..],                       diameters taken in turn
+//            "within": "log" | "uniform",   sizes inside a class: uniform in log d (default) or d
+//            "box": {"min": [..], "max": [..]},             where particles enter (m), touching
+//                   nothing; when no room is left the feed waits and says so on stderr
+//            "velocity": [0, 0, 0], "material": 0, "seed": 1,
+//            "start": 0, "stop": 1e300 (s), "attempts": 100 (positions tried per step)},
+//            with "feed", "particles" may be absent or empty
+//   "discharge": {"box": {"min": [..], "max": [..]}            particles whose centre enters
+//                 | "below": {"point": [..], "normal": [..]},   the region leave as product
+//                 "measure_from": 0},   s: throughput, power and specific energy are measured
+//                 from then (discharge.hpp; product.csv, and in summary.json "throughput" t/h,
+//                 "power" W, "specific_energy" kWh/t, "product_p80" m, "window", and under
+//                 "mass": "feed", "product", "hold_up", "banked", "lost", "ledger_residual")
 //   "run": {"steps": 1000} | {"time": 0.01}, optional "warmup": 500 (untimed steps first),
 //   "cycles": {"count": 10, "period": 3e-4},  instead of "run": repeated impacts; at the end of
 //                  each period fragments are removed and the surviving original particles are
@@ -82,11 +98,14 @@
 #include <numbers>
 #include <optional>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include <unistd.h>
 
+#include "discharge.hpp"
 #include "engine.hpp"
+#include "feed.hpp"
 #include "lammps_data.hpp"
 
 namespace minidem::scenario {
@@ -126,6 +145,8 @@ struct scenario {
   dembreak::model_options model;
   dembreak::mass_balance::selectable mass_balance;
   vec3 box_lo = vec3::Zero(), box_hi = vec3::Zero(); // for LAMMPS output
+  std::optional<feed_options> feed;                  // feed.hpp
+  std::optional<discharge_options> discharge;        // discharge.hpp
 };
 
 namespace detail {
@@ -235,6 +256,97 @@ inline dembreak::host::motion read_motion(const json_object& m) {
   return out;
 }
 
+/// A box {"min": [..], "max": [..]} with min < max.
+inline std::pair<vec3, vec3> box(const json_object& o, std::string_view key) {
+  const auto b = o.object(key);
+  b.allow_only({"min", "max"});
+  const vec3 lo = vector3(b, "min"), hi = vector3(b, "max");
+  if (!(lo.array() < hi.array()).all())
+    o.fail(key, "a box with min < max on every axis");
+  return {lo, hi};
+}
+
+/// "feed" and "discharge" (see the top of this header).
+inline void read_flow(const json_object& top, const std::string& src, scenario& s) {
+  const double nm = double(s.materials.size()) - 1.0;
+  if (top.has("feed")) {
+    const auto f = top.object("feed");
+    f.allow_only({"rate", "classes", "sizes", "within", "box", "velocity", "material", "seed",
+                  "start", "stop", "attempts"});
+    feed_options o;
+    o.rate = ranged(f, "rate", 0.0, huge, {}, true);
+    if (f.has("classes") == f.has("sizes"))
+      f.fail("classes", "either \"classes\" or \"sizes\"");
+    if (f.has("sizes")) {
+      for (const double d : f.array<double>("sizes"))
+        if (!(d > 0.0 && d <= coordinate_limit))
+          f.fail("sizes", "diameters > 0 (m), got " + shown(d));
+        else
+          o.sizes.push_back(d);
+      if (o.sizes.empty())
+        f.fail("sizes", "a non-empty array of diameters (m)");
+    } else {
+      const auto& list = f.member("classes");
+      if (!list.is_array() || list.empty())
+        f.fail("classes", "a non-empty array of {\"lower\", \"upper\", \"mass_fraction\"}");
+      double total = 0.0;
+      for (std::size_t k = 0; k < list.size(); ++k) {
+        const json_object c(list[k], src, "feed.classes[" + std::to_string(k) + "]");
+        c.allow_only({"lower", "upper", "mass_fraction"});
+        size_class sc;
+        sc.lower = ranged(c, "lower", 0.0, coordinate_limit, {}, true);
+        sc.upper = ranged(c, "upper", sc.lower, coordinate_limit, {}, true);
+        sc.mass_fraction = ranged(c, "mass_fraction", 0.0, 1.0);
+        total += sc.mass_fraction;
+        o.classes.push_back(sc);
+      }
+      if (!(total > 0.0))
+        f.fail("classes", "mass fractions that sum to more than 0");
+    }
+    const std::string within = f.has("within") ? f.string("within") : "log";
+    if (within != "log" && within != "uniform")
+      f.fail("within", "\"log\" or \"uniform\" (got '" + within + "')");
+    o.log_uniform = within == "log";
+    std::tie(o.lo, o.hi) = box(f, "box");
+    o.velocity = vector3(f, "velocity", vec3::Zero());
+    o.material = std::uint32_t(count(f, "material", nm, 0));
+    o.seed = count(f, "seed", 1e15, 1);
+    o.start = ranged(f, "start", 0.0, huge, 0.0);
+    o.stop = ranged(f, "stop", o.start, huge, huge);
+    o.attempts = count(f, "attempts", 1e9, 100);
+    if (o.attempts < 1)
+      f.fail("attempts", "a whole number >= 1");
+    double largest = 0.0;
+    for (const double d : o.sizes)
+      largest = std::max(largest, d);
+    for (const auto& c : o.classes)
+      largest = std::max(largest, c.upper);
+    if (!(largest < (o.hi - o.lo).minCoeff()))
+      f.fail("box", "a box wider than the largest size (" + shown(largest) + " m) on every axis");
+    s.feed = o;
+  }
+  if (top.has("discharge")) {
+    const auto d = top.object("discharge");
+    d.allow_only({"box", "below", "measure_from"});
+    discharge_options o;
+    if (d.has("box") == d.has("below"))
+      d.fail("box", "either \"box\" or \"below\"");
+    if (d.has("box")) {
+      std::tie(o.lo, o.hi) = box(d, "box");
+    } else {
+      const auto b = d.object("below");
+      b.allow_only({"point", "normal"});
+      o.below_plane = true;
+      o.point = vector3(b, "point");
+      o.normal = vector3(b, "normal");
+      if (!(o.normal.norm() > 0.0))
+        b.fail("normal", "a non-zero vector");
+    }
+    o.measure_from = ranged(d, "measure_from", 0.0, huge, 0.0);
+    s.discharge = o;
+  }
+}
+
 } // namespace detail
 
 /// The JSON of a scenario file after `sets` ("/json/pointer=VALUE", VALUE in JSON), each
@@ -281,7 +393,8 @@ namespace detail {
   const auto dir = file.parent_path();
   const json_object top(j, src, "");
   top.allow_only({"materials", "contact", "gravity", "time_step", "skin", "bounds", "walls",
-                  "impactors", "particles", "run", "cycles", "output", "breakage", "threads"});
+                  "impactors", "particles", "run", "cycles", "output", "breakage", "threads",
+                  "feed", "discharge"});
   scenario s;
 
   const auto& mats = top.member("materials");
@@ -367,9 +480,11 @@ namespace detail {
     s.bodies.push_back(b);
   }
 
-  const auto& sources = top.member("particles");
-  if (!sources.is_array() || sources.empty())
-    top.fail("particles", "a non-empty array of particle sources");
+  read_flow(top, src, s);
+  const nlohmann::json none = nlohmann::json::array();
+  const auto& sources = s.feed && !top.has("particles") ? none : top.member("particles");
+  if (!sources.is_array() || (sources.empty() && !s.feed))
+    top.fail("particles", "a non-empty array of particle sources (may be empty with a feed)");
   vec3 lo = vec3::Constant(huge), hi = vec3::Constant(-huge);
   bool have_box = false;
   for (std::size_t k = 0; k < sources.size(); ++k) {
