@@ -125,7 +125,7 @@ endif()
 # minidem_engine (examples/CMakeLists.txt, added after tests/) gives the engine's include path,
 # OpenMP and compiler options.
 if(DEMBREAK_BUILD_EXAMPLES)
-  foreach(name IN ITEMS balance contact_law engine scenario mesh)
+  foreach(name IN ITEMS balance contact_law engine scenario mesh flow)
     add_executable(test_minidem_${name} minidem/${name}.cpp)
     target_compile_definitions(test_minidem_${name} PRIVATE
       MINIDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -37,7 +37,7 @@ struct discharge_options {
 };
 
 /// The size (m) below which `fraction` of the mass passes: `sieve` holds (size, mass) points,
-/// each mass passing at its size and above.
+/// each mass passing at its size and above (the finest size passes its own mass at once).
 [[nodiscard]] inline double passing_size(std::vector<std::pair<double, double>> sieve,
                                          double fraction) {
   std::sort(sieve.begin(), sieve.end());
@@ -52,7 +52,8 @@ struct discharge_options {
       continue;
     const double f0 = below / total, f1 = (below + m) / total;
     if (f1 >= fraction)
-      return f0 >= fraction ? d : d_below + (d - d_below) * (fraction - f0) / (f1 - f0);
+      return f0 >= fraction || below == 0.0 ? d
+                                            : d_below + (d - d_below) * (fraction - f0) / (f1 - f0);
     below += m;
     d_below = d;
   }
