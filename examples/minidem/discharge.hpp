@@ -2,8 +2,9 @@
 // is a box, or the side of a plane opposite its normal ("below" it). Between steps each particle
 // whose centre is in the region is removed (engine::remove_particle: its contacts end through the
 // model) and recorded in product.csv: time, uid, origin (the uid of the fed or initial particle
-// it was broken from), material, size (diameter), mass. A particle queued for breakage leaves at
-// the next step, as its fragments. The mass ledger of a run with a discharge:
+// it was broken from), material (its index in the scenario), size (diameter), mass. A particle
+// queued for breakage leaves at the next step, as its fragments. The mass ledger of a run with a
+// discharge:
 //   added = product + hold-up (particles now) + banked fines + lost
 // where lost is what the model discarded plus what left otherwise (the bounds). The product's
 // size distribution counts the fines bank at its classes' upper edges (the fines are finer than
@@ -87,8 +88,8 @@ public:
       if (!p.alive[k] || p.state[k].pending || !inside(p.position[k]))
         continue;
       const double d = 2.0 * p.radius[k], m = p.mass[k];
-      csv << e.time() << ',' << p.state[k].uid << ',' << p.origin[k] << ','
-          << e.materials()[p.material[k]].name << ',' << d << ',' << m << '\n';
+      csv << e.time() << ',' << p.state[k].uid << ',' << p.origin[k] << ',' << p.material[k] << ','
+          << d << ',' << m << '\n';
       sieve_.emplace_back(d, m);
       mass_ += m;
       e.remove_particle(k);

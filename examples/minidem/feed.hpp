@@ -164,9 +164,8 @@ public:
         log << "minidem: feed: going on at t = " << e.time() << " s\n";
       waiting_ = false;
       if (csv)
-        *csv << e.time() << ',' << e.store().state[*id].uid << ','
-             << e.materials()[o_.material].name << ',' << next_diameter_ << ','
-             << e.store().mass[*id] << '\n';
+        *csv << e.time() << ',' << e.store().state[*id].uid << ',' << o_.material << ','
+             << next_diameter_ << ',' << e.store().mass[*id] << '\n';
       mass_ += e.store().mass[*id];
       ++count_;
       ++added;

@@ -8,6 +8,7 @@ draws their figures. Each run folder gets validation.json, a list of
   validate.py dwt RUN [RUN...]            IV.3.2: product size distribution vs III.6 + appearance
   validate.py bed_compression RUN         a confined bed under a piston (SPEC §10)
   validate.py slow_compression RUN [RUN...]  single particles between platens (SPEC §10)
+  validate.py jaw_crusher RUN [RUN]       the laboratory jaw crusher (docs/jaw_crusher.md)
 
 RUN is a folder written by `minidem run` (it holds scenario.json, the scenario as run). The exit
 status is 3 if a checked metric fails (other errors exit with 1 or 2). The theory is
@@ -63,7 +64,8 @@ def check(metric, value, bound, ok):
 
 def ledger_check(run):
     s = json.loads((run / "summary.json").read_text())["mass"]
-    error = abs(s["initial"] - s["particles"] - s["fines"] - s["lost"]) / s["initial"]
+    # A run with a discharge: lost excludes the product.
+    error = abs(s["initial"] - s["particles"] - s["fines"] - s["lost"] - s.get("product", 0.0)) / s["initial"]
     return check("mass ledger: |initial - particles - fines - lost| / initial", error, LEDGER,
                  error <= LEDGER)
 
@@ -464,10 +466,160 @@ def bed_compression(run):
     return ok
 
 
+BOND_WI = 13.13 * 1.10231  # kWh/t: copper ore, 13.13 kWh/short ton (Bond 1961, Table 1), metric
+BOND_FACTOR = 5.0  # the sanity band: W_sim within [W_Bond / 5, 5 W_Bond]
+OPEN_SIDE_TOLERANCE = 0.15  # relative: soft contacts let a sphere pass this much above the OSS
+STEADY = 0.10  # relative: throughput of the window's last half against its first half
+
+
+def mass_passing(points, sizes):
+    """Cumulative mass fraction passing each of `sizes` for (size, mass) points."""
+    d = np.array([p[0] for p in points])
+    m = np.array([p[1] for p in points])
+    order = np.argsort(d)
+    d, c = d[order], np.cumsum(m[order]) / m.sum()
+    return np.interp(sizes, d, c, left=0.0, right=1.0)
+
+
+def passing_size(points, fraction):
+    """As discharge.hpp's passing_size: linear between the cumulative points, the finest at once."""
+    points = sorted(p for p in points if p[1] > 0)
+    total = sum(m for _, m in points)
+    below, d_below = 0.0, 0.0
+    for d, m in points:
+        f0, f1 = below / total, (below + m) / total
+        if f1 >= fraction:
+            return d if f0 >= fraction or below == 0.0 else d_below + (d - d_below) * (fraction - f0) / (f1 - f0)
+        below, d_below = below + m, d
+    return points[-1][0]
+
+
+def jaw_settings(s):
+    """Closed- and open-side settings (m) of the jaw scenario: the swing jaw's bottom edge at x =
+    19 mm in its reference pose (examples/geometry/jaw_plates.py) swings ± L sin(amplitude) about
+    the pivot L above it; the fixed jaw is the plane walls[0]."""
+    fixed = s["walls"][0]["point"][0]
+    swing = next(w for w in s["walls"] if "mesh" in w)["motion"]
+    half_throw = swing["pivot"][2] * math.sin(swing["amplitude"])
+    mid = 0.019 - fixed
+    return mid - half_throw, mid + half_throw
+
+
+def jaw_run(run):
+    """The numbers of one jaw run (summary.json, product.csv, feed.csv, fines.csv, breakages.csv)."""
+    s = scenario(run)
+    summ = json.loads((run / "summary.json").read_text())
+    w = summ["window"]
+    product = [(float(r["time"]), float(r["size"]), float(r["mass"])) for r in rows(run / "product.csv")]
+    feed = [(float(r["size"]), float(r["mass"])) for r in rows(run / "feed.csv")]
+    fines = []
+    with open(run / "fines.csv") as f:  # material names may hold commas: the last two fields
+        next(f)
+        fines = [tuple(float(x) for x in line.rsplit(",", 2)[1:]) for line in f if line.strip()]
+    breaks = rows(run / "breakages.csv")
+    css, oss = jaw_settings(s)
+    return {"s": s, "summary": summ, "window": w, "product": product, "feed": feed,
+            "fines": [f for f in fines if f[1] > 0], "breaks": breaks, "css": css, "oss": oss}
+
+
+def jaw_crusher(runs):
+    """The laboratory jaw crusher (docs/jaw_crusher.md): the ledger; no product sphere above the
+    open-side setting (+ OPEN_SIDE_TOLERANCE: the soft contacts let a sphere squeeze through with
+    its overlaps at both plates); steady state (throughput in the window's halves within STEADY);
+    the walls' work against the energy the model says the broken particles absorbed (the rest
+    dissipated by damping and friction, reported); the specific energy against Bond's
+    W = 10 Wi (1/sqrt(P80) - 1/sqrt(F80)) within a factor BOND_FACTOR (a sanity band: Bond's
+    relation is empirical, for plant machines with their losses, and the DEM material has a
+    reduced stiffness); with a second RUN at a smaller closed-side setting: finer product and
+    lower throughput. Draws jaw_crusher.png in the first RUN."""
+    jaws = [jaw_run(r) for r in runs]
+    checks = []
+    for run, j in zip(runs, jaws):
+        tag = f"CSS {j['css'] * 1e3:.0f} mm"
+        summ, m, w = j["summary"], j["summary"]["mass"], j["window"]
+        residual = abs(m["feed"] - m["product"] - m["hold_up"] - m["banked"] - m["lost"]) / m["feed"]
+        checks.append(check(f"{tag}: ledger |feed - product - hold-up - banked - lost| / feed",
+                            residual, LEDGER, residual <= LEDGER))
+        largest = max(d for _, d, _ in j["product"])
+        bound = j["oss"] * (1 + OPEN_SIDE_TOLERANCE)
+        checks.append(check(f"{tag}: largest product sphere (m), bound OSS {j['oss']:.4f} m + "
+                            f"{OPEN_SIDE_TOLERANCE:.0%}", largest, bound, largest <= bound))
+        mid = 0.5 * (w["start"] + w["end"])
+        halves = []
+        for a, b in ((w["start"], mid), (mid, w["end"])):
+            halves.append(sum(mm for t, _, mm in j["product"] if a <= t < b) / (b - a))
+        steady = abs(halves[1] - halves[0]) / halves[0]
+        checks.append(check(f"{tag}: steady state |throughput last half / first half - 1| "
+                            "(product spheres)", steady, STEADY, steady <= STEADY))
+        work = sum(x["work"] for x in summ["walls"])
+        absorbed = sum(float(b["e_absorbed"]) for b in j["breaks"])
+        d = summ["dissipated_energy"]
+        checks.append(check(f"{tag}: breakage energy / walls' work (whole run)", absorbed / work, 1.0,
+                            0.0 < absorbed <= work))
+        checks.append(check(f"{tag}: damping (normal dissipation) / walls' work", d["normal"] / work,
+                            None, True))
+        checks.append(check(f"{tag}: friction (tangential dissipation) / walls' work",
+                            d["tangential"] / work, None, True))
+        in_window = sum(float(b["e_absorbed"]) for b in j["breaks"] if float(b["time"]) >= w["start"])
+        checks.append(check(f"{tag}: specific breakage energy in the window (kWh/t)",
+                            in_window / w["product"] / 3600.0, None, True))
+        for key, unit in (("throughput", "t/h"), ("power", "W"), ("specific_energy", "kWh/t"),
+                          ("product_p80", "m")):
+            checks.append(check(f"{tag}: {key} ({unit})", summ[key], None, True))
+        f80 = passing_size(j["feed"], 0.8)
+        p80 = summ["product_p80"]
+        bond = 10 * BOND_WI * (1 / math.sqrt(p80 * 1e6) - 1 / math.sqrt(f80 * 1e6))
+        ratio = summ["specific_energy"] / bond
+        checks.append(check(f"{tag}: specific energy / Bond's W (Wi {BOND_WI:.2f} kWh/t, F80 "
+                            f"{f80 * 1e3:.1f} mm, P80 {p80 * 1e3:.1f} mm, W {bond:.3f} kWh/t)",
+                            ratio, BOND_FACTOR, 1 / BOND_FACTOR <= ratio <= BOND_FACTOR))
+        checks.append(check(f"{tag}: hold-up (kg)", m["hold_up"], None, True))
+        checks.append(check(f"{tag}: breakages by compression",
+                            summ["breakages_by_rule"]["compression"], None, True))
+        checks.append(check(f"{tag}: breakages by impact", summ["breakages_by_rule"]["impact"], None,
+                            True))
+    if len(jaws) > 1:
+        a, b = sorted(jaws, key=lambda j: -j["css"])[:2]  # a: the wider setting
+        pa, pb = a["summary"]["product_p80"], b["summary"]["product_p80"]
+        ta, tb = a["summary"]["throughput"], b["summary"]["throughput"]
+        checks.append(check(f"P80 at CSS {b['css'] * 1e3:.0f} mm / at {a['css'] * 1e3:.0f} mm",
+                            pb / pa, 1.0, pb < pa))
+        checks.append(check(f"throughput at CSS {b['css'] * 1e3:.0f} mm / at {a['css'] * 1e3:.0f} mm",
+                            tb / ta, 1.0, tb < ta))
+    jaw_figure(runs[0], jaws)
+    return finish(runs[0], checks)
+
+
+def jaw_figure(run, jaws):
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4.2))
+    sizes = np.geomspace(1e-3, 0.06, 200)
+    for j in jaws:
+        tag = f"CSS {j['css'] * 1e3:.0f} mm"
+        prod = [(d, mm) for _, d, mm in j["product"]] + j["fines"]
+        a1.plot(sizes * 1e3, 100 * mass_passing(prod, sizes), label=f"product, {tag}")
+    a1.plot(sizes * 1e3, 100 * mass_passing(jaws[0]["feed"], sizes), "k--", label="feed")
+    a1.axhline(80, color="0.7", lw=0.8)
+    a1.set(xscale="log", xlabel="size (mm)", ylabel="cumulative passing (%)",
+           title="feed and product (fines bank included)")
+    a1.legend()
+    walls = [x for x in rows(run / "walls.csv") if x["name"] == "swing jaw"]
+    t = np.array([float(x["time"]) for x in walls])
+    p = np.array([float(x["power"]) for x in walls])
+    a2.plot(t, p, lw=0.5, color="0.6", label="swing jaw, per snapshot")
+    period = 1.0 / next(w for w in jaws[0]["s"]["walls"] if "mesh" in w)["motion"]["frequency"]
+    n = max(1, int(round(period / np.median(np.diff(t)))))
+    a2.plot(t[n - 1:], np.convolve(p, np.ones(n) / n, mode="valid"), "C0", label="mean over a stroke")
+    a2.axvline(jaws[0]["window"]["start"], color="k", ls=":", label="window start")
+    a2.set(xlabel="time (s)", ylabel="power (W)", title=f"power draw, CSS {jaws[0]['css'] * 1e3:.0f} mm")
+    a2.legend()
+    fig.tight_layout()
+    fig.savefig(run / "jaw_crusher.png", dpi=110)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
     ap.add_argument("case", choices=["fracture_energy", "pellet_drops", "dwt", "bed_compression",
-                                     "slow_compression"])
+                                     "slow_compression", "jaw_crusher"])
     ap.add_argument("runs", nargs="+", type=Path)
     ap.add_argument("--band", action="store_true",
                     help="dwt: bound each sieve by max(3 points, 3 standard errors over the particles)")
@@ -477,7 +629,7 @@ def main():
         ok = all([case(r) for r in a.runs])
     else:
         ok = {"pellet_drops": pellet_drops, "dwt": lambda r: dwt(r, a.band),
-              "slow_compression": slow_compression}[a.case](a.runs)
+              "slow_compression": slow_compression, "jaw_crusher": jaw_crusher}[a.case](a.runs)
     sys.exit(0 if ok else 3)
 
 
