@@ -140,7 +140,7 @@ if(DEMBREAK_BUILD_TESTS)
     FIXTURES_REQUIRED "validation_pellet_drops_8m;validation_pellet_drops_4m2")
   # The laboratory jaw crusher (docs/jaw_crusher.md), shortened, at its closed-side setting of
   # 15 mm and at 10 mm (the fixed jaw 5 mm closer).
-  set(jaw_short --set "/run/time=5" --set "/discharge/measure_from=2.5")
+  set(jaw_short --set "/run/time=10")
   dembreak_validation_run(jaw_crusher jaw_crusher ${jaw_short})
   dembreak_validation_run(jaw_crusher_css10 jaw_crusher ${jaw_short}
     --set "/walls/0/point=[0.005,0,0]")

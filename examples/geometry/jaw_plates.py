@@ -7,11 +7,11 @@ Coordinates: x across the chamber (the fixed jaw is the plane x = 0 of the scena
 plates' width (side walls at y = 0 and y = 150, the plate reaches 5 mm beyond them), z up (the
 bottom of the plates at z = 0). The plate runs from x = 19 mm at z = 0 (the mid-stroke setting:
 closed side 15 mm, open side 23 mm for the scenario's 8 mm throw) to x = 100 mm at z = 180 mm (the
-100 mm gape); the hopper plate from there up to z = 300 mm.
+100 mm gape); the hopper plate from there up to z = 450 mm.
 """
 from pathlib import Path
 
-BOTTOM_X, TOP_X, HEIGHT, HOPPER_TOP = 19.0, 100.0, 180.0, 300.0
+BOTTOM_X, TOP_X, HEIGHT, HOPPER_TOP = 19.0, 100.0, 180.0, 450.0
 Y0, Y1 = -5.0, 155.0
 
 

@@ -175,6 +175,10 @@ inline void add_flow_summary(nlohmann::json& s, const engine& e, const discharge
   }
   s["product_p80"] = passing_size(std::move(sieve), 0.8);
   s["product_count"] = d.count();
+  // J: what the particles were given (engine::supplied_energy) and what is left of it now.
+  s["energy"] = {{"supplied", e.supplied_energy()},
+                 {"stored", e.stored_energy()},
+                 {"kinetic", e.kinetic_energy()}};
 }
 
 } // namespace minidem

@@ -468,7 +468,8 @@ def bed_compression(run):
 
 BOND_WI = 13.13 * 1.10231  # kWh/t: copper ore, 13.13 kWh/short ton (Bond 1961, Table 1), metric
 BOND_FACTOR = 5.0  # the sanity band: W_sim within [W_Bond / 5, 5 W_Bond]
-OPEN_SIDE_TOLERANCE = 0.15  # relative: soft contacts let a sphere pass this much above the OSS
+OPEN_SIDE_TOLERANCE = 0.25  # relative: the soft contact (E = 1e8 Pa) lets an unbroken sphere pass
+# squeezed, about 2 mm of overlap at each plate under 1 kN (Hertz), a quarter of the OSS
 STEADY = 0.10  # relative: throughput of the window's last half against its first half
 
 
@@ -526,8 +527,9 @@ def jaw_crusher(runs):
     """The laboratory jaw crusher (docs/jaw_crusher.md): the ledger; no product sphere above the
     open-side setting (+ OPEN_SIDE_TOLERANCE: the soft contacts let a sphere squeeze through with
     its overlaps at both plates); steady state (throughput in the window's halves within STEADY);
-    the walls' work against the energy the model says the broken particles absorbed (the rest
-    dissipated by damping and friction, reported); the specific energy against Bond's
+    the energy balance and the walls' work split into damping, friction and the rest (released
+    when broken particles' contacts end, and carried out), with the model's breakage energy
+    (reported); the specific energy against Bond's
     W = 10 Wi (1/sqrt(P80) - 1/sqrt(F80)) within a factor BOND_FACTOR (a sanity band: Bond's
     relation is empirical, for plant machines with their losses, and the DEM material has a
     reduced stiffness); with a second RUN at a smaller closed-side setting: finer product and
@@ -552,14 +554,17 @@ def jaw_crusher(runs):
         checks.append(check(f"{tag}: steady state |throughput last half / first half - 1| "
                             "(product spheres)", steady, STEADY, steady <= STEADY))
         work = sum(x["work"] for x in summ["walls"])
+        d, en = summ["dissipated_energy"], summ["energy"]
+        left = en["supplied"] - d["normal"] - d["tangential"] - en["kinetic"] - en["stored"]
+        checks.append(check(f"{tag}: energy balance: (supplied - dissipated - kinetic - stored) / "
+                            "supplied >= 0", left / en["supplied"], 0.0, left >= 0.0))
+        for name, value in (("damping (normal dissipation)", d["normal"]),
+                            ("friction (tangential dissipation)", d["tangential"]),
+                            ("released at breakage and carried out (the rest)", left)):
+            checks.append(check(f"{tag}: {name} / walls' work", value / work, None, True))
         absorbed = sum(float(b["e_absorbed"]) for b in j["breaks"])
-        d = summ["dissipated_energy"]
-        checks.append(check(f"{tag}: breakage energy / walls' work (whole run)", absorbed / work, 1.0,
-                            0.0 < absorbed <= work))
-        checks.append(check(f"{tag}: damping (normal dissipation) / walls' work", d["normal"] / work,
-                            None, True))
-        checks.append(check(f"{tag}: friction (tangential dissipation) / walls' work",
-                            d["tangential"] / work, None, True))
+        checks.append(check(f"{tag}: the model's breakage energy (sum of E_comp at breakage) / "
+                            "walls' work", absorbed / work, None, True))
         in_window = sum(float(b["e_absorbed"]) for b in j["breaks"] if float(b["time"]) >= w["start"])
         checks.append(check(f"{tag}: specific breakage energy in the window (kWh/t)",
                             in_window / w["product"] / 3600.0, None, True))
