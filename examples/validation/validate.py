@@ -558,9 +558,10 @@ def jaw_crusher(runs):
         left = en["supplied"] - d["normal"] - d["tangential"] - en["kinetic"] - en["stored"]
         checks.append(check(f"{tag}: energy balance: (supplied - dissipated - kinetic - stored) / "
                             "supplied >= 0", left / en["supplied"], 0.0, left >= 0.0))
+        rest = work - d["normal"] - d["tangential"]
         for name, value in (("damping (normal dissipation)", d["normal"]),
                             ("friction (tangential dissipation)", d["tangential"]),
-                            ("released at breakage and carried out (the rest)", left)):
+                            ("the rest: released at breakage, carried out", rest)):
             checks.append(check(f"{tag}: {name} / walls' work", value / work, None, True))
         absorbed = sum(float(b["e_absorbed"]) for b in j["breaks"])
         checks.append(check(f"{tag}: the model's breakage energy (sum of E_comp at breakage) / "
