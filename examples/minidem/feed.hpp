@@ -50,7 +50,7 @@ struct feed_options {
 /// The diameters of a feed, drawn in turn (see the top of this header).
 class feed_sizes {
 public:
-  feed_sizes(const feed_options& o) : o_(o), rng_(o.seed, stream_uid, 0) {
+  explicit feed_sizes(const feed_options& o) : o_(o), rng_(o.seed, stream_uid, 0) {
     if (o_.sizes.empty() == o_.classes.empty())
       throw dembreak::invalid_parameter("feed: give either classes or sizes, not both or neither");
     for (const double d : o_.sizes)

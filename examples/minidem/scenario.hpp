@@ -613,6 +613,10 @@ namespace detail {
       lo = lo.cwiseMin(p.position - vec3::Constant(p.radius));
       hi = hi.cwiseMax(p.position + vec3::Constant(p.radius));
     }
+  if (!have_box && s.feed) { // the particles to come
+    lo = lo.cwiseMin(s.feed->lo);
+    hi = hi.cwiseMax(s.feed->hi);
+  }
   s.box_lo = lo;
   s.box_hi = hi;
 
