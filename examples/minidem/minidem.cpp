@@ -10,13 +10,16 @@
 // last), DIR/summary.json, with breakage DIR/breakages.csv, DIR/damages.csv and DIR/fines.csv
 // (the fines bank), with "cycles" DIR/cycles.csv (originals broken after each impact), with
 // output.history DIR/history.csv (particles, broken, forces on and travel of bodies), with walls
-// DIR/walls.csv (force, torque and power of each plane and mesh at each snapshot); optionally
-// DIR/final.data (LAMMPS data, atom_style sphere); with output.checkpoint DIR/checkpoint
-// (checkpoint.hpp), from which `resume` continues the run into DIR2 with the same results: the
-// files written as the run goes are DIR's cut at the checkpoint, continued. The event log is
-// appended to breakages.csv and damages.csv at each energy check and checkpoint. A progress line
-// goes to stderr.
+// DIR/walls.csv (force, torque and power of each plane and mesh at each snapshot), with a feed
+// DIR/feed.csv (each particle fed), with a discharge DIR/product.csv (each particle that left as
+// product, discharge.hpp) and the flow keys of summary.json; optionally DIR/final.data (LAMMPS
+// data, atom_style sphere); with output.checkpoint DIR/checkpoint (checkpoint.hpp), from which
+// `resume` continues the run into DIR2 with the same results: the files written as the run goes
+// are DIR's cut at the checkpoint, continued. The event log is appended to breakages.csv and
+// damages.csv at each energy check and checkpoint. A progress line goes to stderr.
 #include "checkpoint.hpp"
+#include "discharge.hpp"
+#include "feed.hpp"
 #include "lammps_data.hpp"
 #include "output.hpp"
 #include "scenario.hpp"
@@ -173,6 +176,9 @@ int execute(minidem::run_state& run, const fs::path& out,
   const auto flush = [&] {
     if (breakages) {
       const auto log = eng.take_log();
+      for (const auto& b : log.breakages)
+        ++(b.rule == dembreak::breakage_rule::impact ? run.impact_breakages
+                                                     : run.compression_breakages);
       log.write_breakages_rows(*breakages);
       log.write_damages_rows(*damages);
     }
@@ -206,6 +212,31 @@ int execute(minidem::run_state& run, const fs::path& out,
     minidem::write_checkpoint(out, eng, run);
   };
 
+  // Feed and discharge (feed.hpp, discharge.hpp), between steps; the checkpoint does not carry
+  // them (scenario.hpp refuses output.checkpoint with either).
+  std::optional<minidem::feed> feed;
+  std::optional<minidem::discharge> discharge;
+  std::ofstream *fed = nullptr, *product = nullptr;
+  minidem::flow_window window;
+  if (s.feed) {
+    feed.emplace(*s.feed, *s.materials[s.feed->material].density);
+    fed = &open("feed.csv", minidem::feed::write_header);
+    feed->insert(eng, std::cerr, fed);
+  }
+  if (s.discharge) {
+    discharge.emplace(*s.discharge);
+    product = &open("product.csv", minidem::discharge::write_header);
+    minidem::mark_window(window, eng, *discharge);
+  }
+  const auto flow = [&] {
+    if (discharge) {
+      discharge->remove(eng, *product);
+      minidem::mark_window(window, eng, *discharge);
+    }
+    if (feed)
+      feed->insert(eng, std::cerr, fed);
+  };
+
   if (!from)
     eng.run(s.warmup); // untimed (benchmarks)
   const auto t0 = clock::now();
@@ -219,6 +250,7 @@ int execute(minidem::run_state& run, const fs::path& out,
   for (std::size_t k = run.next; (s.duration ? eng.time() < *s.duration : k < steps); ++k) {
     run.particle_steps += eng.store().count();
     eng.step();
+    flow();
     if (eng.steps() % check_every == 0) {
       eng.check_energy();
       flush();
@@ -262,7 +294,16 @@ int execute(minidem::run_state& run, const fs::path& out,
     minidem::output::close(st.out, (out / st.name).string());
   if (const auto* m = eng.model())
     minidem::output::write_fines_csv((out / "fines.csv").string(), m->fines(), eng.materials());
-  const auto summary = minidem::output::summary(eng, run.start_count, wall, run.particle_steps);
+  auto summary = minidem::output::summary(eng, run.start_count, wall, run.particle_steps);
+  if (feed)
+    summary["feed"] = {{"mass", feed->mass()},
+                       {"particles", feed->count()},
+                       {"waiting_steps", feed->waiting_steps()}};
+  if (discharge)
+    minidem::add_flow_summary(summary, eng, *discharge, window);
+  if (eng.model())
+    summary["breakages_by_rule"] = {{"impact", run.impact_breakages},
+                                    {"compression", run.compression_breakages}};
   minidem::output::write_text((out / "summary.json").string(), summary.dump(2) + '\n');
   std::cout << summary.dump() << '\n' << std::flush;
   if (!std::cout)
