@@ -53,6 +53,7 @@
 #include "model_options.hpp"
 #include "packing.hpp"
 #include "random.hpp"
+#include "sibling_overlaps.hpp"
 #include "t10.hpp"
 
 namespace dembreak {
@@ -736,35 +737,7 @@ private:
                                        : Eigen::Vector3d(0.0, 0.0, 1.0);
     packer_.place(c_p, 0.5 * d, normal, radii_, rng, centres_); // §9
 
-    // Sibling overlaps (§9): who starts in a sibling group, from squared distances without
-    // branches; for the log, the largest overlap and the elastic energy stored in all of them,
-    // over the overlapping pairs of each row (kept in `touching_`).
-    sibling_.assign(n, 0);
-    touching_.resize(n);
-    double max_overlap = 0.0;
-    double stored = 0.0;
-    const elastic_params elastic = *mm.parameters.elastic; // a local: stays in registers
-    for (std::size_t i = 0; i < n; ++i) {
-      const Eigen::Vector3d c = centres_[i];
-      const double r = radii_[i];
-      std::uint32_t touches = 0;
-      std::size_t row = 0;
-      for (std::size_t j = i + 1; j < n; ++j) {
-        const double contact = r + radii_[j];
-        const std::uint32_t t = (c - centres_[j]).squaredNorm() < contact * contact ? 1 : 0;
-        touches |= t;
-        sibling_[j] |= t;
-        touching_[row] = j;
-        row += t;
-      }
-      sibling_[i] |= touches;
-      if (options_.log_events)
-        for (const std::size_t j : std::span(touching_).first(row)) {
-          const double overlap = r + radii_[j] - (c - centres_[j]).norm();
-          max_overlap = std::max(max_overlap, overlap);
-          stored += energy(r, radii_[j], overlap, elastic);
-        }
-    }
+    siblings_.find(centres_, radii_, energy, *mm.parameters.elastic, options_.log_events); // §9
 
     plan_.removals.push_back(p.id);
     // The event's energy still arriving, and what is left of the parent's own credit: each
@@ -792,7 +765,7 @@ private:
         uids = random::uid_block(p.uid, j / 4); // = derive_uid(p.uid, j)
       f.state.uid = uids[j % 4];
       f.state.events = 1;
-      f.state.sibling_group = sibling_[j] ? p.uid : 0;
+      f.state.sibling_group = siblings_.in_group(j) ? p.uid : 0;
       f.state.credit = credit;
       inserted.add(f.mass);
       plan_.fragments.push_back(f);
@@ -801,7 +774,8 @@ private:
     if (options_.log_events)
       log_.breakages.push_back({p.uid, mat, d, m, p.e_ef, t10, choice.set->t10(), choice.family, n,
                                 std::abs(m - inserted.value() - entry.banked - entry.lost) / m,
-                                max_overlap, stored, p.rule, time_, p.absorbed, p.capacity});
+                                siblings_.max_overlap(), siblings_.stored_energy(), p.rule, time_,
+                                p.absorbed, p.capacity});
   }
 
   model_options options_;
@@ -821,8 +795,7 @@ private:
   // Scratch buffers of break_pending, kept so that steady state allocates nothing.
   std::vector<double> sizes_, radii_;
   std::vector<Eigen::Vector3d> centres_;
-  std::vector<std::uint32_t> sibling_; // 1: overlaps a sibling
-  std::vector<std::size_t> touching_;  // siblings overlapping the fragment of one row
+  sibling_overlaps siblings_;
 };
 
 } // namespace dembreak
