@@ -16,3 +16,10 @@ endforeach()
 target_sources(bench_breakage PRIVATE allocation_counter.cpp)
 # It reuses the tests' std::vector host and reference materials.
 target_include_directories(bench_breakage PRIVATE "${PROJECT_SOURCE_DIR}/tests")
+
+# bench_soak: breakage_model's resident memory over 10⁶ breakage events, a plain program
+# (bench/README.md, "Memory soak"); bench/soak_minidem.py samples a minidem run's.
+find_package(CLI11 CONFIG REQUIRED)
+add_executable(bench_soak soak.cpp)
+target_include_directories(bench_soak PRIVATE "${PROJECT_SOURCE_DIR}/tests")
+target_link_libraries(bench_soak PRIVATE dembreak::dembreak dembreak_warnings CLI11::CLI11)
