@@ -21,60 +21,46 @@
 #include <unistd.h>
 
 #include "reference_materials.hpp" // tests/: the copper ore of Table IV.5
+#include "vector_store.hpp"        // tests/: a std::vector host
 
 namespace soak {
 
-struct particle {
-  Eigen::Vector3d position = Eigen::Vector3d::Zero();
-  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
-  Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();
-  double diameter = 0.0;
-  double mass = 0.0;
-  std::size_t material = 0;
-  dembreak::particle_state state{};
-};
+using dembreak::test::particle;
 
-/// Particles in slots that are reused once freed: ids stay stable while a particle lives.
-struct slot_store {
-  std::vector<particle> slots;
+/// The tests' std::vector host (its traits' accessors) with freed slots reused: ids stay stable
+/// while a particle lives, and the vector stops growing.
+struct slot_store : dembreak::test::vector_store {
   std::vector<std::size_t> free; // slots to reuse, last freed first
   std::size_t live = 0;
 
   std::size_t take(const particle& p) {
     ++live;
     if (free.empty()) {
-      slots.push_back(p);
-      return slots.size() - 1;
+      particles.push_back(p);
+      return particles.size() - 1;
     }
     const std::size_t k = free.back();
     free.pop_back();
-    slots[k] = p;
+    particles[k] = p;
     return k;
   }
   void release(std::size_t k) {
     --live;
+    particles[k].alive = false;
     free.push_back(k);
   }
 };
 
 } // namespace soak
 
-template <> struct dembreak::particle_store_traits<soak::slot_store> {
+template <>
+struct dembreak::particle_store_traits<soak::slot_store>
+    : dembreak::particle_store_traits<dembreak::test::vector_store> {
   using store = soak::slot_store;
-  using id_type = std::size_t;
-  static double diameter(const store& s, id_type i) { return s.slots[i].diameter; }
-  static double mass(const store& s, id_type i) { return s.slots[i].mass; }
-  static Eigen::Vector3d position(const store& s, id_type i) { return s.slots[i].position; }
-  static Eigen::Vector3d velocity(const store& s, id_type i) { return s.slots[i].velocity; }
-  static Eigen::Vector3d angular_velocity(const store& s, id_type i) {
-    return s.slots[i].angular_velocity;
-  }
-  static std::size_t material(const store& s, id_type i) { return s.slots[i].material; }
-  static particle_state& state(store& s, id_type i) { return s.slots[i].state; }
   static void remove(store& s, id_type i) { s.release(i); }
   static id_type insert(store& s, const planned_fragment<id_type>& f) {
-    return s.take(
-        {f.position, f.velocity, f.angular_velocity, f.diameter, f.mass, f.material, f.state});
+    return s.take({f.position, f.velocity, f.angular_velocity, f.diameter, f.mass, f.material,
+                   f.state, true, f.parent});
   }
 };
 
@@ -144,7 +130,7 @@ int main(int argc, char** argv) {
   const auto print = [&](std::uint64_t done) {
     std::printf("%llu %llu %llu %zu %zu %llu %zu\n", (unsigned long long)done,
                 (unsigned long long)damages, (unsigned long long)fragments, store.live,
-                store.slots.size(), (unsigned long long)logged, resident_bytes());
+                store.particles.size(), (unsigned long long)logged, resident_bytes());
     std::fflush(stdout);
   };
   print(0);
@@ -152,12 +138,12 @@ int main(int argc, char** argv) {
   for (std::uint64_t done = 0; done < events;) {
     const std::size_t slot = std::size_t(done % held);
     const std::size_t id = parents[slot];
-    const double mass = store.slots[id].mass;
-    const double ef = store.slots[id].state.fracture_energy;
+    const double mass = store.particles[id].mass;
+    const double ef = store.particles[id].state.fracture_energy;
     // A contact at a tenth of the capacity Ef·m_p damages it (the energy split only lowers E_ef).
     model.on_contact_begin(store, against_steel(id, 0.0));
     model.on_contact_end(store, against_steel(id, 0.1 * ef * mass));
-    if (!(store.slots[id].state.fracture_energy < ef)) {
+    if (!(store.particles[id].state.fracture_energy < ef)) {
       std::fprintf(stderr, "bench_soak: event %llu: no damage\n", (unsigned long long)done);
       return 1;
     }
