@@ -25,6 +25,8 @@ option(DEMBREAK_INSTALL "Generate dembreak's install and export rules" ${PROJECT
 option(DEMBREAK_BUILD_PYTHON "Build the Python module dembreak (python/; skipped without pybind11)"
   ${PROJECT_IS_TOP_LEVEL})
 option(DEMBREAK_SANITIZE "Build dembreak's own targets with ASan+UBSan" OFF)
+option(DEMBREAK_SANITIZE_THREAD
+  "Build dembreak's own targets with ThreadSanitizer (clang; tests labelled tsan)" OFF)
 option(DEMBREAK_FUZZ "Build the libFuzzer harnesses of tests/fuzz (clang; label fuzz)" OFF)
 option(DEMBREAK_BUILD_LAMMPS
   "Build the LAMMPS plugin (integrations/lammps; needs scripts/setup-lammps first)" OFF)
@@ -71,6 +73,18 @@ if(DEMBREAK_SANITIZE)
     -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   target_compile_options(dembreak_sanitizers INTERFACE ${_dembreak_sanitize_flags})
   target_link_options(dembreak_sanitizers INTERFACE ${_dembreak_sanitize_flags})
+endif()
+# ThreadSanitizer sees OpenMP's barriers only through LLVM's libomp and its Archer tool, loaded
+# by libomp when the program runs under TSan: clang only. Its warnings as for tests/fuzz (clang
+# 14's `a & b ? x : y` warning, `omp simd` loops the sanitizer keeps from vectorizing).
+if(DEMBREAK_SANITIZE_THREAD)
+  if(DEMBREAK_SANITIZE OR NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "DEMBREAK_SANITIZE_THREAD needs clang (-DCMAKE_CXX_COMPILER=clang++) "
+      "and excludes DEMBREAK_SANITIZE")
+  endif()
+  target_compile_options(dembreak_sanitizers INTERFACE -fsanitize=thread -fno-omit-frame-pointer
+    -Wno-bitwise-conditional-parentheses -Wno-pass-failed)
+  target_link_options(dembreak_sanitizers INTERFACE -fsanitize=thread)
 endif()
 
 add_library(dembreak_warnings INTERFACE)
