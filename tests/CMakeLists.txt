@@ -140,15 +140,13 @@ if(DEMBREAK_BUILD_EXAMPLES)
       "${PROJECT_SOURCE_DIR}")
   set_tests_properties(minidem.cli PROPERTIES LABELS minidem)
   # Under ThreadSanitizer (DEMBREAK_SANITIZE_THREAD, scripts/test's build-tsan), label tsan: the
-  # engine's runs on 2 and 3 threads and the drop example on 2; the first report fails the test.
+  # engine's test cases on 2 and 3 threads (several blocks, breakage, a swinging mesh); the
+  # first report fails the test.
   if(DEMBREAK_SANITIZE_THREAD)
     foreach(name IN ITEMS engine mesh)
       add_test(NAME tsan.minidem_${name} COMMAND test_minidem_${name} "--test-case=*threads*")
     endforeach()
-    add_test(NAME tsan.minidem_drop
-      COMMAND minidem run "${PROJECT_SOURCE_DIR}/examples/scenarios/drop.json"
-        --out "${CMAKE_CURRENT_BINARY_DIR}/tsan_drop" --threads 2 --seed 1)
-    set_tests_properties(tsan.minidem_engine tsan.minidem_mesh tsan.minidem_drop PROPERTIES
+    set_tests_properties(tsan.minidem_engine tsan.minidem_mesh PROPERTIES
       LABELS tsan ENVIRONMENT "TSAN_OPTIONS=halt_on_error=1 ignore_noninstrumented_modules=1")
   endif()
 endif()

@@ -299,7 +299,9 @@ TEST_CASE("1, 2 and 3 threads give bit-identical results (with breakage)") {
   for (const std::size_t block_size : {std::size_t{256}, std::size_t{0}}) {
     CAPTURE(block_size);
     const auto one = falling_bed(1, block_size);
-    for (const auto& [threads, weights] : runs) {
+    for (const auto& run : runs) { // not a structured binding: CAPTURE's lambda (clang 14)
+      const int threads = run.first;
+      const auto& weights = run.second;
       CAPTURE(threads);
       CAPTURE(weights.size());
       const auto other = falling_bed(threads, block_size, weights);
