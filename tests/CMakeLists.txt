@@ -144,6 +144,16 @@ if(DEMBREAK_BUILD_EXAMPLES)
     COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/minidem/resume.sh" $<TARGET_FILE:minidem>
       "${PROJECT_SOURCE_DIR}")
   set_tests_properties(minidem.resume PROPERTIES LABELS minidem)
+  # Under ThreadSanitizer (DEMBREAK_SANITIZE_THREAD, scripts/test's build-tsan), label tsan: the
+  # engine's test cases on 2 and 3 threads (several blocks, breakage, a swinging mesh); the
+  # first report fails the test.
+  if(DEMBREAK_SANITIZE_THREAD)
+    foreach(name IN ITEMS engine mesh)
+      add_test(NAME tsan.minidem_${name} COMMAND test_minidem_${name} "--test-case=*threads*")
+    endforeach()
+    set_tests_properties(tsan.minidem_engine tsan.minidem_mesh PROPERTIES
+      LABELS tsan ENVIRONMENT "TSAN_OPTIONS=halt_on_error=1 ignore_noninstrumented_modules=1")
+  endif()
 endif()
 
 # --- host kit tests: tests/host/<name>.cpp, label "host" (Release ctest only) -----------------
