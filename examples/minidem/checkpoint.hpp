@@ -58,6 +58,7 @@ struct run_state {
   std::uint64_t start_count = 0;    // particles at the start
   std::uint64_t particle_steps = 0; // Σ particles per step so far (the speed in the summary)
   std::uint64_t impact_breakages = 0, compression_breakages = 0; // logged so far, by rule
+  std::string flow; // the feed's, the discharge's and the flow window's state (minidem.cpp)
   // The files written as the run goes (walls.csv, breakages.csv, ...) and their lengths in bytes
   // at the checkpoint: resume cuts them there and appends.
   std::vector<std::pair<std::string, std::uint64_t>> files;
@@ -264,7 +265,8 @@ struct checkpoint_access {
   }
   template <class Io, class R> static void run_part(Io& io, R& r) {
     io(r.scenario_file, r.scenario, r.seed, r.has_seed, r.threads, r.next, r.steps, r.cycle,
-       r.start_count, r.particle_steps, r.impact_breakages, r.compression_breakages, r.files);
+       r.start_count, r.particle_steps, r.impact_breakages, r.compression_breakages, r.flow,
+       r.files);
   }
 
   template <class Part, class T> static ck::writer save_part(const Part& part, const T& x) {

@@ -108,6 +108,9 @@ public:
   }
   [[nodiscard]] const discharge_options& options() const noexcept { return o_; }
 
+  /// What a checkpoint keeps (checkpoint.hpp).
+  template <class Io> void state_fields(Io& io) { io(mass_, sieve_); }
+
 private:
   discharge_options o_;
   double mass_ = 0.0;
@@ -119,6 +122,8 @@ private:
 struct flow_window {
   double start = -1.0;              // s; < 0: not reached yet
   double product = 0.0, work = 0.0; // kg, J at the start
+
+  template <class Io> void state_fields(Io& io) { io(start, product, work); }
 };
 
 /// The walls' work on the particles so far (J).

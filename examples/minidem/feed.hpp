@@ -91,18 +91,27 @@ public:
   [[nodiscard]] double draw() {
     if (!o_.sizes.empty())
       return o_.sizes[next_++ % o_.sizes.size()];
-    const double u = rng_.uniform();
+    const double u = next_uniform();
     std::size_t k = 0;
     while (k + 1 < number_cdf_.size() && u > number_cdf_[k])
       ++k;
     const auto& c = o_.classes[k];
-    const double v = rng_.uniform();
+    const double v = next_uniform();
     return o_.log_uniform ? c.lower * std::pow(c.upper / c.lower, v)
                           : c.lower + (c.upper - c.lower) * v;
   }
 
   /// Uniform in (0, 1), from the same stream.
-  [[nodiscard]] double uniform() { return rng_.uniform(); }
+  [[nodiscard]] double uniform() { return next_uniform(); }
+
+  /// What a checkpoint keeps (checkpoint.hpp): the stream's draws so far and the list's place;
+  /// after loading, replay() brings the stream to them.
+  template <class Io> void state_fields(Io& io) { io(draws_, next_); }
+  void replay() {
+    rng_ = dembreak::random::stream(o_.seed, stream_uid, 0);
+    for (std::uint64_t k = 0; k < draws_; ++k)
+      (void)rng_.uniform();
+  }
 
   /// The largest diameter it can draw (m).
   [[nodiscard]] double largest() const {
@@ -116,10 +125,13 @@ public:
 
 private:
   static constexpr std::uint64_t stream_uid = 0xfeed0000feedull; // no particle has it
+
+  double next_uniform() { return ++draws_, rng_.uniform(); }
   feed_options o_;
   dembreak::random::stream rng_;
   std::vector<double> number_cdf_; // per class
   std::size_t next_ = 0;
+  std::uint64_t draws_ = 0; // from rng_
 };
 
 /// A feed (see the top of this header).
@@ -181,6 +193,13 @@ public:
   /// Steps at which a due particle found no room.
   [[nodiscard]] std::size_t waiting_steps() const noexcept { return waiting_steps_; }
   [[nodiscard]] const feed_options& options() const noexcept { return o_; }
+
+  /// What a checkpoint keeps (checkpoint.hpp); call replay() after loading.
+  template <class Io> void state_fields(Io& io) {
+    sizes_.state_fields(io);
+    io(next_diameter_, next_mass_, mass_, count_, waiting_steps_, waiting_);
+  }
+  void replay() { sizes_.replay(); }
 
 private:
   void draw_next() {

@@ -203,17 +203,8 @@ int execute(minidem::run_state& run, const fs::path& out,
       if (p.alive[id] && p.state[id].uid == id + 1)
         eng.relocate(id, init.position, init.velocity, init.angular_velocity);
   };
-  const auto save = [&](std::size_t next) {
-    flush();
-    run.next = next;
-    run.files.clear();
-    for (const auto& st : streams)
-      run.files.emplace_back(st.name, fs::file_size(out / st.name));
-    minidem::write_checkpoint(out, eng, run);
-  };
-
-  // Feed and discharge (feed.hpp, discharge.hpp), between steps; the checkpoint does not carry
-  // them (scenario.hpp refuses output.checkpoint with either).
+  // Feed and discharge (feed.hpp, discharge.hpp), between steps; their state goes into the
+  // checkpoint's run state (run.flow).
   std::optional<minidem::feed> feed;
   std::optional<minidem::discharge> discharge;
   std::ofstream *fed = nullptr, *product = nullptr;
@@ -221,13 +212,44 @@ int execute(minidem::run_state& run, const fs::path& out,
   if (s.feed) {
     feed.emplace(*s.feed, *s.materials[s.feed->material].density);
     fed = &open("feed.csv", minidem::feed::write_header);
-    feed->insert(eng, std::cerr, fed);
   }
   if (s.discharge) {
     discharge.emplace(*s.discharge);
     product = &open("product.csv", minidem::discharge::write_header);
-    minidem::mark_window(window, eng, *discharge);
   }
+  // The fields of all three, for saving and loading alike (checkpoint.hpp's Io).
+  const auto flow_state = [&](auto& io) {
+    if (feed)
+      feed->state_fields(io);
+    if (discharge)
+      discharge->state_fields(io);
+    window.state_fields(io);
+  };
+  if (from) {
+    dembreak::io::checkpoint::reader r(run.flow, from->source() + ": the feed and discharge");
+    minidem::checkpoint_io::loader l{r};
+    flow_state(l);
+    r.finish();
+    if (feed)
+      feed->replay();
+  } else {
+    if (feed)
+      feed->insert(eng, std::cerr, fed);
+    if (discharge)
+      minidem::mark_window(window, eng, *discharge);
+  }
+  const auto save = [&](std::size_t next) {
+    flush();
+    run.next = next;
+    run.files.clear();
+    for (const auto& st : streams)
+      run.files.emplace_back(st.name, fs::file_size(out / st.name));
+    dembreak::io::checkpoint::writer w;
+    minidem::checkpoint_io::saver sv{w};
+    flow_state(sv);
+    run.flow = w.bytes();
+    minidem::write_checkpoint(out, eng, run);
+  };
   const auto flow = [&] {
     if (discharge) {
       discharge->remove(eng, *product);

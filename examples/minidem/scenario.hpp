@@ -72,7 +72,7 @@
 //              "checkpoint": 0},  steps between checkpoints (0: none): DIR/checkpoint holds the
 //                  whole state, written atomically; `minidem resume DIR/checkpoint --out DIR2`
 //                  continues the run to its end with the same results (README "Checkpoint and
-//                  resume"); not with a feed or a discharge
+//                  resume")
 //   "breakage": {"enabled": true, "seed": 1, "min_size": 0.0, "min_relative_size": 0.0,
 //                "sibling_coefficient": 0.2, "families_per_t10": 100,
 //                "family_batch_size": 10, "family_batch_tolerance": 0.05,  (SPEC §7)
@@ -659,9 +659,6 @@ namespace detail {
     s.output.every = count(o, "every", 1e15, 0);
     s.output.history = count(o, "history", 1e15, 0);
     s.output.checkpoint = count(o, "checkpoint", 1e15, 0);
-    if (s.output.checkpoint > 0 && (s.feed || s.discharge))
-      o.fail("checkpoint", "0 in a run with a feed or a discharge (a checkpoint does not carry "
-                           "their state)");
     s.output.csv = flag(o, "csv", true);
     s.output.vtk = flag(o, "vtk", true);
     s.output.lammps = flag(o, "lammps_data", false);

@@ -4,7 +4,8 @@
 # at step 6000 — and a run killed with SIGKILL and resumed in its own directory give the
 # uninterrupted run's final snapshot, event logs, fines, history, walls and summary, byte for
 # byte (the summary but for wall_time, particle_steps_per_second and threads); truncated and
-# corrupted checkpoints are refused with exit 2 and a message saying so.
+# corrupted checkpoints are refused with exit 2 and a message saying so. The same for the jaw
+# crusher's feed and discharge, split after its first product.
 #   resume.sh MINIDEM SOURCE_DIR
 set -u
 minidem=$1
@@ -73,6 +74,28 @@ if kill -9 "$pid" 2>/dev/null; then
 else
   fail "the run ended before it could be killed"
 fi
+
+# The jaw crusher's first 0.7 s, split at step 160000 (0.56 s: particles fed, the first product
+# discharged at 0.53 s, fragments in the chamber) and resumed on 2 threads: the feed's stream,
+# the discharge's product and the flow window come back with the rest.
+jaw=$2/examples/scenarios/jaw_crusher.json
+"$minidem" run "$jaw" --out "$scratch/jr" --set /run/time=0.7 >/dev/null 2>&1 ||
+  fail "the jaw run exited $?"
+"$minidem" run "$jaw" --out "$scratch/jc" --set /run/time=0.7 --set /output/checkpoint=160000 \
+  >/dev/null 2>&1 || fail "the checkpointed jaw run exited $?"
+[ "$(wc -l <"$scratch/jr/product.csv")" -gt 2 ] || fail "the jaw discharged nothing by 0.7 s"
+awk -F, 'NR == 2 && $1 >= 0.56 { exit 1 }' "$scratch/jr/product.csv" ||
+  fail "the jaw's first product comes after the split"
+"$minidem" resume "$scratch/jc/checkpoint" --out "$scratch/jd" --threads 2 >/dev/null 2>&1 ||
+  fail "the jaw's resume exited $?"
+for f in feed.csv product.csv breakages.csv damages.csv fines.csv walls.csv; do
+  cmp -s "$scratch/jr/$f" "$scratch/jd/$f" || fail "jaw: $f differs after resume"
+done
+for d in jr jd; do
+  grep -v -e '"wall_time"' -e '"particle_steps_per_second"' -e '"threads"' \
+    "$scratch/$d/summary.json" >"$scratch/$d.summary"
+done
+cmp -s "$scratch/jr.summary" "$scratch/jd.summary" || fail "jaw: summary.json differs after resume"
 
 # expect TEXT CHECKPOINT: resume exits 2 naming the file and TEXT.
 expect() {

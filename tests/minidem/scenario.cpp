@@ -297,12 +297,3 @@ TEST_CASE("a number overflow or a directory in a scenario names the file and the
   CHECK(error_of(write("dir.json", text)).find("material_dir: is a directory") !=
         std::string::npos);
 }
-
-TEST_CASE("a checkpoint is refused in a run with a feed or a discharge, naming the key") {
-  const auto p = write("flow_checkpoint.json", scenario_text(R"({"restitution": 0.4})"));
-  const std::string discharge = R"(/discharge={"box": {"min": [-1, -1, -1], "max": [1, 1, -0.5]}})";
-  CHECK(error_of(p, {discharge}).empty());
-  CHECK(error_of(p, {discharge, "/output={\"checkpoint\": 10}"})
-            .find("key 'output.checkpoint': expected 0 in a run with a feed or a discharge") !=
-        std::string::npos);
-}
