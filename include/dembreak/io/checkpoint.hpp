@@ -77,7 +77,9 @@ private:
 /// Reads a section's bytes; every read past the end throws parse_error naming the section.
 class reader {
 public:
+  /// Views `bytes`, which must outlive the reader (a temporary string is refused).
   reader(std::string_view bytes, std::string name) : bytes_(bytes), name_(std::move(name)) {}
+  reader(std::string&&, std::string) = delete;
 
   template <class T>
   requires std::is_arithmetic_v<T> T value() {
@@ -229,7 +231,8 @@ inline void write_file(std::ostream& out, std::string_view kind, const file& f) 
     return b;
   };
   {
-    reader h(fixed(8), source + ": header");
+    const std::string bytes = fixed(8); // a reader views its bytes: they must outlive it
+    reader h(bytes, source + ": header");
     const auto version = h.value<std::uint32_t>();
     const auto mark = h.value<std::uint32_t>();
     if (mark != byte_order_mark)
@@ -240,7 +243,8 @@ inline void write_file(std::ostream& out, std::string_view kind, const file& f) 
   }
   std::string written;
   {
-    reader h(fixed(8), source + ": header");
+    const std::string bytes = fixed(8);
+    reader h(bytes, source + ": header");
     const auto n = h.u64();
     if (n > 4096)
       fail("a kind of " + std::to_string(n) + " bytes");
@@ -248,7 +252,8 @@ inline void write_file(std::ostream& out, std::string_view kind, const file& f) 
   }
   if (written != kind)
     fail("written by '" + written + "', expected '" + std::string(kind) + "'");
-  reader h(fixed(12), source + ": header");
+  const std::string header = fixed(12);
+  reader h(header, source + ": header");
   const auto length = h.u64();
   const auto crc = h.value<std::uint32_t>();
   std::string payload;
