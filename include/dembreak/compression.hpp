@@ -159,10 +159,6 @@ struct approach {
   }
   /// A contact with a body in prescribed motion closing at a (m/s).
   void add_prescribed(double a) noexcept { backing = std::max(backing, a); }
-  void add(const approach& o) noexcept {
-    mass += o.mass, momentum += o.momentum, energy += o.energy;
-    backing = std::max(backing, o.backing);
-  }
   [[nodiscard]] double kinetic_energy() const noexcept {
     return energy + backing * momentum + 0.5 * backing * backing * mass;
   }
