@@ -29,6 +29,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <ctime>
 #include <deque>
 #include <filesystem>
 #include <fstream>
@@ -262,6 +263,7 @@ int execute(minidem::run_state& run, const fs::path& out,
   if (!from)
     eng.run(s.warmup); // untimed (benchmarks)
   const auto t0 = clock::now();
+  const std::clock_t cpu0 = std::clock(); // the process's CPU time: all threads
   auto last = t0;
   std::size_t last_step = eng.steps();
   const bool tty = isatty(2) != 0;
@@ -299,6 +301,7 @@ int execute(minidem::run_state& run, const fs::path& out,
     }
   }
   const double wall = std::chrono::duration<double>(clock::now() - t0).count();
+  const double cpu = double(std::clock() - cpu0) / CLOCKS_PER_SEC;
   eng.check_energy();
   if (tty)
     std::fprintf(stderr, "\n");
@@ -316,7 +319,7 @@ int execute(minidem::run_state& run, const fs::path& out,
     minidem::output::close(st.out, (out / st.name).string());
   if (const auto* m = eng.model())
     minidem::output::write_fines_csv((out / "fines.csv").string(), m->fines(), eng.materials());
-  auto summary = minidem::output::summary(eng, run.start_count, wall, run.particle_steps);
+  auto summary = minidem::output::summary(eng, run.start_count, {wall, cpu}, run.particle_steps);
   if (feed)
     summary["feed"] = {{"mass", feed->mass()},
                        {"particles", feed->count()},

@@ -147,9 +147,16 @@ inline void write_vtk(const std::string& file, const particles& p, double time) 
   close(out, file);
 }
 
-/// The summary of a run (issue 5: steps, simulated_time, particles, broken, mass, energies, speed).
-inline nlohmann::json summary(const engine& e, std::size_t particles_start, double wall_time,
+/// The time the timed steps of a run took (s): wall clock, and the process's CPU time (all its
+/// threads; on one thread far less sensitive to what else the machine runs).
+struct run_time {
+  double wall = 0.0, cpu = 0.0;
+};
+
+/// The summary of a run: steps, simulated_time, particles, broken, mass, energies, speed.
+inline nlohmann::json summary(const engine& e, std::size_t particles_start, run_time time,
                               std::size_t particle_steps) {
+  const double wall_time = time.wall;
   double banked = 0.0, lost = 0.0;
   if (const auto* m = e.model()) {
     const auto t = m->ledger().totals();
@@ -180,6 +187,7 @@ inline nlohmann::json summary(const engine& e, std::size_t particles_start, doub
       {"neighbour_builds", e.neighbour_builds()},
       {"threads", e.options().threads},
       {"wall_time", wall_time},
+      {"cpu_time", time.cpu},
       {"particle_steps_per_second", wall_time > 0.0 ? double(particle_steps) / wall_time : 0.0}};
 }
 

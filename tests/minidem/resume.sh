@@ -3,7 +3,7 @@
 # where a breakage is queued and strokes are open (tests/minidem/checkpoint.cpp asserts it), and
 # at step 6000 — and a run killed with SIGKILL and resumed in its own directory give the
 # uninterrupted run's final snapshot, event logs, fines, history, walls and summary, byte for
-# byte (the summary but for wall_time, particle_steps_per_second and threads); truncated and
+# byte (the summary but for wall_time, cpu_time, particle_steps_per_second and threads); truncated and
 # corrupted checkpoints are refused with exit 2 and a message saying so. The same for the jaw
 # crusher's feed and discharge, split after its first product.
 #   resume.sh MINIDEM SOURCE_DIR
@@ -33,7 +33,7 @@ same() {
     cmp -s "$1/$f" "$2/$f" || fail "$2/$f differs from $1/$f"
   done
   for d in "$1" "$2"; do
-    grep -v -e '"wall_time"' -e '"particle_steps_per_second"' -e '"threads"' "$d/summary.json" \
+    grep -v -e '"wall_time"' -e '"cpu_time"' -e '"particle_steps_per_second"' -e '"threads"' "$d/summary.json" \
       >"$d.summary"
   done
   cmp -s "$1.summary" "$2.summary" || fail "$2/summary.json differs from $1/summary.json"
@@ -92,7 +92,7 @@ for f in feed.csv product.csv breakages.csv damages.csv fines.csv walls.csv; do
   cmp -s "$scratch/jr/$f" "$scratch/jd/$f" || fail "jaw: $f differs after resume"
 done
 for d in jr jd; do
-  grep -v -e '"wall_time"' -e '"particle_steps_per_second"' -e '"threads"' \
+  grep -v -e '"wall_time"' -e '"cpu_time"' -e '"particle_steps_per_second"' -e '"threads"' \
     "$scratch/$d/summary.json" >"$scratch/$d.summary"
 done
 cmp -s "$scratch/jr.summary" "$scratch/jd.summary" || fail "jaw: summary.json differs after resume"
