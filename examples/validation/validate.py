@@ -471,6 +471,7 @@ BOND_FACTOR = 5.0  # the sanity band: W_sim within [W_Bond / 5, 5 W_Bond]
 OPEN_SIDE_TOLERANCE = 0.25  # relative: the soft contact (E = 1e8 Pa) lets an unbroken sphere pass
 # squeezed, about 2 mm of overlap at each plate under 1 kN (Hertz), a quarter of the OSS
 STEADY = 0.10  # relative: throughput of the window's last half against its first half
+BATCHES = 10  # batch means of the throughput in the window (reported beside STEADY)
 
 
 def mass_passing(points, sizes):
@@ -553,6 +554,17 @@ def jaw_crusher(runs):
         steady = abs(halves[1] - halves[0]) / halves[0]
         checks.append(check(f"{tag}: steady state |throughput last half / first half - 1| "
                             "(product spheres)", steady, STEADY, steady <= STEADY))
+        # Batch means: the window in BATCHES equal parts; the halves' difference against its
+        # standard error from the batches' spread (the product leaves in lumps).
+        edges = np.linspace(w["start"], w["end"], BATCHES + 1)
+        rates = np.array([sum(mm for t, _, mm in j["product"] if a <= t < b) / (b - a)
+                          for a, b in zip(edges[:-1], edges[1:])])
+        error = rates.std(ddof=1) * math.sqrt(2.0 / (BATCHES // 2))
+        checks.append(check(f"{tag}: throughput halves' difference / its batch-means standard "
+                            f"error ({BATCHES} batches)", abs(halves[1] - halves[0]) / error,
+                            None, True))
+        checks.append(check(f"{tag}: throughput's batch-means standard error / throughput",
+                            rates.std(ddof=1) / math.sqrt(BATCHES) / rates.mean(), None, True))
         work = sum(x["work"] for x in summ["walls"])
         d, en = summ["dissipated_energy"], summ["energy"]
         left = en["supplied"] - d["normal"] - d["tangential"] - en["kinetic"] - en["stored"]
