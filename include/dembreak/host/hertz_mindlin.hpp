@@ -180,7 +180,7 @@ evaluate(batch& b, double dt, bool baseline) {
 
     const double start = std::max(0.0, overlap + std::min(0.0, v_n) * dt); // beyond one approach
     const double base =
-        std::min(baseline & (b.touching[l] == 0.0) ? start : b.baseline[l], overlap);
+        std::min((baseline & (b.touching[l] == 0.0)) ? start : b.baseline[l], overlap);
     const double delta = overlap - base; // δ − δ0, what the force acts on
     const double root = std::sqrt(r_star * delta);
     const double s_n = 2.0 * b.e_star[l] * root; // N/m
@@ -198,7 +198,7 @@ evaluate(batch& b, double dt, bool baseline) {
     double tx = b.tx[l] - along * nx, ty = b.ty[l] - along * ny, tz = b.tz[l] - along * nz;
     const double new2 = tx * tx + ty * ty + tz * tz;
     const double ratio = std::sqrt(old2 / new2);
-    const double keep = (old2 > 0.0) & (new2 > 0.0) ? ratio : 1.0;
+    const double keep = ((old2 > 0.0) & (new2 > 0.0)) ? ratio : 1.0;
     tx = tx * keep + vtx * dt, ty = ty * keep + vty * dt, tz = tz * keep + vtz * dt;
     const double c_t = b.damping[l] * b.root_ratio[l] * root_n; // √(S_t m*) = √(S_t/S_n)·√(S_n m*)
     double ftx = -s_t * tx - c_t * vtx, fty = -s_t * ty - c_t * vty, ftz = -s_t * tz - c_t * vtz;
