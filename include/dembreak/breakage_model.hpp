@@ -80,6 +80,19 @@ public:
   using id_type = typename traits::id_type;
   using event = contact_event<id_type>;
 
+  /// A particle queued for breakage (break_pending's input): what its breakage needs.
+  struct pending_break {
+    std::uint64_t uid;
+    id_type id;
+    double e_ef;            // J, the stressing event's energy (t10 is computed from it)
+    double absorbed;        // J, what the particle had absorbed when it was queued
+    double capacity;        // J, its Ef·m_p then, and its credit
+    double arriving;        // J, K: the event's energy still arriving (compression.hpp)
+    Eigen::Vector3d normal; // of the breaking contact; zero: of the deepest contact closed
+    breakage_rule rule;
+    double deepest; // m, the overlap of that contact
+  };
+
   using mass_balance_type = typename Config::mass_balance_model;
   using material_type = basic_material<Config>;
 
@@ -373,80 +386,59 @@ public:
   /// parse_error naming the source and what is wrong) the model is unchanged.
   void load_state(std::istream& in, const std::string& source = "checkpoint") {
     namespace ck = io::checkpoint;
-    const auto f = ck::read_file(in, source, "dembreak.breakage_model");
-    auto r = f.section("fingerprint");
-    const auto print = r.value<std::uint32_t>();
-    const auto count = r.u64();
-    r.finish();
-    if (count != materials_.size() || print != fingerprint())
-      r.fail("written by a model of other materials or options (" + std::to_string(count) +
-             " materials, fingerprint " + std::to_string(print) + "; this model: " +
-             std::to_string(materials_.size()) + ", " + std::to_string(fingerprint()) + ")");
-    r = f.section("pending");
-    auto pending = r.each<pending_break>([](ck::reader& i) {
-      pending_break p{};
-      p.uid = i.u64();
-      p.id = static_cast<id_type>(i.u64());
-      p.e_ef = i.f64(), p.absorbed = i.f64(), p.capacity = i.f64(), p.arriving = i.f64();
-      p.normal = {i.f64(), i.f64(), i.f64()};
-      p.deepest = i.f64();
-      p.rule = rule_from(i);
-      return p;
-    });
-    r.finish();
-    r = f.section("ledger");
-    std::array<mass_balance::exact_sum, 4> sums;
-    for (auto& sum : sums) {
-      std::array<double, 2> parts{};
-      parts[0] = r.f64(), parts[1] = r.f64();
-      sum = mass_balance::exact_sum::from_parts(parts);
-    }
-    const auto ledger = mass_balance::ledger::from_sums(sums, r.u64());
-    r.finish();
-    r = f.section("bank");
-    if (r.u64() != fines_.materials())
-      r.fail("the fines bank has another number of materials");
-    auto fines = fines_;
-    for (std::size_t m = 0; m < fines.materials(); ++m) {
-      const auto mass = r.values<double>();
-      if (mass.size() != fines.mass(m).size())
-        r.fail("material " + std::to_string(m) + " has " + std::to_string(mass.size()) +
-               " classes, this model's bank " + std::to_string(fines.mass(m).size()));
-      fines.restore(m, mass);
-    }
-    r.finish();
-    r = f.section("log");
-    event_log log;
-    log.breakages = r.each<breakage_record>([](ck::reader& i) {
-      breakage_record b{};
-      b.uid = i.u64();
-      b.material = std::size_t(i.u64());
-      b.size = i.f64(), b.mass = i.f64(), b.e_ef = i.f64(), b.t10 = i.f64();
-      b.table_t10 = i.f64();
-      b.family = std::size_t(i.u64());
-      b.fragments = std::size_t(i.u64());
-      b.mass_error = i.f64(), b.max_sibling_overlap = i.f64(), b.sibling_energy = i.f64();
-      b.rule = rule_from(i);
-      b.time = i.f64(), b.absorbed = i.f64(), b.capacity = i.f64();
-      return b;
-    });
-    log.damages = r.each<damage_record>([](ck::reader& i) {
-      damage_record d{};
-      d.uid = i.u64();
-      d.ratio = i.f64(), d.damage = i.f64(), d.fracture_energy = i.f64();
-      return d;
-    });
-    r.finish();
-    r = f.section("time");
-    const double time = r.f64();
-    r.finish();
+    auto saved = read_state(in, source);
     // Everything read: swap it in.
-    pending_ = std::move(pending);
-    ledger_ = ledger;
-    fines_ = std::move(fines);
-    log_ = std::move(log);
-    time_ = time;
+    pending_ = std::move(saved.pending);
+    ledger_ = saved.ledger;
+    fines_ = std::move(saved.fines);
+    log_ = std::move(saved.log);
+    time_ = saved.time;
     plan_.clear();
+  }
+
+  /// Adds another model's state, as save_state wrote it (a model of the same materials and
+  /// options, e.g. on another MPI rank), to this one: its ledger to this ledger, its fines bank to
+  /// this bank, its event log after this log; the later of the two times. Its queue, whose ids
+  /// are another store's, is not taken (a host moves queued breakages with their particles:
+  /// queue, set_queue). Verified first as load_state does: on any error the model is unchanged.
+  void merge_state(std::istream& in, const std::string& source = "checkpoint") {
+    auto saved = read_state(in, source);
+    auto sums = ledger_.sums();
+    const auto theirs = saved.ledger.sums();
+    for (std::size_t k = 0; k < sums.size(); ++k)
+      for (const double x : theirs[k].parts())
+        sums[k].add(x);
+    ledger_ = mass_balance::ledger::from_sums(sums, ledger_.events() + saved.ledger.events());
+    for (std::size_t m = 0; m < fines_.materials(); ++m) {
+      std::vector<double> mass(fines_.mass(m).begin(), fines_.mass(m).end());
+      const auto add = saved.fines.mass(m);
+      for (std::size_t k = 0; k < mass.size(); ++k)
+        mass[k] += add[k];
+      fines_.restore(m, mass);
+    }
+    log_.breakages.insert(log_.breakages.end(), saved.log.breakages.begin(),
+                          saved.log.breakages.end());
+    log_.damages.insert(log_.damages.end(), saved.log.damages.begin(), saved.log.damages.end());
+    time_ = std::max(time_, saved.time);
+  }
+
+  /// The particles queued for breakage, in the order queued (break_pending sorts them by uid).
+  [[nodiscard]] std::span<const pending_break> queue() const noexcept { return pending_; }
+
+  /// Replaces the queue by `queue`: for a host whose particles moved (another id, another MPI
+  /// rank, a restart file) with their queued breakages. Each entry's particle must be queued
+  /// (particle_state::pending) under the entry's uid; else invalid_parameter, and the queue is
+  /// unchanged.
+  void set_queue(Store& s, std::vector<pending_break> queue) {
+    for (const auto& p : queue) {
+      const auto& st = traits::state(s, p.id);
+      if (!st.pending || st.uid != p.uid)
+        throw invalid_parameter("breakage_model::set_queue: the entry of uid " +
+                                std::to_string(p.uid) + " names a particle of uid " +
+                                std::to_string(st.uid) + (st.pending ? "" : ", not queued") +
+                                " (valid: a queued particle of the entry's uid)");
+    }
+    pending_ = std::move(queue);
   }
 
   /// A CRC-32 of what the materials and options make the model do: per material its name,
@@ -520,6 +512,86 @@ public:
   }
 
 private:
+  /// What save_state wrote, read and verified (load_state, merge_state).
+  struct saved_state {
+    std::vector<pending_break> pending;
+    mass_balance::ledger ledger;
+    mass_balance::bank fines;
+    event_log log;
+    double time;
+  };
+  saved_state read_state(std::istream& in, const std::string& source) const {
+    namespace ck = io::checkpoint;
+    const auto f = ck::read_file(in, source, "dembreak.breakage_model");
+    auto r = f.section("fingerprint");
+    const auto print = r.value<std::uint32_t>();
+    const auto count = r.u64();
+    r.finish();
+    if (count != materials_.size() || print != fingerprint())
+      r.fail("written by a model of other materials or options (" + std::to_string(count) +
+             " materials, fingerprint " + std::to_string(print) + "; this model: " +
+             std::to_string(materials_.size()) + ", " + std::to_string(fingerprint()) + ")");
+    r = f.section("pending");
+    auto pending = r.each<pending_break>([](ck::reader& i) {
+      pending_break p{};
+      p.uid = i.u64();
+      p.id = static_cast<id_type>(i.u64());
+      p.e_ef = i.f64(), p.absorbed = i.f64(), p.capacity = i.f64(), p.arriving = i.f64();
+      p.normal = {i.f64(), i.f64(), i.f64()};
+      p.deepest = i.f64();
+      p.rule = rule_from(i);
+      return p;
+    });
+    r.finish();
+    r = f.section("ledger");
+    std::array<mass_balance::exact_sum, 4> sums;
+    for (auto& sum : sums) {
+      std::array<double, 2> parts{};
+      parts[0] = r.f64(), parts[1] = r.f64();
+      sum = mass_balance::exact_sum::from_parts(parts);
+    }
+    const auto ledger = mass_balance::ledger::from_sums(sums, r.u64());
+    r.finish();
+    r = f.section("bank");
+    if (r.u64() != fines_.materials())
+      r.fail("the fines bank has another number of materials");
+    auto fines = fines_;
+    for (std::size_t m = 0; m < fines.materials(); ++m) {
+      const auto mass = r.values<double>();
+      if (mass.size() != fines.mass(m).size())
+        r.fail("material " + std::to_string(m) + " has " + std::to_string(mass.size()) +
+               " classes, this model's bank " + std::to_string(fines.mass(m).size()));
+      fines.restore(m, mass);
+    }
+    r.finish();
+    r = f.section("log");
+    event_log log;
+    log.breakages = r.each<breakage_record>([](ck::reader& i) {
+      breakage_record b{};
+      b.uid = i.u64();
+      b.material = std::size_t(i.u64());
+      b.size = i.f64(), b.mass = i.f64(), b.e_ef = i.f64(), b.t10 = i.f64();
+      b.table_t10 = i.f64();
+      b.family = std::size_t(i.u64());
+      b.fragments = std::size_t(i.u64());
+      b.mass_error = i.f64(), b.max_sibling_overlap = i.f64(), b.sibling_energy = i.f64();
+      b.rule = rule_from(i);
+      b.time = i.f64(), b.absorbed = i.f64(), b.capacity = i.f64();
+      return b;
+    });
+    log.damages = r.each<damage_record>([](ck::reader& i) {
+      damage_record d{};
+      d.uid = i.u64();
+      d.ratio = i.f64(), d.damage = i.f64(), d.fracture_energy = i.f64();
+      return d;
+    });
+    r.finish();
+    r = f.section("time");
+    const double time = r.f64();
+    r.finish();
+    return {std::move(pending), ledger, std::move(fines), std::move(log), time};
+  }
+
   struct material_model {
     material_type parameters;
     typename Config::fracture_energy_model fracture_energy;
@@ -527,18 +599,6 @@ private:
     typename Config::t10_model t10;
     double stiffness; // Pa, Y/(1 − ν²)
     families::family_table table;
-  };
-
-  struct pending_break {
-    std::uint64_t uid;
-    id_type id;
-    double e_ef;            // J, the stressing event's energy (t10 is computed from it)
-    double absorbed;        // J, what the particle had absorbed when it was queued
-    double capacity;        // J, its Ef·m_p then, and its credit
-    double arriving;        // J, K: the event's energy still arriving (compression.hpp)
-    Eigen::Vector3d normal; // of the breaking contact; zero: of the deepest contact closed
-    breakage_rule rule;
-    double deepest; // m, the overlap of that contact
   };
 
   /// The family tables, one per material, by the config's appearance model, family rule and

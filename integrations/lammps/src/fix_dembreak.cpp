@@ -29,6 +29,7 @@
 #include <limits>
 #include <map>
 #include <numeric>
+#include <sstream>
 #include <utility>
 
 using namespace LAMMPS_NS;
@@ -101,6 +102,31 @@ dembreak::particle_state unpack_state(const double* buf) {
   s.pending = buf[7] != 0.0;
   s.credit = buf[8];
   return s;
+}
+
+// buf[0..8]: a queued breakage (the model's pending_break; its uid is the state's).
+void pack_queued(const FixDembreak::model_type::pending_break& p, double* buf) {
+  buf[0] = p.e_ef;
+  buf[1] = p.absorbed;
+  buf[2] = p.capacity;
+  buf[3] = p.arriving;
+  for (int k = 0; k < 3; k++)
+    buf[4 + k] = p.normal[k];
+  buf[7] = p.deepest;
+  buf[8] = p.rule == dembreak::breakage_rule::impact ? 0.0 : 1.0;
+}
+
+FixDembreak::model_type::pending_break unpack_queued(const double* buf, std::uint64_t uid) {
+  FixDembreak::model_type::pending_break p{};
+  p.uid = uid;
+  p.e_ef = buf[0];
+  p.absorbed = buf[1];
+  p.capacity = buf[2];
+  p.arriving = buf[3];
+  p.normal = {buf[4], buf[5], buf[6]};
+  p.deepest = buf[7];
+  p.rule = buf[8] == 0.0 ? dembreak::breakage_rule::impact : dembreak::breakage_rule::compression;
+  return p;
 }
 
 /// Rows of `width` doubles from every rank, on rank 0 (empty elsewhere).
@@ -336,6 +362,11 @@ void FixDembreak::setup_pre_force(int) {
 
 void FixDembreak::setup(int) {
   process_events(); // the contacts that began in the setup's force computation
+  stash_queue();
+  int mine = requeue() > 0 ? 1 : 0, any = 0;
+  MPI_Allreduce(&mine, &any, 1, MPI_INT, MPI_MAX, world);
+  if (any != 0)
+    next_reneighbor = update->ntimestep + 1; // queued before this run: break them in its first step
 }
 
 void FixDembreak::pre_force(int) {
@@ -366,6 +397,7 @@ void FixDembreak::end_of_step() {
     error->one(FLERR, std::string("fix dembreak: ") + e.what());
   }
   process_events();
+  stash_queue();
   int mine = model_->pending() > 0 ? 1 : 0, any = 0;
   MPI_Allreduce(&mine, &any, 1, MPI_INT, MPI_MAX, world);
   if (any != 0)
@@ -373,7 +405,30 @@ void FixDembreak::end_of_step() {
 }
 
 void FixDembreak::setup_pre_exchange() {
-  inserted_at_setup_ = break_pending_anywhere();
+  // A run of steps breaks the queued particles in its first step's pre_exchange, as one run
+  // through the same step would; `run 0` has no step, so its setup breaks them.
+  inserted_at_setup_ = update->nsteps == 0 && break_pending_anywhere();
+}
+
+void FixDembreak::stash_queue() {
+  for (const auto& p : model_->queue())
+    queued_[static_cast<std::size_t>(p.id)] = p;
+}
+
+std::size_t FixDembreak::requeue() {
+  // The queued atoms where they are now (sorted, migrated or read from a restart file since).
+  std::vector<model_type::pending_break> queue;
+  for (int i = 0; i < atom->nlocal; i++)
+    if (states[static_cast<std::size_t>(i)].pending) {
+      queue.push_back(queued_[static_cast<std::size_t>(i)]);
+      queue.back().id = i;
+    }
+  try {
+    model_->set_queue(store_, std::move(queue));
+  } catch (const std::exception& e) {
+    error->one(FLERR, std::string("fix dembreak: ") + e.what());
+  }
+  return model_->pending();
 }
 
 void FixDembreak::pre_exchange() {
@@ -381,7 +436,7 @@ void FixDembreak::pre_exchange() {
 }
 
 bool FixDembreak::break_pending_anywhere() {
-  int mine = model_->pending() > 0 ? 1 : 0, any = 0;
+  int mine = requeue() > 0 ? 1 : 0, any = 0;
   MPI_Allreduce(&mine, &any, 1, MPI_INT, MPI_MAX, world);
   if (any != 0)
     break_pending();
@@ -441,13 +496,6 @@ bool FixDembreak::close(std::span<const int> ids, dembreak::contact_sink<int> si
 }
 
 void FixDembreak::break_pending() {
-  // The model queued local indices; they must still name the queued atoms.
-  std::size_t flagged = 0;
-  for (int i = 0; i < atom->nlocal; i++)
-    flagged += states[static_cast<std::size_t>(i)].pending ? 1 : 0;
-  if (flagged != model_->pending())
-    error->one(FLERR, "fix dembreak: atoms were reordered while breakages were pending; "
-                      "put `run 0` before commands such as delete_atoms between runs");
   const dembreak::breakage_plan<int>* plan = nullptr;
   try {
     model_->set_time(update->atime +
@@ -519,8 +567,6 @@ double FixDembreak::compute_vector(int n) {
         begins_,  ends_,      open,     live};
     double sum[12];
     MPI_Allreduce(local, sum, 12, MPI_DOUBLE, MPI_SUM, world);
-    for (int k = 0; k < 10; k++)
-      sum[k] += restart_[k];
     const double parent = sum[2];
     vector_[0] = sum[0];
     vector_[1] = sum[1];
@@ -601,6 +647,7 @@ void FixDembreak::write_files() {
 
 void FixDembreak::grow_arrays(int nmax) {
   states.resize(static_cast<std::size_t>(nmax));
+  queued_.resize(static_cast<std::size_t>(nmax));
   work_.resize(static_cast<std::size_t>(nmax), 0.0);
   approach_.resize(static_cast<std::size_t>(nmax));
   compressible_.resize(static_cast<std::size_t>(nmax), 0);
@@ -608,26 +655,42 @@ void FixDembreak::grow_arrays(int nmax) {
 
 void FixDembreak::copy_arrays(int i, int j, int) {
   states[static_cast<std::size_t>(j)] = states[static_cast<std::size_t>(i)];
+  queued_[static_cast<std::size_t>(j)] = queued_[static_cast<std::size_t>(i)];
 }
 
 void FixDembreak::set_arrays(int i) {
   states[static_cast<std::size_t>(i)] = {};
 }
 
+int FixDembreak::pack_atom(int i, double* buf) const {
+  const auto& s = states[static_cast<std::size_t>(i)];
+  pack_state(s, buf);
+  if (!s.pending)
+    return state_size;
+  pack_queued(queued_[static_cast<std::size_t>(i)], buf + state_size);
+  return state_size + queued_size;
+}
+
+int FixDembreak::unpack_atom(int i, const double* buf) {
+  auto& s = states[static_cast<std::size_t>(i)];
+  s = unpack_state(buf);
+  if (!s.pending)
+    return state_size;
+  queued_[static_cast<std::size_t>(i)] = unpack_queued(buf + state_size, s.uid);
+  return state_size + queued_size;
+}
+
 int FixDembreak::pack_exchange(int i, double* buf) {
-  pack_state(states[static_cast<std::size_t>(i)], buf);
-  return state_size;
+  return pack_atom(i, buf);
 }
 
 int FixDembreak::unpack_exchange(int nlocal, double* buf) {
-  states[static_cast<std::size_t>(nlocal)] = unpack_state(buf);
-  return state_size;
+  return unpack_atom(nlocal, buf);
 }
 
 int FixDembreak::pack_restart(int i, double* buf) {
-  buf[0] = state_size + 1;
-  pack_state(states[static_cast<std::size_t>(i)], buf + 1);
-  return state_size + 1;
+  buf[0] = 1 + pack_atom(i, buf + 1);
+  return static_cast<int>(buf[0]);
 }
 
 void FixDembreak::unpack_restart(int nlocal, int nth) {
@@ -635,30 +698,104 @@ void FixDembreak::unpack_restart(int nlocal, int nth) {
   int m = 0;
   for (int k = 0; k < nth; k++)
     m += static_cast<int>(extra[nlocal][m]);
-  states[static_cast<std::size_t>(nlocal)] = unpack_state(&extra[nlocal][m + 1]);
-  states[static_cast<std::size_t>(nlocal)].pending = false; // the model's queue is not restored
+  unpack_atom(nlocal, &extra[nlocal][m + 1]);
+}
+
+int FixDembreak::size_restart(int i) {
+  return 1 + state_size + (states[static_cast<std::size_t>(i)].pending ? queued_size : 0);
+}
+
+namespace {
+constexpr char restart_kind[] = "dembreak.lammps.fix_dembreak";
 }
 
 void FixDembreak::write_restart(FILE* fp) {
-  // Global totals (the fines bank's per-class masses are not restored, only its total).
-  const auto t = model_->ledger().totals();
-  const double local[10] = {
-      broken_,  fragments_, t.parent, t.fragments,
-      t.banked, t.lost,     energy_,  static_cast<double>(model_->log().damages.size()),
-      begins_,  ends_};
-  double sum[10];
-  MPI_Allreduce(local, sum, 10, MPI_DOUBLE, MPI_SUM, world);
-  for (int k = 0; k < 10; k++)
-    sum[k] += restart_[k];
+  // The model's state of every rank (its fingerprint, ledger, fines bank, event log, time), and
+  // the fix's counters summed; the queued breakages travel with their atoms (pack_restart).
+  namespace ck = dembreak::io::checkpoint;
+  std::ostringstream mine;
+  model_->save_state(mine);
+  const std::string bytes = mine.str();
+  const int count = static_cast<int>(bytes.size());
+  std::vector<int> counts(static_cast<std::size_t>(comm->nprocs)), offsets(counts.size(), 0);
+  MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, world);
+  std::string all;
   if (comm->me == 0) {
-    const int size = static_cast<int>(sizeof(sum));
-    std::fwrite(&size, sizeof(int), 1, fp);
-    std::fwrite(sum, sizeof(double), 10, fp);
+    std::partial_sum(counts.begin(), counts.end() - 1, offsets.begin() + 1);
+    all.resize(static_cast<std::size_t>(offsets.back() + counts.back()));
   }
+  MPI_Gatherv(bytes.data(), count, MPI_CHAR, all.data(), counts.data(), offsets.data(), MPI_CHAR, 0,
+              world);
+  const double local[5] = {broken_, fragments_, energy_, begins_, ends_};
+  double sum[5];
+  MPI_Reduce(local, sum, 5, MPI_DOUBLE, MPI_SUM, 0, world);
+  if (comm->me != 0)
+    return;
+  ck::file f;
+  ck::writer w;
+  for (const double x : sum)
+    w.f64(x);
+  f.add("counters", w);
+  w = {};
+  w.u64(counts.size());
+  f.add("ranks", w);
+  for (std::size_t k = 0; k < counts.size(); k++)
+    f.add_bytes("model " + std::to_string(k), all.substr(static_cast<std::size_t>(offsets[k]),
+                                                         static_cast<std::size_t>(counts[k])));
+  std::ostringstream out;
+  ck::write_file(out, restart_kind, f);
+  const std::string file = out.str();
+  // LAMMPS's global section: its size, then (a u64 length and) the checkpoint.
+  const std::uint64_t length = file.size();
+  const int size = static_cast<int>(sizeof(length) + file.size());
+  std::fwrite(&size, sizeof(int), 1, fp);
+  std::fwrite(&length, sizeof(length), 1, fp);
+  std::fwrite(file.data(), 1, file.size(), fp);
 }
 
 void FixDembreak::restart(char* buf) {
-  std::memcpy(restart_, buf, sizeof(restart_)); // the same totals on every rank, added once
+  // Rank 0 takes the whole model state: rank 0's of the run that wrote it, then every other
+  // rank's added (the ledger, the fines bank and the event log are sums over the ranks).
+  namespace ck = dembreak::io::checkpoint;
+  std::string message;
+  if (std::memcmp(buf + sizeof(std::uint64_t), ck::magic, sizeof(ck::magic)) != 0)
+    message = "the restart file's state of fix " + std::string(id) +
+              " is not a dembreak checkpoint (written by another version of the plugin?)";
+  else if (comm->me == 0) {
+    std::uint64_t length = 0;
+    std::memcpy(&length, buf, sizeof(length));
+    try {
+      std::istringstream in(std::string(buf + sizeof(length), length));
+      const std::string source = "restart file, fix " + std::string(id);
+      const auto f = ck::read_file(in, source, restart_kind);
+      auto r = f.section("counters");
+      double c[5];
+      for (double& x : c)
+        x = r.f64();
+      r.finish();
+      r = f.section("ranks");
+      const auto ranks = r.u64();
+      r.finish();
+      for (std::uint64_t k = 0; k < ranks; k++) {
+        std::istringstream model(f.bytes("model " + std::to_string(k)));
+        const std::string from = source + ", rank " + std::to_string(k);
+        if (k == 0)
+          model_->load_state(model, from);
+        else
+          model_->merge_state(model, from);
+      }
+      model_->set_queue(store_, {}); // the queued atoms bring their entries (unpack_restart)
+      broken_ += c[0], fragments_ += c[1], energy_ += c[2], begins_ += c[3], ends_ += c[4];
+    } catch (const std::exception& e) {
+      message = e.what();
+    }
+  }
+  int n = static_cast<int>(message.size());
+  MPI_Bcast(&n, 1, MPI_INT, 0, world);
+  message.resize(static_cast<std::size_t>(n));
+  MPI_Bcast(message.data(), n, MPI_CHAR, 0, world);
+  if (n > 0)
+    error->all(FLERR, "fix dembreak: " + message);
 }
 
 int FixDembreak::pack_forward_comm(int n, int* list, double* buf, int, int*) {

@@ -60,7 +60,8 @@ public:
   using model_type = dembreak::breakage_model<dembreak_lammps::store, dembreak::selectable_config>;
   using event = dembreak::contact_event<int>;
   using body_type = dembreak::contact_body<int>;
-  static constexpr int state_size = 9; // doubles per atom in exchange and restart buffers
+  static constexpr int state_size = 9;  // doubles per atom in exchange and restart buffers
+  static constexpr int queued_size = 9; // and the queued breakage of a queued atom
 
   FixDembreak(class LAMMPS*, int, char**);
   ~FixDembreak() override;
@@ -85,8 +86,8 @@ public:
   int unpack_exchange(int, double*) override;
   int pack_restart(int, double*) override;
   void unpack_restart(int, int) override;
-  int size_restart(int) override { return state_size + 1; }
-  int maxsize_restart() override { return state_size + 1; }
+  int size_restart(int) override;
+  int maxsize_restart() override { return 1 + state_size + queued_size; }
   void write_restart(FILE*) override;
   void restart(char*) override;
   int pack_forward_comm(int, int*, double*, int, int*) override;
@@ -145,6 +146,13 @@ public:
 
 private:
   void initialise_new_atoms();
+  /// Per atom, the model's queued breakages (they move with their atoms: sort, exchange,
+  /// restart), and the model's queue from them, with the atoms' indices now.
+  void stash_queue();
+  std::size_t requeue();
+  /// An atom's state (and queued breakage, if queued) into / from buf; the doubles used.
+  int pack_atom(int i, double* buf) const;
+  int unpack_atom(int i, const double* buf);
   void break_pending();
   bool break_pending_anywhere();
   void process_events();
@@ -157,7 +165,8 @@ private:
   std::string prefix_;
   bool siblings_exist_ = false;
   bool inserted_at_setup_ = false; // this run's setup broke particles (placement_baseline)
-  std::vector<double> work_;       // per atom: this step's compression work (J), SPEC §10
+  std::vector<model_type::pending_break> queued_; // per atom: its queued breakage, if pending
+  std::vector<double> work_; // per atom: this step's compression work (J), SPEC §10
   std::vector<dembreak::compression::approach> approach_; // per atom: its loaders this step
   std::vector<char> compressible_; // per atom: ≥ 2 contacts at the start of this step
   std::vector<double> shares_;     // (ntypes + 1)²: δ_i/δ by type pair, row ti
@@ -168,11 +177,8 @@ private:
   };
   std::vector<queued_event> events_; // this step's contact begins and ends, in order
 
-  // Per-rank counters, summed over ranks for output.
+  // Per-rank counters, summed over ranks for output (rank 0 adds those of a restart file).
   double begins_ = 0, ends_ = 0, energy_ = 0, broken_ = 0, fragments_ = 0;
-  // Totals read from a restart file: broken, fragments, parent, fragment, fines, lost masses,
-  // energy, damages, begins, ends.
-  double restart_[10] = {};
   bigint vector_step_ = -1;
   double vector_[11] = {};
 };
