@@ -14,6 +14,7 @@
 #include "modify.h"
 #include "neigh_list.h"
 #include "neighbor.h"
+#include "output.h"
 #include "update.h"
 #include "utils.h"
 
@@ -167,7 +168,12 @@ FixDembreak::FixDembreak(LAMMPS* lmp, int narg, char** arg) : Fix(lmp, narg, arg
       error->all(FLERR, "fix dembreak: missing value for " + key);
     if (key == "file")
       prefix_ = arg[k + 1];
-    else
+    else if (key == "restart_forces") {
+      const std::string v = arg[k + 1];
+      if (v != "yes" && v != "no")
+        error->all(FLERR, "fix dembreak: restart_forces is " + v + "; valid: yes, no");
+      restart_forces_ = v == "yes";
+    } else
       keywords.emplace_back(key, arg[k + 1]);
   }
   dembreak::io::model_settings settings;
@@ -227,7 +233,7 @@ FixDembreak::~FixDembreak() {
 }
 
 int FixDembreak::setmask() {
-  return PRE_EXCHANGE | PRE_FORCE | END_OF_STEP;
+  return INITIAL_INTEGRATE | PRE_EXCHANGE | PRE_FORCE | END_OF_STEP;
 }
 
 void FixDembreak::init() {
@@ -250,6 +256,10 @@ void FixDembreak::init() {
                             " differ from its material file's elastic constants");
   }
   walls_.clear(); // the walls register again in their init(), which follows
+  // The forces of a restart file replace the setup's before the integrator's first step.
+  integrator_first_ = false;
+  for (int k = 0; k < mine; k++)
+    integrator_first_ = integrator_first_ || (modify->fmask[k] & INITIAL_INTEGRATE) != 0;
 
   // δ_i/δ by type pair (SPEC §10): the stiffness of a body is its material's (a NULL type: its
   // pair stiffness, as geometry), the same k that breakage_model::overlap_share uses.
@@ -398,6 +408,8 @@ void FixDembreak::end_of_step() {
   }
   process_events();
   stash_queue();
+  if (output->restart_flag != 0 && output->next_restart == update->ntimestep)
+    save_motion(); // for the restart file written after this step
   int mine = model_->pending() > 0 ? 1 : 0, any = 0;
   MPI_Allreduce(&mine, &any, 1, MPI_INT, MPI_MAX, world);
   if (any != 0)
@@ -405,9 +417,66 @@ void FixDembreak::end_of_step() {
 }
 
 void FixDembreak::setup_pre_exchange() {
+  // The forces of the restart file just read continue the run that wrote it, if nothing moved
+  // or went since (the setup's would take full-step velocities in the damping, SPEC §13).
+  int mine = 1, all = 0;
+  for (int i = 0; i < atom->nlocal; i++)
+    mine = mine != 0 && same_motion(i) ? 1 : 0;
+  MPI_Allreduce(&mine, &all, 1, MPI_INT, MPI_MIN, world);
+  replay_ = replay_ && all != 0 && atom->natoms == restart_natoms_ && update->nsteps > 0;
+  if (replay_ && integrator_first_) {
+    replay_ = false;
+    error->warning(FLERR, "fix dembreak: defined after the integrator's fix, so a run after "
+                          "read_restart starts from the setup's forces, not the restart file's");
+  }
+  if (!replay_) {
+    for (auto& m : motion_)
+      m.valid = false;
+    motion_saved_ = false;
+  }
   // A run of steps breaks the queued particles in its first step's pre_exchange, as one run
   // through the same step would; `run 0` has no step, so its setup breaks them.
   inserted_at_setup_ = update->nsteps == 0 && break_pending_anywhere();
+}
+
+void FixDembreak::initial_integrate(int) {
+  // Before the integrator's first kick: the restart file's forces, if they continue the run. A
+  // motion saved for a restart output is stale now (and need not migrate).
+  if (!motion_saved_)
+    return;
+  for (int i = 0; i < atom->nlocal; i++) {
+    auto& m = motion_[static_cast<std::size_t>(i)];
+    if (replay_) {
+      std::copy_n(m.force, 3, atom->f[i]);
+      std::copy_n(m.torque, 3, atom->torque[i]);
+    }
+    m.valid = false;
+  }
+  replay_ = motion_saved_ = false;
+}
+
+void FixDembreak::save_motion() {
+  for (int i = 0; i < atom->nlocal; i++) {
+    auto& m = motion_[static_cast<std::size_t>(i)];
+    std::copy_n(atom->x[i], 3, m.x);
+    std::copy_n(atom->v[i], 3, m.v);
+    std::copy_n(atom->omega[i], 3, m.omega);
+    std::copy_n(atom->f[i], 3, m.force);
+    std::copy_n(atom->torque[i], 3, m.torque);
+    m.valid = true;
+  }
+  motion_saved_ = true;
+}
+
+bool FixDembreak::same_motion(int i) const {
+  const auto& m = motion_[static_cast<std::size_t>(i)];
+  return m.valid && std::equal(m.x, m.x + 3, atom->x[i]) && std::equal(m.v, m.v + 3, atom->v[i]) &&
+         std::equal(m.omega, m.omega + 3, atom->omega[i]);
+}
+
+double FixDembreak::elapsed() const {
+  return time_offset_ + update->atime +
+         static_cast<double>(update->ntimestep - update->atimestep) * update->dt;
 }
 
 void FixDembreak::stash_queue() {
@@ -498,8 +567,7 @@ bool FixDembreak::close(std::span<const int> ids, dembreak::contact_sink<int> si
 void FixDembreak::break_pending() {
   const dembreak::breakage_plan<int>* plan = nullptr;
   try {
-    model_->set_time(update->atime +
-                     static_cast<double>(update->ntimestep - update->atimestep) * update->dt);
+    model_->set_time(elapsed());
     plan = &model_->break_pending(store_, *this); // SPEC §5–9, the cascade through close()
   } catch (const std::exception& e) {
     error->one(FLERR, std::string("fix dembreak: ") + e.what());
@@ -585,6 +653,7 @@ double FixDembreak::compute_vector(int n) {
 
 void FixDembreak::post_run() {
   inserted_at_setup_ = false; // setups without setup_pre_exchange (run every, minimize) follow
+  save_motion();              // for a restart file written now
   if (!prefix_.empty())
     write_files();
 }
@@ -609,14 +678,22 @@ void FixDembreak::write_files() {
                                b.max_sibling_overlap, b.sibling_energy, b.table_t10,
                                static_cast<double>(b.family), b.time, b.absorbed, b.capacity});
   std::vector<double> ball = gather_rows(world, brows);
+  constexpr int dw = 4;
+  std::vector<double> drows;
+  for (const auto& d : model_->log().damages)
+    drows.insert(drows.end(), {from_bits(d.uid), d.ratio, d.damage, d.fracture_energy});
+  std::vector<double> dall = gather_rows(world, drows);
   if (comm->me != 0)
     return;
+  // By uid, then by the last column descending (a damaged particle's Ef only falls: its damages
+  // in the order they happened).
   const auto sorted = [](const std::vector<double>& v, int w) {
-    std::vector<std::size_t> order(v.size() / static_cast<std::size_t>(w));
+    const auto n = static_cast<std::size_t>(w);
+    std::vector<std::size_t> order(v.size() / n);
     std::iota(order.begin(), order.end(), 0);
     std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-      return to_bits(v[a * static_cast<std::size_t>(w)]) <
-             to_bits(v[b * static_cast<std::size_t>(w)]);
+      const auto ua = to_bits(v[a * n]), ub = to_bits(v[b * n]);
+      return ua != ub ? ua < ub : v[a * n + n - 1] > v[b * n + n - 1];
     });
     return order;
   };
@@ -641,6 +718,13 @@ void FixDembreak::write_files() {
       << (v[8] == 0.0 ? "impact" : "compression") << ',' << v[9] << ',' << v[10] << ',' << v[11]
       << ',' << static_cast<long>(v[12]) << ',' << v[13] << ',' << v[14] << ',' << v[15] << '\n';
   }
+  std::ofstream d(prefix_ + ".damages.csv");
+  d.precision(17);
+  d << "uid,ratio,damage,fracture_energy\n";
+  for (const auto r : sorted(dall, dw)) {
+    const double* v = &dall[r * dw];
+    d << to_bits(v[0]) << ',' << v[1] << ',' << v[2] << ',' << v[3] << '\n';
+  }
 }
 
 // --- per-atom state: growth, migration, restart, ghosts -----------------------------------------
@@ -648,6 +732,7 @@ void FixDembreak::write_files() {
 void FixDembreak::grow_arrays(int nmax) {
   states.resize(static_cast<std::size_t>(nmax));
   queued_.resize(static_cast<std::size_t>(nmax));
+  motion_.resize(static_cast<std::size_t>(nmax));
   work_.resize(static_cast<std::size_t>(nmax), 0.0);
   approach_.resize(static_cast<std::size_t>(nmax));
   compressible_.resize(static_cast<std::size_t>(nmax), 0);
@@ -656,32 +741,53 @@ void FixDembreak::grow_arrays(int nmax) {
 void FixDembreak::copy_arrays(int i, int j, int) {
   states[static_cast<std::size_t>(j)] = states[static_cast<std::size_t>(i)];
   queued_[static_cast<std::size_t>(j)] = queued_[static_cast<std::size_t>(i)];
+  motion_[static_cast<std::size_t>(j)] = motion_[static_cast<std::size_t>(i)];
 }
 
 void FixDembreak::set_arrays(int i) {
   states[static_cast<std::size_t>(i)] = {};
+  motion_[static_cast<std::size_t>(i)].valid = false;
 }
 
-int FixDembreak::pack_atom(int i, double* buf) const {
+int FixDembreak::pack_atom(int i, double* buf, bool motion) const {
+  // The state, whether the motion follows, the queued breakage if queued, the motion.
   const auto& s = states[static_cast<std::size_t>(i)];
   pack_state(s, buf);
-  if (!s.pending)
-    return state_size;
-  pack_queued(queued_[static_cast<std::size_t>(i)], buf + state_size);
-  return state_size + queued_size;
+  int n = state_size;
+  buf[n++] = motion ? 1.0 : 0.0;
+  if (s.pending) {
+    pack_queued(queued_[static_cast<std::size_t>(i)], buf + n);
+    n += queued_size;
+  }
+  if (motion) {
+    const auto& m = motion_[static_cast<std::size_t>(i)];
+    for (const double* part : {m.x, m.v, m.omega, m.force, m.torque})
+      for (int k = 0; k < 3; k++)
+        buf[n++] = part[k];
+  }
+  return n;
 }
 
 int FixDembreak::unpack_atom(int i, const double* buf) {
   auto& s = states[static_cast<std::size_t>(i)];
   s = unpack_state(buf);
-  if (!s.pending)
-    return state_size;
-  queued_[static_cast<std::size_t>(i)] = unpack_queued(buf + state_size, s.uid);
-  return state_size + queued_size;
+  int n = state_size;
+  const bool motion = buf[n++] != 0.0;
+  if (s.pending) {
+    queued_[static_cast<std::size_t>(i)] = unpack_queued(buf + n, s.uid);
+    n += queued_size;
+  }
+  auto& m = motion_[static_cast<std::size_t>(i)];
+  m.valid = motion;
+  if (motion)
+    for (double* part : {m.x, m.v, m.omega, m.force, m.torque})
+      for (int k = 0; k < 3; k++)
+        part[k] = buf[n++];
+  return n;
 }
 
 int FixDembreak::pack_exchange(int i, double* buf) {
-  return pack_atom(i, buf);
+  return pack_atom(i, buf, motion_[static_cast<std::size_t>(i)].valid);
 }
 
 int FixDembreak::unpack_exchange(int nlocal, double* buf) {
@@ -689,7 +795,7 @@ int FixDembreak::unpack_exchange(int nlocal, double* buf) {
 }
 
 int FixDembreak::pack_restart(int i, double* buf) {
-  buf[0] = 1 + pack_atom(i, buf + 1);
+  buf[0] = 1 + pack_atom(i, buf + 1, restart_forces_ && same_motion(i));
   return static_cast<int>(buf[0]);
 }
 
@@ -699,10 +805,12 @@ void FixDembreak::unpack_restart(int nlocal, int nth) {
   for (int k = 0; k < nth; k++)
     m += static_cast<int>(extra[nlocal][m]);
   unpack_atom(nlocal, &extra[nlocal][m + 1]);
+  replay_ = motion_saved_ = restart_forces_;
 }
 
 int FixDembreak::size_restart(int i) {
-  return 1 + state_size + (states[static_cast<std::size_t>(i)].pending ? queued_size : 0);
+  return 1 + state_size + 1 + (states[static_cast<std::size_t>(i)].pending ? queued_size : 0) +
+         (restart_forces_ && same_motion(i) ? motion_size : 0);
 }
 
 namespace {
@@ -735,6 +843,8 @@ void FixDembreak::write_restart(FILE* fp) {
   ck::writer w;
   for (const double x : sum)
     w.f64(x);
+  w.f64(elapsed());
+  w.value(static_cast<std::int64_t>(atom->natoms));
   f.add("counters", w);
   w = {};
   w.u64(counts.size());
@@ -772,6 +882,8 @@ void FixDembreak::restart(char* buf) {
       double c[5];
       for (double& x : c)
         x = r.f64();
+      time_offset_ = r.f64();
+      restart_natoms_ = r.value<std::int64_t>();
       r.finish();
       r = f.section("ranks");
       const auto ranks = r.u64();
@@ -790,6 +902,8 @@ void FixDembreak::restart(char* buf) {
       message = e.what();
     }
   }
+  MPI_Bcast(&time_offset_, 1, MPI_DOUBLE, 0, world);
+  MPI_Bcast(&restart_natoms_, 1, MPI_LMP_BIGINT, 0, world);
   int n = static_cast<int>(message.size());
   MPI_Bcast(&n, 1, MPI_INT, 0, world);
   message.resize(static_cast<std::size_t>(n));

@@ -60,8 +60,9 @@ public:
   using model_type = dembreak::breakage_model<dembreak_lammps::store, dembreak::selectable_config>;
   using event = dembreak::contact_event<int>;
   using body_type = dembreak::contact_body<int>;
-  static constexpr int state_size = 9;  // doubles per atom in exchange and restart buffers
-  static constexpr int queued_size = 9; // and the queued breakage of a queued atom
+  static constexpr int state_size = 9;   // doubles per atom in exchange and restart buffers
+  static constexpr int queued_size = 9;  // and the queued breakage of a queued atom
+  static constexpr int motion_size = 15; // and x, v, ω, f, torque after a step (restart_forces)
 
   FixDembreak(class LAMMPS*, int, char**);
   ~FixDembreak() override;
@@ -71,6 +72,7 @@ public:
   int setmask() override;
   void init() override;
   void setup_pre_exchange() override;
+  void initial_integrate(int) override;
   void pre_exchange() override;
   void setup_pre_force(int) override;
   void pre_force(int) override;
@@ -87,7 +89,7 @@ public:
   int pack_restart(int, double*) override;
   void unpack_restart(int, int) override;
   int size_restart(int) override;
-  int maxsize_restart() override { return 1 + state_size + queued_size; }
+  int maxsize_restart() override { return 2 + state_size + queued_size + motion_size; }
   void write_restart(FILE*) override;
   void restart(char*) override;
   int pack_forward_comm(int, int*, double*, int, int*) override;
@@ -149,9 +151,15 @@ private:
   /// Per atom, the model's queued breakages (they move with their atoms: sort, exchange,
   /// restart), and the model's queue from them, with the atoms' indices now.
   void stash_queue();
+  /// Each owned atom's x, v, ω, f and torque now (after a step), and whether they are unchanged.
+  void save_motion();
+  [[nodiscard]] bool same_motion(int i) const;
+  /// The simulated time (s) for the event log: LAMMPS's elapsed time, which restarts at 0 after
+  /// read_restart, plus the time a restart file was written at.
+  [[nodiscard]] double elapsed() const;
   std::size_t requeue();
   /// An atom's state (and queued breakage, if queued) into / from buf; the doubles used.
-  int pack_atom(int i, double* buf) const;
+  int pack_atom(int i, double* buf, bool motion) const;
   int unpack_atom(int i, const double* buf);
   void break_pending();
   bool break_pending_anywhere();
@@ -179,6 +187,19 @@ private:
 
   // Per-rank counters, summed over ranks for output (rank 0 adds those of a restart file).
   double begins_ = 0, ends_ = 0, energy_ = 0, broken_ = 0, fragments_ = 0;
+  double time_offset_ = 0; // s, the elapsed time a restart file was written at (elapsed)
+  // restart_forces: a run after read_restart starts from the file's forces (initial_integrate)
+  // if every atom's x, v, ω and the atom count are the file's.
+  struct motion {
+    double x[3], v[3], omega[3], force[3], torque[3];
+    bool valid = false;
+  };
+  std::vector<motion> motion_; // per atom
+  bool restart_forces_ = true;
+  bool replay_ = false;           // the next run's first step takes motion_'s forces
+  bool motion_saved_ = false;     // some motion_ is valid
+  bool integrator_first_ = false; // an earlier fix integrates: no replay
+  bigint restart_natoms_ = -1;
   bigint vector_step_ = -1;
   double vector_[11] = {};
 };

@@ -23,6 +23,11 @@
       left, 1e-3. On 2 ranks the box is split at x = 0, between the two spheres (ghost atoms).
   run.py restart   --lmp LMP --plugin SO --np N --root REPO
       the breakage scenario through write_restart / read_restart vs one run.
+  run.py awkward   --lmp LMP --plugin SO --np N --root REPO [--read-np M]
+      pellets squeezed between a floor and a plate moving down, split by write_restart /
+      read_restart at a step after which a breakage is queued while others' compression strokes
+      are open: the same event log (breakages: uid, rule, family, time, E_ef to 1e-9 relative;
+      damages) as the uninterrupted run on N ranks; the second part on M ranks (default N).
   run.py impactor  --lmp LMP --plugin SO --root REPO [--np-list 1 2]
       a steel ball (NULL type) onto three pellets, 1 vs 2 ranks (one rank without atoms).
   run.py breakage  --lmp LMP --plugin SO --root REPO [--np-list 1 2]
@@ -447,6 +452,122 @@ def restart(args):
     print("PASS")
 
 
+SQUEEZE = HEADER + """boundary m m m
+read_data ${data}
+plugin load ${plugin}
+pair_style granular/dembreak
+pair_coeff * * 5e9 0.25 0.39 0.5
+neighbor 0.001 bin
+neigh_modify delay 0 every 1 check yes
+fix B all dembreak ${material} seed 5 min_size 0.003 sibling_coefficient 0.001 file ${prefix}
+fix floor all dembreak/wall zplane lo 0.0 210e9 0.3 0.39 0.5
+fix plate all dembreak/wall zplane hi 0.0112 210e9 0.3 0.39 0.5 move translate 0 0 -1
+fix I all nve/sphere
+timestep 2.5e-7
+fix P all print 1 "RESULT step $(step) broken $(f_B[1]) open $(f_B[8]) damages $(f_B[11])"
+run ${n}
+"""
+
+
+def squeeze_data(path, n=3, spacing=0.013, d=0.0106, speed=2.0):
+    """n x n pellets of slightly different sizes 0.2 mm above the floor at `speed` down (they
+    bounce between the floor and the plate before it squeezes them), explicit IDs (uids)."""
+    half = 0.5 * n * spacing
+    with open(path, "w") as f:
+        f.write("pellets\n\n%d atoms\n1 atom types\n\n" % (n * n))
+        f.write(f"{-half} {half} xlo xhi\n{-half} {half} ylo yhi\n-0.005 0.03 zlo zhi\n\n")
+        f.write("Atoms # sphere\n\n")
+        for k in range(n * n):
+            i, j = divmod(k, n)
+            dk = d * (1 - 0.01 * (k % 4))
+            f.write(f"{k + 1} 1 {dk} 4000 {-half + (i + 0.5) * spacing} "
+                    f"{-half + (j + 0.5) * spacing} {0.5 * dk + 0.0002}\n")
+        f.write("\nVelocities\n\n")
+        f.writelines(f"{k + 1} 0 0 {-speed} 0 0 0\n" for k in range(n * n))
+
+
+def awkward(args):
+    """A restart at an awkward step: pellets squeezed between the floor and a plate moving down
+    at 0.5 m/s break by compression (SPEC §10), and their fragments again. The uninterrupted run
+    prints the broken count each step; the split step s is the one after which a breakage is
+    queued (broken rises at s + 1, in the next step's pre_exchange) while contacts are open, the
+    second such step (so that the log and the fines bank hold a breakage before the split) with
+    a compression breakage after it. The run split at s through write_restart / read_restart
+    (the second part on --read-np ranks) must give the same event log: breakages (uid, rule,
+    family, time; E_ef to 1e-9 relative) and damages (uid; D and Ef to 1e-9), the same fines and
+    contact counts."""
+    material = os.path.join(args.root, "examples", "materials", "iron_ore_pellet.json")
+    read_np = args.read_np or args.np
+    tail = SQUEEZE[SQUEEZE.index("pair_style"):].replace("run ${n}", "run ${n} upto")
+    tail = tail.replace("plugin load ${plugin}\n", "")
+    last = "print \"RESULT fines $(f_B[3]:%.17g) begins $(f_B[6]) ends $(f_B[7]) open $(f_B[8]) " \
+           "live $(f_B[9]) ledger $(f_B[5]:%.17g)\"\n"
+    with tempfile.TemporaryDirectory() as d:
+        data = os.path.join(d, "pellets.data")
+        squeeze_data(data)
+        common = {"plugin": args.plugin, "material": material, "data": data,
+                  "restart": os.path.join(d, "r.restart")}
+        out = run_lammps(args, args.np, SQUEEZE + last, d,
+                         dict(common, prefix=os.path.join(d, "full"), n=args.steps))
+        rows = [r for r in results(out) if "step" in r]
+        end = results(out)[-1]
+        broken = {int(r["step"]): r["broken"] for r in rows}
+        opened = {int(r["step"]): r["open"] for r in rows}
+        splits = [s for s in sorted(broken)[:-1] if broken[s + 1] > broken[s] and opened[s] > 0]
+        full = read_csv(os.path.join(d, "full.breakages.csv"))
+        later = [float(b["time"]) for b in full if b["rule"] == "compression"]
+        if len(splits) < 2:
+            raise SystemExit(f"FAIL: {len(splits)} steps with a breakage queued; the scenario "
+                             "tests nothing")
+        split = splits[1]
+        if not any(t > (split + 0.5) * 2.5e-7 for t in later[:]):
+            raise SystemExit("FAIL: no compression breakage after the split step")
+        print(f"one run of {args.steps} steps on {args.np} rank(s): {len(full)} breakages "
+              f"({sum(b['rule'] == 'compression' for b in full)} by compression), damages "
+              f"{end['damages'] if 'damages' in end else rows[-1]['damages']:g}; split after step "
+              f"{split} (broken {broken[split]:g} -> {broken[split + 1]:g} in the next step, "
+              f"{opened[split]:g} contact sides open)")
+        run_lammps(args, args.np, SQUEEZE.replace("run ${n}", "run ${n}\nwrite_restart ${restart}"),
+                   d, dict(common, prefix=os.path.join(d, "p1"), n=split))
+        out2 = run_lammps(args, read_np, RESTART_HEAD.replace("pair_style granular/dembreak\n"
+                                                              "pair_coeff * * 5e9 0.25 0.39 0.5\n",
+                                                              "") + tail + last,
+                          d, dict(common, prefix=os.path.join(d, "p2"), n=args.steps))
+        end2 = results(out2)[-1]
+        logs = {}
+        for name in ("full", "p2"):
+            logs[name] = (read_csv(os.path.join(d, f"{name}.breakages.csv")),
+                          read_csv(os.path.join(d, f"{name}.damages.csv")))
+    (ba, da), (bb, db) = logs["full"], logs["p2"]
+    print(f"restarted on {read_np} rank(s) after step {split}: {len(bb)} breakages, "
+          f"{len(db)} damages (one run: {len(ba)}, {len(da)})")
+    key = lambda b: (b["uid"], b["rule"], b["family"], b["fragments"], round(float(b["time"]) / 2.5e-7))
+    if [key(b) for b in ba] != [key(b) for b in bb]:
+        for x, y in zip(ba, bb):
+            print("one run  ", key(x), x["e_ef"], "\nrestarted", key(y), y["e_ef"])
+        raise SystemExit("FAIL: breakages (uid, rule, family, fragments, time) differ")
+    worst = max(abs(float(x["e_ef"]) / float(y["e_ef"]) - 1) for x, y in zip(ba, bb))
+    print(f"largest relative E_ef difference {worst:.2g}")
+    if worst > 1e-9:
+        raise SystemExit("FAIL: E_ef differs by more than 1e-9")
+    if [x["uid"] for x in da] != [x["uid"] for x in db]:
+        raise SystemExit("FAIL: damages (uid) differ")
+    dworst = max([abs(float(x[k]) - float(y[k])) / max(abs(float(x[k])), 1e-300)
+                  for x, y in zip(da, db) for k in ("damage", "fracture_energy")] or [0.0])
+    print(f"largest relative damage / Ef difference {dworst:.2g}")
+    if dworst > 1e-9:
+        raise SystemExit("FAIL: damages differ by more than 1e-9")
+    print(f"fines {end['fines']:.17g} vs {end2['fines']:.17g} kg; contacts begins {end['begins']:g} "
+          f"vs {end2['begins']:g}, ends {end['ends']:g} vs {end2['ends']:g}; ledger {end2['ledger']:.3g}")
+    if abs(end["fines"] - end2["fines"]) > 1e-12 * max(end["fines"], 1e-30):
+        raise SystemExit("FAIL: fines differ")
+    if (end["begins"], end["ends"]) != (end2["begins"], end2["ends"]):
+        raise SystemExit("FAIL: contact counts differ")
+    if not (end2["begins"] - end2["ends"] == end2["open"] == end2["live"]):
+        raise SystemExit("FAIL: contact counts disagree after the restart")
+    print("PASS")
+
+
 IMPACTOR_DATA = """impactor
 
 4 atoms
@@ -639,13 +760,14 @@ def breakage(args):
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("case", choices=["collision", "contacts", "breakage", "cascade", "pellets",
-                                     "restart", "impactor", "overlap", "engines"])
+                                     "restart", "awkward", "impactor", "overlap", "engines"])
     ap.add_argument("--lmp", required=True)
     ap.add_argument("--plugin", required=True)
     ap.add_argument("--root", required=True)
     ap.add_argument("--np", type=int, default=1)
     ap.add_argument("--np-list", type=int, nargs="+", default=[1, 2])
     ap.add_argument("--steps", type=int, default=0)
+    ap.add_argument("--read-np", type=int, default=0, help="awkward: ranks of the second part")
     ap.add_argument("--sibling", type=float, default=0.001)
     ap.add_argument("--options", default="", help="more fix dembreak keywords (impactor)")
     ap.add_argument("--minidem", help="pellets: the reference engine's executable, compared too")
@@ -655,10 +777,10 @@ def main():
     args = ap.parse_args()
     if args.steps == 0:
         args.steps = {"collision": 0, "contacts": 20000, "breakage": 8000, "cascade": 4000,
-                      "pellets": 0, "restart": 4000,
+                      "pellets": 0, "restart": 4000, "awkward": 7000,
                       "impactor": 0, "overlap": 0, "engines": 0}[args.case]
     {"collision": collision, "contacts": contacts, "breakage": breakage,
-     "cascade": cascade, "pellets": pellets, "restart": restart,
+     "cascade": cascade, "pellets": pellets, "restart": restart, "awkward": awkward,
      "impactor": impactor, "overlap": overlap, "engines": engines}[args.case](args)
 
 
