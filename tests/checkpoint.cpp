@@ -6,9 +6,12 @@
 
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cstring>
 #include <sstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "reference_materials.hpp"
 #include "vector_store.hpp"
@@ -30,8 +33,9 @@ std::string state_of(const model_type& m) {
 
 /// 40 particles, each hit once against steel at x = E/(Ef·m) from 0.3 to 1.5: some damaged, some
 /// queued for breakage.
-void hit_all(model_type& model, vector_store& s) {
-  for (std::size_t k = 0; k < 40; ++k) {
+/// (Particles from + 1 … to of them.)
+void hit_all(model_type& model, vector_store& s, std::size_t from = 0, std::size_t to = 40) {
+  for (std::size_t k = from; k < to; ++k) {
     const auto id = s.add(0.01, 2700.0);
     model.on_particle_created(s, id, k + 1);
     const auto& p = s.particles[id];
@@ -138,4 +142,84 @@ TEST_CASE("io::checkpoint: sections round-trip bit-exactly; reading past one's e
   std::istringstream again(out.str());
   CHECK(error_of([&] { (void)io::checkpoint::read_file(again, "t.ckpt", "other"); }) ==
         "t.ckpt: not a valid checkpoint: written by 'test', expected 'other'");
+}
+
+TEST_CASE("merge_state: two models' states add up to one model's of both (ranks of one run)") {
+  // A model of particles 1..40 against two of 30 and 10 (both with breakages), merged.
+  model_type one({copper_ore()}, options), a({copper_ore()}, options), b({copper_ore()}, options);
+  vector_store s1, sa, sb;
+  hit_all(one, s1);
+  hit_all(a, sa, 0, 30);
+  hit_all(b, sb, 30, 40);
+  one.apply_pending(s1);
+  a.apply_pending(sa);
+  b.apply_pending(sb);
+  a.set_time(0.5);
+  b.set_time(0.75);
+  REQUIRE(a.log().breakages.size() > 0);
+  REQUIRE(b.log().breakages.size() > 0);
+  std::istringstream in(state_of(b));
+  a.merge_state(in, "b.ckpt");
+
+  const auto t1 = one.ledger().totals(), ta = a.ledger().totals();
+  CHECK(a.ledger().events() == one.ledger().events());
+  for (const auto& [x, y] : {std::pair{t1.parent, ta.parent},
+                             {t1.fragments, ta.fragments},
+                             {t1.banked, ta.banked},
+                             {t1.lost, ta.lost}})
+    CHECK(y == doctest::Approx(x).epsilon(1e-14));
+  const auto m1 = one.fines().mass(0), ma = a.fines().mass(0);
+  for (std::size_t k = 0; k < m1.size(); ++k)
+    CHECK(ma[k] == doctest::Approx(m1[k]).epsilon(1e-14));
+  const auto records = [](const model_type& m) {
+    std::vector<std::pair<std::uint64_t, double>> r;
+    for (const auto& x : m.log().breakages)
+      r.emplace_back(x.uid, x.e_ef);
+    std::sort(r.begin(), r.end());
+    return r;
+  };
+  CHECK(records(a) == records(one)); // the same breakages, E_ef bit for bit
+  CHECK(a.log().damages.size() == one.log().damages.size());
+  CHECK(a.pending() == 0);
+
+  // Another model's state is refused, and leaves this one unchanged.
+  model_type other({copper_ore()}, {.seed = 12, .family_table = {.families = 10}});
+  const auto before = state_of(a);
+  std::istringstream wrong(state_of(other));
+  CHECK(error_of([&] {
+          a.merge_state(wrong, "other.ckpt");
+        }).find("other.ckpt: section 'fingerprint': written by a model of other materials") == 0);
+  CHECK(state_of(a) == before);
+}
+
+TEST_CASE("set_queue: queued particles moved to other ids break as where they were queued") {
+  model_type a({copper_ore()}, options), b({copper_ore()}, options);
+  vector_store sa;
+  hit_all(a, sa);
+  REQUIRE(a.pending() > 1);
+  // b's store holds the same particles in reverse order, its queue the entries with those ids.
+  std::istringstream in(state_of(a));
+  b.load_state(in, "a.ckpt");
+  vector_store sb;
+  const std::size_t n = sa.particles.size();
+  for (std::size_t k = 0; k < n; ++k)
+    sb.particles.push_back(sa.particles[n - 1 - k]);
+  std::vector<model_type::pending_break> moved(a.queue().begin(), a.queue().end());
+  for (auto& p : moved)
+    p.id = n - 1 - p.id;
+  auto wrong = moved;
+  wrong.front().id = n - 1 - wrong.front().id; // the old id: another particle, not queued
+  CHECK(error_of([&] {
+          b.set_queue(sb, wrong);
+        }).find("breakage_model::set_queue: the entry of uid") == 0);
+  b.set_queue(sb, moved);
+  const auto& pa = a.break_pending(sa);
+  const auto& pb = b.break_pending(sb);
+  REQUIRE(pa.fragments.size() == pb.fragments.size());
+  for (std::size_t k = 0; k < pa.fragments.size(); ++k) {
+    CHECK(pb.fragments[k].parent == n - 1 - pa.fragments[k].parent);
+    CHECK(pb.fragments[k].position == pa.fragments[k].position);
+    CHECK(pb.fragments[k].diameter == pa.fragments[k].diameter);
+    CHECK(pb.fragments[k].state.uid == pa.fragments[k].state.uid);
+  }
 }

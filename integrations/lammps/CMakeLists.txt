@@ -106,6 +106,13 @@ add_test(NAME lammps.pellet_drops.np2
 list(APPEND LAMMPS_TESTS lammps.pellet_drops.np2)
 add_test(NAME lammps.restart.np2 COMMAND "${RUN}" restart --np 2 ${COMMON})
 list(APPEND LAMMPS_TESTS lammps.restart.np2)
+# A restart with a breakage queued and compression strokes open: the event log of one run; the
+# file of 2 ranks read on 1 too (the ranks' model states merged).
+add_test(NAME lammps.restart_awkward.np1 COMMAND "${RUN}" awkward --np 1 ${COMMON})
+add_test(NAME lammps.restart_awkward.np2 COMMAND "${RUN}" awkward --np 2 ${COMMON})
+add_test(NAME lammps.restart_awkward.np2to1 COMMAND "${RUN}" awkward --np 2 --read-np 1 ${COMMON})
+list(APPEND LAMMPS_TESTS lammps.restart_awkward.np1 lammps.restart_awkward.np2
+  lammps.restart_awkward.np2to1)
 add_test(NAME lammps.impactor_ranks COMMAND "${RUN}" impactor --np-list 1 2 ${COMMON})
 list(APPEND LAMMPS_TESTS lammps.impactor_ranks)
 # The proposed settings of SPEC §7 and §10 (family rule weighted, trigger end_of_loading).

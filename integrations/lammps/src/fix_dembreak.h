@@ -7,8 +7,11 @@
 //
 // Mk is the material file (JSON, io::read_material) of atom type k, or NULL for a type that does
 // not break (a steel ball: it enters the energy split as geometry with its pair stiffness).
-// Per atom it keeps the library's state (Ef, E_comp, uid, sibling group, counters); the state
-// migrates with atoms and goes to restart files. Contact ends reported by pair granular/dembreak
+// Per atom it keeps the library's state (Ef, E_comp, uid, sibling group, counters) and a queued
+// atom's breakage; they migrate with atoms and go to restart files, with every rank's model state
+// (save_state: ledger, fines bank, event log) and, with `restart_forces yes` (the default), the
+// forces after the step, so a run continued from a restart file is the uninterrupted one (README
+// "Restarts"). Contact ends reported by pair granular/dembreak
 // and fix dembreak/wall run the breakage test and damage; broken particles are replaced by their
 // fragments in pre_exchange (new atom IDs unique across ranks). Global vector (thermo f_ID[k]):
 //   1 broken particles   2 fragments inserted   3 fines mass (kg)   4 lost mass (kg)

@@ -55,7 +55,8 @@ atom_modify map array
 """
 
 
-def run_lammps(args, np, text, workdir, variables=None):
+def run_lammps(args, np, text, workdir, variables=None, fails=False):
+    """LAMMPS's screen output; with `fails`, the run must fail: its output and errors."""
     path = os.path.join(workdir, "in.lmp")
     with open(path, "w") as f:
         f.write(text)
@@ -67,6 +68,10 @@ def run_lammps(args, np, text, workdir, variables=None):
     env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
                OMPI_MCA_rmaps_base_oversubscribe="1")
     out = subprocess.run(cmd, cwd=workdir, env=env, capture_output=True, text=True)
+    if fails:
+        if out.returncode == 0:
+            raise SystemExit(f"FAIL: lammps should have failed: {' '.join(cmd)}")
+        return out.stdout + out.stderr
     if out.returncode != 0:
         sys.stderr.write(out.stdout[-4000:] + out.stderr[-4000:])
         raise SystemExit(f"lammps failed ({out.returncode}): {' '.join(cmd)}")
@@ -285,18 +290,22 @@ def contacts(args):
     print("PASS")
 
 
-def pellets_data(path, n=5, spacing=0.06, d=0.0106, speed=20.0):
-    """Pellets above the plate with explicit IDs (uids), the same for any number of ranks."""
+def pellets_data(path, n=5, spacing=0.06, d=0.0106, speed=20.0, shrink=0.0, gap=None, zhi=0.2):
+    """n x n pellets above the plate with explicit IDs (uids), the same for any number of ranks:
+    diameter d (1 - shrink (k mod 4)), `gap` above the floor (default 2 mm + 0.3 mm (k mod 7)),
+    all at `speed` down."""
     half = 0.5 * n * spacing
     with open(path, "w") as f:
         f.write("pellets\n\n%d atoms\n1 atom types\n\n" % (n * n))
-        f.write(f"{-half} {half} xlo xhi\n{-half} {half} ylo yhi\n-0.01 0.2 zlo zhi\n\n")
+        f.write(f"{-half} {half} xlo xhi\n{-half} {half} ylo yhi\n-0.01 {zhi} zlo zhi\n\n")
         f.write("Atoms # sphere\n\n")
         for k in range(n * n):
             i, j = divmod(k, n)
             x = -half + (i + 0.5) * spacing
             y = -half + (j + 0.5) * spacing
-            f.write(f"{k + 1} 1 {d} 4000 {x} {y} {0.5 * d + 0.002 + 0.0003 * (k % 7)}\n")
+            dk = d * (1 - shrink * (k % 4))
+            z = 0.5 * dk + 0.002 + 0.0003 * (k % 7) if gap is None else 0.5 * dk + gap
+            f.write(f"{k + 1} 1 {dk} 4000 {x} {y} {z}\n")
         f.write("\nVelocities\n\n")
         f.writelines(f"{k + 1} 0 0 {-speed} 0 0 0\n" for k in range(n * n))
 
@@ -469,21 +478,10 @@ run ${n}
 """
 
 
-def squeeze_data(path, n=3, spacing=0.013, d=0.0106, speed=2.0):
-    """n x n pellets of slightly different sizes 0.2 mm above the floor at `speed` down (they
-    bounce between the floor and the plate before it squeezes them), explicit IDs (uids)."""
-    half = 0.5 * n * spacing
-    with open(path, "w") as f:
-        f.write("pellets\n\n%d atoms\n1 atom types\n\n" % (n * n))
-        f.write(f"{-half} {half} xlo xhi\n{-half} {half} ylo yhi\n-0.005 0.03 zlo zhi\n\n")
-        f.write("Atoms # sphere\n\n")
-        for k in range(n * n):
-            i, j = divmod(k, n)
-            dk = d * (1 - 0.01 * (k % 4))
-            f.write(f"{k + 1} 1 {dk} 4000 {-half + (i + 0.5) * spacing} "
-                    f"{-half + (j + 0.5) * spacing} {0.5 * dk + 0.0002}\n")
-        f.write("\nVelocities\n\n")
-        f.writelines(f"{k + 1} 0 0 {-speed} 0 0 0\n" for k in range(n * n))
+def squeeze_data(path):
+    """3 x 3 pellets 1 % apart in size 0.2 mm above the floor at 2 m/s down (they bounce between
+    the floor and the plate before it squeezes them)."""
+    pellets_data(path, n=3, spacing=0.013, speed=2.0, shrink=0.01, gap=0.0002, zhi=0.03)
 
 
 def awkward(args):
@@ -520,11 +518,11 @@ def awkward(args):
             raise SystemExit(f"FAIL: {len(splits)} steps with a breakage queued; the scenario "
                              "tests nothing")
         split = splits[1]
-        if not any(t > (split + 0.5) * 2.5e-7 for t in later[:]):
+        if not any(t > (split + 0.5) * 2.5e-7 for t in later):
             raise SystemExit("FAIL: no compression breakage after the split step")
         print(f"one run of {args.steps} steps on {args.np} rank(s): {len(full)} breakages "
               f"({sum(b['rule'] == 'compression' for b in full)} by compression), damages "
-              f"{end['damages'] if 'damages' in end else rows[-1]['damages']:g}; split after step "
+              f"{rows[-1]['damages']:g}; split after step "
               f"{split} (broken {broken[split]:g} -> {broken[split + 1]:g} in the next step, "
               f"{opened[split]:g} contact sides open)")
         run_lammps(args, args.np, SQUEEZE.replace("run ${n}", "run ${n}\nwrite_restart ${restart}"),
@@ -534,6 +532,16 @@ def awkward(args):
                                                               "") + tail + last,
                           d, dict(common, prefix=os.path.join(d, "p2"), n=args.steps))
         end2 = results(out2)[-1]
+        # The same file read by an input with another seed: refused, naming both fingerprints.
+        wrong = run_lammps(args, 1, (RESTART_HEAD.replace("pair_style granular/dembreak\n"
+                                                          "pair_coeff * * 5e9 0.25 0.39 0.5\n",
+                                                          "") + tail).replace("seed 5", "seed 6"),
+                           d, dict(common, prefix=os.path.join(d, "p3"), n=args.steps), fails=True)
+        refusal = next((line for line in wrong.splitlines() if "ERROR" in line), "")
+        print(f"another seed: {refusal.strip()}")
+        if not re.search(r"fingerprint \d+; this model: \d+, \d+", refusal):
+            raise SystemExit("FAIL: a restart of other options was not refused naming both "
+                             "fingerprints")
         logs = {}
         for name in ("full", "p2"):
             logs[name] = (read_csv(os.path.join(d, f"{name}.breakages.csv")),
@@ -541,7 +549,8 @@ def awkward(args):
     (ba, da), (bb, db) = logs["full"], logs["p2"]
     print(f"restarted on {read_np} rank(s) after step {split}: {len(bb)} breakages, "
           f"{len(db)} damages (one run: {len(ba)}, {len(da)})")
-    key = lambda b: (b["uid"], b["rule"], b["family"], b["fragments"], round(float(b["time"]) / 2.5e-7))
+    def key(b):  # the step of the breakage: the time's rounding differs after a restart
+        return b["uid"], b["rule"], b["family"], b["fragments"], round(float(b["time"]) / 2.5e-7)
     if [key(b) for b in ba] != [key(b) for b in bb]:
         for x, y in zip(ba, bb):
             print("one run  ", key(x), x["e_ef"], "\nrestarted", key(y), y["e_ef"])
