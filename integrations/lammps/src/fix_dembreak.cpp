@@ -423,11 +423,21 @@ void FixDembreak::setup_pre_exchange() {
   for (int i = 0; i < atom->nlocal; i++)
     mine = mine != 0 && same_motion(i) ? 1 : 0;
   MPI_Allreduce(&mine, &all, 1, MPI_INT, MPI_MIN, world);
-  replay_ = replay_ && all != 0 && atom->natoms == restart_natoms_ && update->nsteps > 0;
-  if (replay_ && integrator_first_) {
-    replay_ = false;
-    error->warning(FLERR, "fix dembreak: defined after the integrator's fix, so a run after "
-                          "read_restart starts from the setup's forces, not the restart file's");
+  if (replay_) {
+    std::string why;
+    if (all == 0)
+      why = "atoms moved since the file was written (or it holds no forces)";
+    else if (atom->natoms != restart_natoms_)
+      why = "atoms were added or deleted";
+    else if (fixes() != restart_fixes_)
+      why = "the fixes differ from those of the run that wrote it (" + restart_fixes_ + ")";
+    else if (integrator_first_)
+      why = "an integrator's fix is defined before fix dembreak";
+    replay_ = why.empty() && update->nsteps > 0;
+    if (!why.empty())
+      error->warning(FLERR, "fix dembreak: the run after read_restart starts from the setup's "
+                            "forces, not the restart file's: " +
+                                why);
   }
   if (!replay_) {
     for (auto& m : motion_)
@@ -466,6 +476,13 @@ void FixDembreak::save_motion() {
     m.valid = true;
   }
   motion_saved_ = true;
+}
+
+std::string FixDembreak::fixes() const {
+  std::string list;
+  for (int k = 0; k < modify->nfix; k++)
+    list += std::string(k > 0 ? " " : "") + modify->fix[k]->id + ":" + modify->fix[k]->style;
+  return list;
 }
 
 bool FixDembreak::same_motion(int i) const {
@@ -845,6 +862,7 @@ void FixDembreak::write_restart(FILE* fp) {
     w.f64(x);
   w.f64(elapsed());
   w.value(static_cast<std::int64_t>(atom->natoms));
+  w.text(fixes());
   f.add("counters", w);
   w = {};
   w.u64(counts.size());
@@ -884,6 +902,7 @@ void FixDembreak::restart(char* buf) {
         x = r.f64();
       time_offset_ = r.f64();
       restart_natoms_ = r.value<std::int64_t>();
+      restart_fixes_ = r.text();
       r.finish();
       r = f.section("ranks");
       const auto ranks = r.u64();
@@ -904,6 +923,10 @@ void FixDembreak::restart(char* buf) {
   }
   MPI_Bcast(&time_offset_, 1, MPI_DOUBLE, 0, world);
   MPI_Bcast(&restart_natoms_, 1, MPI_LMP_BIGINT, 0, world);
+  int length = static_cast<int>(restart_fixes_.size());
+  MPI_Bcast(&length, 1, MPI_INT, 0, world);
+  restart_fixes_.resize(static_cast<std::size_t>(length));
+  MPI_Bcast(restart_fixes_.data(), length, MPI_CHAR, 0, world);
   int n = static_cast<int>(message.size());
   MPI_Bcast(&n, 1, MPI_INT, 0, world);
   message.resize(static_cast<std::size_t>(n));

@@ -157,6 +157,8 @@ private:
   /// Each owned atom's x, v, ω, f and torque now (after a step), and whether they are unchanged.
   void save_motion();
   [[nodiscard]] bool same_motion(int i) const;
+  /// The fixes defined now, "ID:style" in order (a restart's forces are theirs).
+  [[nodiscard]] std::string fixes() const;
   /// The simulated time (s) for the event log: LAMMPS's elapsed time, which restarts at 0 after
   /// read_restart, plus the time a restart file was written at.
   [[nodiscard]] double elapsed() const;
@@ -203,6 +205,7 @@ private:
   bool motion_saved_ = false;     // some motion_ is valid
   bool integrator_first_ = false; // an earlier fix integrates: no replay
   bigint restart_natoms_ = -1;
+  std::string restart_fixes_; // fixes() when the restart file was written
   bigint vector_step_ = -1;
   double vector_[11] = {};
 };

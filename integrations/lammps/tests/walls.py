@@ -355,10 +355,11 @@ fix B all dembreak ${material} seed 1
 def restart(args):
     """The swinging plate through write_restart / read_restart at a step where one sphere is in
     contact (7250: the plate's time origin, the work and the contact's history must travel)
-    against the same two runs in one input: the same velocities, positions, loads and work
-    (1e-12). Both differ from one run by the second run's setup, whose forces come from the
-    full-step velocities (the damping), as for any velocity-dependent force in LAMMPS: velocities
-    and positions 1e-5, the work 1e-5 of the kinetic energy."""
+    against one run: the same velocities, positions, loads and work (1e-12), as fix dembreak
+    puts the restart file's forces back (restart_forces yes). The same two runs in one input
+    differ from one run by the second run's setup, whose forces come from the full-step
+    velocities (the damping), as for any velocity-dependent force in LAMMPS: velocities and
+    positions 1e-5, the work 1e-5 of the kinetic energy."""
     split, steps = 7250, 12000
     values = {"d": 0.01, "L": 0.1, "x0": 0.007, "v0": -1.0}
     start = SWING_START + LAW + SWING_FIX + SWING_RUN
@@ -374,17 +375,17 @@ def restart(args):
                         {"file": "r.bin"})
             second = run(RESTART_AFTER + SWING_FIX + SWING_RUN + f"run {steps - split}\n" +
                          SWING_END, {"file": "r.bin"})
-        ok &= check(first["fx"] != 0.0 and differs(second, two) <= 1e-12,
+        ok &= check(first["fx"] != 0.0 and differs(second, one) <= 1e-12,
                     f"{np} rank(s): force on the wall at the restart {first['fx']:.6g} N (in "
-                    f"contact); restarted vs two runs in one input: largest relative difference "
-                    f"{differs(second, two):.2g} (1e-12); work {second['work']:.9g} J")
+                    f"contact); restarted vs one run: largest relative difference "
+                    f"{differs(second, one):.2g} (1e-12); work {second['work']:.9g} J")
         # The work (a small net of the two spheres' works) relative to the kinetic energy.
         k0 = 2 * 0.5 * mass(values["d"] / 2) * values["v0"] ** 2
         motion = {k: v for k, v in one.items() if k.startswith(("v", "x"))}
-        work = abs(second["work"] - one["work"]) / k0
-        ok &= check(differs(second, motion) <= 1e-5 and work <= 1e-5,
-                    f"{np} rank(s): restarted vs one run: velocities and positions "
-                    f"{differs(second, motion):.2g} (1e-5), work {work:.2g} of the initial "
+        work = abs(two["work"] - one["work"]) / k0
+        ok &= check(differs(two, motion) <= 1e-5 and work <= 1e-5,
+                    f"{np} rank(s): two runs in one input vs one run: velocities and positions "
+                    f"{differs(two, motion):.2g} (1e-5), work {work:.2g} of the initial "
                     f"kinetic energy (1e-5)")
     finish(ok)
 
