@@ -461,14 +461,7 @@ def restart(args):
     print("PASS")
 
 
-SQUEEZE = HEADER + """boundary m m m
-read_data ${data}
-plugin load ${plugin}
-pair_style granular/dembreak
-pair_coeff * * 5e9 0.25 0.39 0.5
-neighbor 0.001 bin
-neigh_modify delay 0 every 1 check yes
-fix B all dembreak ${material} seed 5 min_size 0.003 sibling_coefficient 0.001 file ${prefix}
+SQUEEZE = BREAKAGE[:BREAKAGE.index("fix B all")] + """fix B all dembreak ${material} seed 5 min_size 0.003 sibling_coefficient 0.001 file ${prefix}
 fix floor all dembreak/wall zplane lo 0.0 210e9 0.3 0.39 0.5
 fix plate all dembreak/wall zplane hi 0.0112 210e9 0.3 0.39 0.5 move translate 0 0 -1
 fix I all nve/sphere
