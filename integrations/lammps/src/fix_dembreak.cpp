@@ -14,6 +14,7 @@
 #include "modify.h"
 #include "neigh_list.h"
 #include "neighbor.h"
+#include "output.h"
 #include "update.h"
 #include "utils.h"
 
@@ -29,6 +30,7 @@
 #include <limits>
 #include <map>
 #include <numeric>
+#include <sstream>
 #include <utility>
 
 using namespace LAMMPS_NS;
@@ -103,6 +105,31 @@ dembreak::particle_state unpack_state(const double* buf) {
   return s;
 }
 
+// buf[0..8]: a queued breakage (the model's pending_break; its uid is the state's).
+void pack_queued(const FixDembreak::model_type::pending_break& p, double* buf) {
+  buf[0] = p.e_ef;
+  buf[1] = p.absorbed;
+  buf[2] = p.capacity;
+  buf[3] = p.arriving;
+  for (int k = 0; k < 3; k++)
+    buf[4 + k] = p.normal[k];
+  buf[7] = p.deepest;
+  buf[8] = p.rule == dembreak::breakage_rule::impact ? 0.0 : 1.0;
+}
+
+FixDembreak::model_type::pending_break unpack_queued(const double* buf, std::uint64_t uid) {
+  FixDembreak::model_type::pending_break p{};
+  p.uid = uid;
+  p.e_ef = buf[0];
+  p.absorbed = buf[1];
+  p.capacity = buf[2];
+  p.arriving = buf[3];
+  p.normal = {buf[4], buf[5], buf[6]};
+  p.deepest = buf[7];
+  p.rule = buf[8] == 0.0 ? dembreak::breakage_rule::impact : dembreak::breakage_rule::compression;
+  return p;
+}
+
 /// Rows of `width` doubles from every rank, on rank 0 (empty elsewhere).
 std::vector<double> gather_rows(MPI_Comm world, const std::vector<double>& mine) {
   int me = 0, nprocs = 1;
@@ -141,7 +168,12 @@ FixDembreak::FixDembreak(LAMMPS* lmp, int narg, char** arg) : Fix(lmp, narg, arg
       error->all(FLERR, "fix dembreak: missing value for " + key);
     if (key == "file")
       prefix_ = arg[k + 1];
-    else
+    else if (key == "restart_forces") {
+      const std::string v = arg[k + 1];
+      if (v != "yes" && v != "no")
+        error->all(FLERR, "fix dembreak: restart_forces is " + v + "; valid: yes, no");
+      restart_forces_ = v == "yes";
+    } else
       keywords.emplace_back(key, arg[k + 1]);
   }
   dembreak::io::model_settings settings;
@@ -201,7 +233,7 @@ FixDembreak::~FixDembreak() {
 }
 
 int FixDembreak::setmask() {
-  return PRE_EXCHANGE | PRE_FORCE | END_OF_STEP;
+  return INITIAL_INTEGRATE | PRE_EXCHANGE | PRE_FORCE | END_OF_STEP;
 }
 
 void FixDembreak::init() {
@@ -224,6 +256,10 @@ void FixDembreak::init() {
                             " differ from its material file's elastic constants");
   }
   walls_.clear(); // the walls register again in their init(), which follows
+  // The forces of a restart file replace the setup's before the integrator's first step.
+  integrator_first_ = false;
+  for (int k = 0; k < mine; k++)
+    integrator_first_ = integrator_first_ || (modify->fmask[k] & INITIAL_INTEGRATE) != 0;
 
   // δ_i/δ by type pair (SPEC §10): the stiffness of a body is its material's (a NULL type: its
   // pair stiffness, as geometry), the same k that breakage_model::overlap_share uses.
@@ -336,6 +372,11 @@ void FixDembreak::setup_pre_force(int) {
 
 void FixDembreak::setup(int) {
   process_events(); // the contacts that began in the setup's force computation
+  stash_queue();
+  int mine = requeue() > 0 ? 1 : 0, any = 0;
+  MPI_Allreduce(&mine, &any, 1, MPI_INT, MPI_MAX, world);
+  if (any != 0)
+    next_reneighbor = update->ntimestep + 1; // queued before this run: break them in its first step
 }
 
 void FixDembreak::pre_force(int) {
@@ -366,6 +407,9 @@ void FixDembreak::end_of_step() {
     error->one(FLERR, std::string("fix dembreak: ") + e.what());
   }
   process_events();
+  stash_queue();
+  if (output->restart_flag != 0 && output->next_restart == update->ntimestep)
+    save_motion(); // for the restart file written after this step
   int mine = model_->pending() > 0 ? 1 : 0, any = 0;
   MPI_Allreduce(&mine, &any, 1, MPI_INT, MPI_MAX, world);
   if (any != 0)
@@ -373,7 +417,104 @@ void FixDembreak::end_of_step() {
 }
 
 void FixDembreak::setup_pre_exchange() {
-  inserted_at_setup_ = break_pending_anywhere();
+  // The forces of the restart file just read continue the run that wrote it, if nothing moved
+  // or went since (the setup's would take full-step velocities in the damping, SPEC §13).
+  int mine = 1, all = 0;
+  for (int i = 0; i < atom->nlocal; i++)
+    mine = mine != 0 && same_motion(i) ? 1 : 0;
+  MPI_Allreduce(&mine, &all, 1, MPI_INT, MPI_MIN, world);
+  if (replay_) {
+    std::string why;
+    if (all == 0)
+      why = "atoms moved since the file was written (or it holds no forces)";
+    else if (atom->natoms != restart_natoms_)
+      why = "atoms were added or deleted";
+    else if (fixes() != restart_fixes_)
+      why = "the fixes differ from those of the run that wrote it (" + restart_fixes_ + ")";
+    else if (integrator_first_)
+      why = "an integrator's fix is defined before fix dembreak";
+    replay_ = why.empty() && update->nsteps > 0;
+    if (!why.empty())
+      error->warning(FLERR, "fix dembreak: the run after read_restart starts from the setup's "
+                            "forces, not the restart file's: " +
+                                why);
+  }
+  if (!replay_) {
+    for (auto& m : motion_)
+      m.valid = false;
+    motion_saved_ = false;
+  }
+  // A run of steps breaks the queued particles in its first step's pre_exchange, as one run
+  // through the same step would; `run 0` has no step, so its setup breaks them.
+  inserted_at_setup_ = update->nsteps == 0 && break_pending_anywhere();
+}
+
+void FixDembreak::initial_integrate(int) {
+  // Before the integrator's first kick: the restart file's forces, if they continue the run. A
+  // motion saved for a restart output is stale now (and need not migrate).
+  if (!motion_saved_)
+    return;
+  for (int i = 0; i < atom->nlocal; i++) {
+    auto& m = motion_[static_cast<std::size_t>(i)];
+    if (replay_) {
+      std::copy_n(m.force, 3, atom->f[i]);
+      std::copy_n(m.torque, 3, atom->torque[i]);
+    }
+    m.valid = false;
+  }
+  replay_ = motion_saved_ = false;
+}
+
+void FixDembreak::save_motion() {
+  for (int i = 0; i < atom->nlocal; i++) {
+    auto& m = motion_[static_cast<std::size_t>(i)];
+    std::copy_n(atom->x[i], 3, m.x);
+    std::copy_n(atom->v[i], 3, m.v);
+    std::copy_n(atom->omega[i], 3, m.omega);
+    std::copy_n(atom->f[i], 3, m.force);
+    std::copy_n(atom->torque[i], 3, m.torque);
+    m.valid = true;
+  }
+  motion_saved_ = true;
+}
+
+std::string FixDembreak::fixes() const {
+  std::string list;
+  for (int k = 0; k < modify->nfix; k++)
+    list += std::string(k > 0 ? " " : "") + modify->fix[k]->id + ":" + modify->fix[k]->style;
+  return list;
+}
+
+bool FixDembreak::same_motion(int i) const {
+  const auto& m = motion_[static_cast<std::size_t>(i)];
+  return m.valid && std::equal(m.x, m.x + 3, atom->x[i]) && std::equal(m.v, m.v + 3, atom->v[i]) &&
+         std::equal(m.omega, m.omega + 3, atom->omega[i]);
+}
+
+double FixDembreak::elapsed() const {
+  return time_offset_ + update->atime +
+         static_cast<double>(update->ntimestep - update->atimestep) * update->dt;
+}
+
+void FixDembreak::stash_queue() {
+  for (const auto& p : model_->queue())
+    queued_[static_cast<std::size_t>(p.id)] = p;
+}
+
+std::size_t FixDembreak::requeue() {
+  // The queued atoms where they are now (sorted, migrated or read from a restart file since).
+  std::vector<model_type::pending_break> queue;
+  for (int i = 0; i < atom->nlocal; i++)
+    if (states[static_cast<std::size_t>(i)].pending) {
+      queue.push_back(queued_[static_cast<std::size_t>(i)]);
+      queue.back().id = i;
+    }
+  try {
+    model_->set_queue(store_, std::move(queue));
+  } catch (const std::exception& e) {
+    error->one(FLERR, std::string("fix dembreak: ") + e.what());
+  }
+  return model_->pending();
 }
 
 void FixDembreak::pre_exchange() {
@@ -381,7 +522,7 @@ void FixDembreak::pre_exchange() {
 }
 
 bool FixDembreak::break_pending_anywhere() {
-  int mine = model_->pending() > 0 ? 1 : 0, any = 0;
+  int mine = requeue() > 0 ? 1 : 0, any = 0;
   MPI_Allreduce(&mine, &any, 1, MPI_INT, MPI_MAX, world);
   if (any != 0)
     break_pending();
@@ -441,17 +582,9 @@ bool FixDembreak::close(std::span<const int> ids, dembreak::contact_sink<int> si
 }
 
 void FixDembreak::break_pending() {
-  // The model queued local indices; they must still name the queued atoms.
-  std::size_t flagged = 0;
-  for (int i = 0; i < atom->nlocal; i++)
-    flagged += states[static_cast<std::size_t>(i)].pending ? 1 : 0;
-  if (flagged != model_->pending())
-    error->one(FLERR, "fix dembreak: atoms were reordered while breakages were pending; "
-                      "put `run 0` before commands such as delete_atoms between runs");
   const dembreak::breakage_plan<int>* plan = nullptr;
   try {
-    model_->set_time(update->atime +
-                     static_cast<double>(update->ntimestep - update->atimestep) * update->dt);
+    model_->set_time(elapsed());
     plan = &model_->break_pending(store_, *this); // SPEC §5–9, the cascade through close()
   } catch (const std::exception& e) {
     error->one(FLERR, std::string("fix dembreak: ") + e.what());
@@ -519,8 +652,6 @@ double FixDembreak::compute_vector(int n) {
         begins_,  ends_,      open,     live};
     double sum[12];
     MPI_Allreduce(local, sum, 12, MPI_DOUBLE, MPI_SUM, world);
-    for (int k = 0; k < 10; k++)
-      sum[k] += restart_[k];
     const double parent = sum[2];
     vector_[0] = sum[0];
     vector_[1] = sum[1];
@@ -539,6 +670,7 @@ double FixDembreak::compute_vector(int n) {
 
 void FixDembreak::post_run() {
   inserted_at_setup_ = false; // setups without setup_pre_exchange (run every, minimize) follow
+  save_motion();              // for a restart file written now
   if (!prefix_.empty())
     write_files();
 }
@@ -563,14 +695,22 @@ void FixDembreak::write_files() {
                                b.max_sibling_overlap, b.sibling_energy, b.table_t10,
                                static_cast<double>(b.family), b.time, b.absorbed, b.capacity});
   std::vector<double> ball = gather_rows(world, brows);
+  constexpr int dw = 4;
+  std::vector<double> drows;
+  for (const auto& d : model_->log().damages)
+    drows.insert(drows.end(), {from_bits(d.uid), d.ratio, d.damage, d.fracture_energy});
+  std::vector<double> dall = gather_rows(world, drows);
   if (comm->me != 0)
     return;
+  // By uid, then by the last column descending (a damaged particle's Ef only falls: its damages
+  // in the order they happened).
   const auto sorted = [](const std::vector<double>& v, int w) {
-    std::vector<std::size_t> order(v.size() / static_cast<std::size_t>(w));
+    const auto n = static_cast<std::size_t>(w);
+    std::vector<std::size_t> order(v.size() / n);
     std::iota(order.begin(), order.end(), 0);
     std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-      return to_bits(v[a * static_cast<std::size_t>(w)]) <
-             to_bits(v[b * static_cast<std::size_t>(w)]);
+      const auto ua = to_bits(v[a * n]), ub = to_bits(v[b * n]);
+      return ua != ub ? ua < ub : v[a * n + n - 1] > v[b * n + n - 1];
     });
     return order;
   };
@@ -595,12 +735,21 @@ void FixDembreak::write_files() {
       << (v[8] == 0.0 ? "impact" : "compression") << ',' << v[9] << ',' << v[10] << ',' << v[11]
       << ',' << static_cast<long>(v[12]) << ',' << v[13] << ',' << v[14] << ',' << v[15] << '\n';
   }
+  std::ofstream d(prefix_ + ".damages.csv");
+  d.precision(17);
+  d << "uid,ratio,damage,fracture_energy\n";
+  for (const auto r : sorted(dall, dw)) {
+    const double* v = &dall[r * dw];
+    d << to_bits(v[0]) << ',' << v[1] << ',' << v[2] << ',' << v[3] << '\n';
+  }
 }
 
 // --- per-atom state: growth, migration, restart, ghosts -----------------------------------------
 
 void FixDembreak::grow_arrays(int nmax) {
   states.resize(static_cast<std::size_t>(nmax));
+  queued_.resize(static_cast<std::size_t>(nmax));
+  motion_.resize(static_cast<std::size_t>(nmax));
   work_.resize(static_cast<std::size_t>(nmax), 0.0);
   approach_.resize(static_cast<std::size_t>(nmax));
   compressible_.resize(static_cast<std::size_t>(nmax), 0);
@@ -608,26 +757,63 @@ void FixDembreak::grow_arrays(int nmax) {
 
 void FixDembreak::copy_arrays(int i, int j, int) {
   states[static_cast<std::size_t>(j)] = states[static_cast<std::size_t>(i)];
+  queued_[static_cast<std::size_t>(j)] = queued_[static_cast<std::size_t>(i)];
+  motion_[static_cast<std::size_t>(j)] = motion_[static_cast<std::size_t>(i)];
 }
 
 void FixDembreak::set_arrays(int i) {
   states[static_cast<std::size_t>(i)] = {};
+  motion_[static_cast<std::size_t>(i)].valid = false;
+}
+
+int FixDembreak::pack_atom(int i, double* buf, bool motion) const {
+  // The state, whether the motion follows, the queued breakage if queued, the motion.
+  const auto& s = states[static_cast<std::size_t>(i)];
+  pack_state(s, buf);
+  int n = state_size;
+  buf[n++] = motion ? 1.0 : 0.0;
+  if (s.pending) {
+    pack_queued(queued_[static_cast<std::size_t>(i)], buf + n);
+    n += queued_size;
+  }
+  if (motion) {
+    const auto& m = motion_[static_cast<std::size_t>(i)];
+    for (const double* part : {m.x, m.v, m.omega, m.force, m.torque})
+      for (int k = 0; k < 3; k++)
+        buf[n++] = part[k];
+  }
+  return n;
+}
+
+int FixDembreak::unpack_atom(int i, const double* buf) {
+  auto& s = states[static_cast<std::size_t>(i)];
+  s = unpack_state(buf);
+  int n = state_size;
+  const bool motion = buf[n++] != 0.0;
+  if (s.pending) {
+    queued_[static_cast<std::size_t>(i)] = unpack_queued(buf + n, s.uid);
+    n += queued_size;
+  }
+  auto& m = motion_[static_cast<std::size_t>(i)];
+  m.valid = motion;
+  if (motion)
+    for (double* part : {m.x, m.v, m.omega, m.force, m.torque})
+      for (int k = 0; k < 3; k++)
+        part[k] = buf[n++];
+  return n;
 }
 
 int FixDembreak::pack_exchange(int i, double* buf) {
-  pack_state(states[static_cast<std::size_t>(i)], buf);
-  return state_size;
+  return pack_atom(i, buf, motion_[static_cast<std::size_t>(i)].valid);
 }
 
 int FixDembreak::unpack_exchange(int nlocal, double* buf) {
-  states[static_cast<std::size_t>(nlocal)] = unpack_state(buf);
-  return state_size;
+  return unpack_atom(nlocal, buf);
 }
 
 int FixDembreak::pack_restart(int i, double* buf) {
-  buf[0] = state_size + 1;
-  pack_state(states[static_cast<std::size_t>(i)], buf + 1);
-  return state_size + 1;
+  buf[0] = 1 + pack_atom(i, buf + 1, restart_forces_ && same_motion(i));
+  return static_cast<int>(buf[0]);
 }
 
 void FixDembreak::unpack_restart(int nlocal, int nth) {
@@ -635,30 +821,118 @@ void FixDembreak::unpack_restart(int nlocal, int nth) {
   int m = 0;
   for (int k = 0; k < nth; k++)
     m += static_cast<int>(extra[nlocal][m]);
-  states[static_cast<std::size_t>(nlocal)] = unpack_state(&extra[nlocal][m + 1]);
-  states[static_cast<std::size_t>(nlocal)].pending = false; // the model's queue is not restored
+  unpack_atom(nlocal, &extra[nlocal][m + 1]);
+  replay_ = motion_saved_ = restart_forces_;
+}
+
+int FixDembreak::size_restart(int i) {
+  return 1 + state_size + 1 + (states[static_cast<std::size_t>(i)].pending ? queued_size : 0) +
+         (restart_forces_ && same_motion(i) ? motion_size : 0);
+}
+
+namespace {
+constexpr char restart_kind[] = "dembreak.lammps.fix_dembreak";
 }
 
 void FixDembreak::write_restart(FILE* fp) {
-  // Global totals (the fines bank's per-class masses are not restored, only its total).
-  const auto t = model_->ledger().totals();
-  const double local[10] = {
-      broken_,  fragments_, t.parent, t.fragments,
-      t.banked, t.lost,     energy_,  static_cast<double>(model_->log().damages.size()),
-      begins_,  ends_};
-  double sum[10];
-  MPI_Allreduce(local, sum, 10, MPI_DOUBLE, MPI_SUM, world);
-  for (int k = 0; k < 10; k++)
-    sum[k] += restart_[k];
+  // The model's state of every rank (its fingerprint, ledger, fines bank, event log, time), and
+  // the fix's counters summed; the queued breakages travel with their atoms (pack_restart).
+  namespace ck = dembreak::io::checkpoint;
+  std::ostringstream mine;
+  model_->save_state(mine);
+  const std::string bytes = mine.str();
+  const int count = static_cast<int>(bytes.size());
+  std::vector<int> counts(static_cast<std::size_t>(comm->nprocs)), offsets(counts.size(), 0);
+  MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, world);
+  std::string all;
   if (comm->me == 0) {
-    const int size = static_cast<int>(sizeof(sum));
-    std::fwrite(&size, sizeof(int), 1, fp);
-    std::fwrite(sum, sizeof(double), 10, fp);
+    std::partial_sum(counts.begin(), counts.end() - 1, offsets.begin() + 1);
+    all.resize(static_cast<std::size_t>(offsets.back() + counts.back()));
   }
+  MPI_Gatherv(bytes.data(), count, MPI_CHAR, all.data(), counts.data(), offsets.data(), MPI_CHAR, 0,
+              world);
+  const double local[5] = {broken_, fragments_, energy_, begins_, ends_};
+  double sum[5];
+  MPI_Reduce(local, sum, 5, MPI_DOUBLE, MPI_SUM, 0, world);
+  if (comm->me != 0)
+    return;
+  ck::file f;
+  ck::writer w;
+  for (const double x : sum)
+    w.f64(x);
+  w.f64(elapsed());
+  w.value(static_cast<std::int64_t>(atom->natoms));
+  w.text(fixes());
+  f.add("counters", w);
+  w = {};
+  w.u64(counts.size());
+  f.add("ranks", w);
+  for (std::size_t k = 0; k < counts.size(); k++)
+    f.add_bytes("model " + std::to_string(k), all.substr(static_cast<std::size_t>(offsets[k]),
+                                                         static_cast<std::size_t>(counts[k])));
+  std::ostringstream out;
+  ck::write_file(out, restart_kind, f);
+  const std::string file = out.str();
+  // LAMMPS's global section: its size, then (a u64 length and) the checkpoint.
+  const std::uint64_t length = file.size();
+  const int size = static_cast<int>(sizeof(length) + file.size());
+  std::fwrite(&size, sizeof(int), 1, fp);
+  std::fwrite(&length, sizeof(length), 1, fp);
+  std::fwrite(file.data(), 1, file.size(), fp);
 }
 
 void FixDembreak::restart(char* buf) {
-  std::memcpy(restart_, buf, sizeof(restart_)); // the same totals on every rank, added once
+  // Rank 0 takes the whole model state: rank 0's of the run that wrote it, then every other
+  // rank's added (the ledger, the fines bank and the event log are sums over the ranks).
+  namespace ck = dembreak::io::checkpoint;
+  std::string message;
+  if (std::memcmp(buf + sizeof(std::uint64_t), ck::magic, sizeof(ck::magic)) != 0)
+    message = "the restart file's state of fix " + std::string(id) +
+              " is not a dembreak checkpoint (written by another version of the plugin?)";
+  else if (comm->me == 0) {
+    std::uint64_t length = 0;
+    std::memcpy(&length, buf, sizeof(length));
+    try {
+      std::istringstream in(std::string(buf + sizeof(length), length));
+      const std::string source = "restart file, fix " + std::string(id);
+      const auto f = ck::read_file(in, source, restart_kind);
+      auto r = f.section("counters");
+      double c[5];
+      for (double& x : c)
+        x = r.f64();
+      time_offset_ = r.f64();
+      restart_natoms_ = r.value<std::int64_t>();
+      restart_fixes_ = r.text();
+      r.finish();
+      r = f.section("ranks");
+      const auto ranks = r.u64();
+      r.finish();
+      for (std::uint64_t k = 0; k < ranks; k++) {
+        std::istringstream model(f.bytes("model " + std::to_string(k)));
+        const std::string from = source + ", rank " + std::to_string(k);
+        if (k == 0)
+          model_->load_state(model, from);
+        else
+          model_->merge_state(model, from);
+      }
+      model_->set_queue(store_, {}); // the queued atoms bring their entries (unpack_restart)
+      broken_ += c[0], fragments_ += c[1], energy_ += c[2], begins_ += c[3], ends_ += c[4];
+    } catch (const std::exception& e) {
+      message = e.what();
+    }
+  }
+  MPI_Bcast(&time_offset_, 1, MPI_DOUBLE, 0, world);
+  MPI_Bcast(&restart_natoms_, 1, MPI_LMP_BIGINT, 0, world);
+  int length = static_cast<int>(restart_fixes_.size());
+  MPI_Bcast(&length, 1, MPI_INT, 0, world);
+  restart_fixes_.resize(static_cast<std::size_t>(length));
+  MPI_Bcast(restart_fixes_.data(), length, MPI_CHAR, 0, world);
+  int n = static_cast<int>(message.size());
+  MPI_Bcast(&n, 1, MPI_INT, 0, world);
+  message.resize(static_cast<std::size_t>(n));
+  MPI_Bcast(message.data(), n, MPI_CHAR, 0, world);
+  if (n > 0)
+    error->all(FLERR, "fix dembreak: " + message);
 }
 
 int FixDembreak::pack_forward_comm(int n, int* list, double* buf, int, int*) {

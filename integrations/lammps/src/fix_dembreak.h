@@ -7,8 +7,11 @@
 //
 // Mk is the material file (JSON, io::read_material) of atom type k, or NULL for a type that does
 // not break (a steel ball: it enters the energy split as geometry with its pair stiffness).
-// Per atom it keeps the library's state (Ef, E_comp, uid, sibling group, counters); the state
-// migrates with atoms and goes to restart files. Contact ends reported by pair granular/dembreak
+// Per atom it keeps the library's state (Ef, E_comp, uid, sibling group, counters) and a queued
+// atom's breakage; they migrate with atoms and go to restart files, with every rank's model state
+// (save_state: ledger, fines bank, event log) and, with `restart_forces yes` (the default), the
+// forces after the step, so a run continued from a restart file is the uninterrupted one (README
+// "Restarts"). Contact ends reported by pair granular/dembreak
 // and fix dembreak/wall run the breakage test and damage; broken particles are replaced by their
 // fragments in pre_exchange (new atom IDs unique across ranks). Global vector (thermo f_ID[k]):
 //   1 broken particles   2 fragments inserted   3 fines mass (kg)   4 lost mass (kg)
@@ -60,7 +63,9 @@ public:
   using model_type = dembreak::breakage_model<dembreak_lammps::store, dembreak::selectable_config>;
   using event = dembreak::contact_event<int>;
   using body_type = dembreak::contact_body<int>;
-  static constexpr int state_size = 9; // doubles per atom in exchange and restart buffers
+  static constexpr int state_size = 9;   // doubles per atom in exchange and restart buffers
+  static constexpr int queued_size = 9;  // and the queued breakage of a queued atom
+  static constexpr int motion_size = 15; // and x, v, ω, f, torque after a step (restart_forces)
 
   FixDembreak(class LAMMPS*, int, char**);
   ~FixDembreak() override;
@@ -70,6 +75,7 @@ public:
   int setmask() override;
   void init() override;
   void setup_pre_exchange() override;
+  void initial_integrate(int) override;
   void pre_exchange() override;
   void setup_pre_force(int) override;
   void pre_force(int) override;
@@ -85,8 +91,8 @@ public:
   int unpack_exchange(int, double*) override;
   int pack_restart(int, double*) override;
   void unpack_restart(int, int) override;
-  int size_restart(int) override { return state_size + 1; }
-  int maxsize_restart() override { return state_size + 1; }
+  int size_restart(int) override;
+  int maxsize_restart() override { return 2 + state_size + queued_size + motion_size; }
   void write_restart(FILE*) override;
   void restart(char*) override;
   int pack_forward_comm(int, int*, double*, int, int*) override;
@@ -145,6 +151,21 @@ public:
 
 private:
   void initialise_new_atoms();
+  /// Per atom, the model's queued breakages (they move with their atoms: sort, exchange,
+  /// restart), and the model's queue from them, with the atoms' indices now.
+  void stash_queue();
+  /// Each owned atom's x, v, ω, f and torque now (after a step), and whether they are unchanged.
+  void save_motion();
+  [[nodiscard]] bool same_motion(int i) const;
+  /// The fixes defined now, "ID:style" in order (a restart's forces are theirs).
+  [[nodiscard]] std::string fixes() const;
+  /// The simulated time (s) for the event log: LAMMPS's elapsed time, which restarts at 0 after
+  /// read_restart, plus the time a restart file was written at.
+  [[nodiscard]] double elapsed() const;
+  std::size_t requeue();
+  /// An atom's state (and queued breakage, if queued) into / from buf; the doubles used.
+  int pack_atom(int i, double* buf, bool motion) const;
+  int unpack_atom(int i, const double* buf);
   void break_pending();
   bool break_pending_anywhere();
   void process_events();
@@ -157,7 +178,8 @@ private:
   std::string prefix_;
   bool siblings_exist_ = false;
   bool inserted_at_setup_ = false; // this run's setup broke particles (placement_baseline)
-  std::vector<double> work_;       // per atom: this step's compression work (J), SPEC §10
+  std::vector<model_type::pending_break> queued_; // per atom: its queued breakage, if pending
+  std::vector<double> work_; // per atom: this step's compression work (J), SPEC §10
   std::vector<dembreak::compression::approach> approach_; // per atom: its loaders this step
   std::vector<char> compressible_; // per atom: ≥ 2 contacts at the start of this step
   std::vector<double> shares_;     // (ntypes + 1)²: δ_i/δ by type pair, row ti
@@ -168,11 +190,22 @@ private:
   };
   std::vector<queued_event> events_; // this step's contact begins and ends, in order
 
-  // Per-rank counters, summed over ranks for output.
+  // Per-rank counters, summed over ranks for output (rank 0 adds those of a restart file).
   double begins_ = 0, ends_ = 0, energy_ = 0, broken_ = 0, fragments_ = 0;
-  // Totals read from a restart file: broken, fragments, parent, fragment, fines, lost masses,
-  // energy, damages, begins, ends.
-  double restart_[10] = {};
+  double time_offset_ = 0; // s, the elapsed time a restart file was written at (elapsed)
+  // restart_forces: a run after read_restart starts from the file's forces (initial_integrate)
+  // if every atom's x, v, ω and the atom count are the file's.
+  struct motion {
+    double x[3], v[3], omega[3], force[3], torque[3];
+    bool valid = false;
+  };
+  std::vector<motion> motion_; // per atom
+  bool restart_forces_ = true;
+  bool replay_ = false;           // the next run's first step takes motion_'s forces
+  bool motion_saved_ = false;     // some motion_ is valid
+  bool integrator_first_ = false; // an earlier fix integrates: no replay
+  bigint restart_natoms_ = -1;
+  std::string restart_fixes_; // fixes() when the restart file was written
   bigint vector_step_ = -1;
   double vector_[11] = {};
 };
