@@ -45,7 +45,9 @@ add_library(dembreakplugin MODULE
   src/plugin.cpp
   src/pair_granular_dembreak.cpp
   src/fix_dembreak.cpp
-  src/fix_dembreak_wall.cpp)
+  src/fix_dembreak_wall.cpp
+  src/fix_dembreak_feed.cpp
+  src/fix_dembreak_discharge.cpp)
 # Only lammpsplugin_init is exported; hidden symbols also let the compiler inline the contact law.
 set_target_properties(dembreakplugin PROPERTIES PREFIX "" SUFFIX ".so"
   CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
@@ -136,4 +138,8 @@ add_test(NAME lammps.wall_bad_input COMMAND ${WALLS} errors ${COMMON})
 add_test(NAME lammps.wall_restart COMMAND ${WALLS} restart --np-list 1 2 ${COMMON})
 list(APPEND LAMMPS_TESTS lammps.wall_rotating_plate lammps.wall_swinging_plate
   lammps.wall_rotating_drum lammps.wall_power lammps.wall_bad_input lammps.wall_restart)
+# Feed and discharge (tests/flow.py): a chute on 1 and 2 ranks, the ledger closed, the same product.
+add_test(NAME lammps.flow_chute COMMAND "${DEMBREAK_PYTHON3}" "${TESTS}/flow.py" chute --np-list 1 2
+  ${COMMON})
+list(APPEND LAMMPS_TESTS lammps.flow_chute)
 set_tests_properties(${LAMMPS_TESTS} PROPERTIES LABELS lammps TIMEOUT 300)

@@ -1,7 +1,9 @@
 // fix dembreak (see the header).
 #include "fix_dembreak.h"
 
+#include "fix_dembreak_discharge.h"
 #include "fix_dembreak_wall.h"
+#include "gather.h"
 #include "pair_granular_dembreak.h"
 
 #include "atom.h"
@@ -101,24 +103,6 @@ dembreak::particle_state unpack_state(const double* buf) {
   s.pending = buf[7] != 0.0;
   s.credit = buf[8];
   return s;
-}
-
-/// Rows of `width` doubles from every rank, on rank 0 (empty elsewhere).
-std::vector<double> gather_rows(MPI_Comm world, const std::vector<double>& mine) {
-  int me = 0, nprocs = 1;
-  MPI_Comm_rank(world, &me);
-  MPI_Comm_size(world, &nprocs);
-  int count = static_cast<int>(mine.size());
-  std::vector<int> counts(static_cast<std::size_t>(nprocs)), offsets(counts.size(), 0);
-  MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, world);
-  std::vector<double> all;
-  if (me == 0) {
-    std::partial_sum(counts.begin(), counts.end() - 1, offsets.begin() + 1);
-    all.resize(static_cast<std::size_t>(offsets.back() + counts.back()));
-  }
-  MPI_Gatherv(mine.data(), count, MPI_DOUBLE, all.data(), counts.data(), offsets.data(), MPI_DOUBLE,
-              0, world);
-  return all;
 }
 
 } // namespace
@@ -223,7 +207,8 @@ void FixDembreak::init() {
       error->all(FLERR, "fix dembreak: the pair_coeff Y, nu of type " + std::to_string(t) +
                             " differ from its material file's elastic constants");
   }
-  walls_.clear(); // the walls register again in their init(), which follows
+  walls_.clear(); // the walls and discharges register again in their init(), which follows
+  discharges_.clear();
 
   // δ_i/δ by type pair (SPEC §10): the stiffness of a body is its material's (a NULL type: its
   // pair stiffness, as geometry), the same k that breakage_model::overlap_share uses.
@@ -248,6 +233,26 @@ void FixDembreak::init() {
 void FixDembreak::add_wall(FixDembreakWall* wall) {
   if (std::find(walls_.begin(), walls_.end(), wall) == walls_.end())
     walls_.push_back(wall);
+}
+
+void FixDembreak::add_discharge(FixDembreakDischarge* discharge) {
+  if (std::find(discharges_.begin(), discharges_.end(), discharge) == discharges_.end())
+    discharges_.push_back(discharge);
+}
+
+void FixDembreak::remove(std::span<const int> ids) {
+  // As breakage_model::on_particle_removed, for the atoms of every rank in one collective round:
+  // a leaving atom is skipped as pending while its partners' sides end.
+  for (const int i : ids)
+    states[static_cast<std::size_t>(i)].pending = true;
+  auto on_end = [&](const event& e) { model_->on_contact_end(store_, e); };
+  try {
+    close(ids, dembreak::contact_sink<int>(on_end));
+  } catch (const std::exception& e) {
+    error->one(FLERR, std::string("fix dembreak: ") + e.what());
+  }
+  for (const int i : ids)
+    states[static_cast<std::size_t>(i)].pending = false;
 }
 
 FixDembreak::body_type FixDembreak::body(int i) const {
@@ -395,7 +400,7 @@ bool FixDembreak::close(std::span<const int> ids, dembreak::contact_sink<int> si
   std::vector<double> tags;
   for (const int i : ids)
     tags.push_back(static_cast<double>(tag[i]));
-  std::vector<double> all = gather_rows(world, tags);
+  std::vector<double> all = dembreak_lammps::gather_rows(world, tags);
   int count = static_cast<int>(all.size());
   MPI_Bcast(&count, 1, MPI_INT, 0, world);
   if (count == 0)
@@ -473,6 +478,8 @@ void FixDembreak::break_pending() {
     a->mask[n] = a->mask[p];
     modify->create_attribute(n); // other fixes' per-atom defaults (no contact history)
     states[static_cast<std::size_t>(n)] = f.state;
+    for (auto* d : discharges_)
+      d->inherit(n, p);
   }
   broken_ += static_cast<double>(plan->removals.size());
   fragments_ += static_cast<double>(plan->fragments.size());
@@ -553,7 +560,7 @@ void FixDembreak::write_files() {
                 {from_bits(s.uid), static_cast<double>(atom->type[i]), 2.0 * atom->radius[i],
                  atom->rmass[i], s.fracture_energy, atom->x[i][0], atom->x[i][1], atom->x[i][2]});
   }
-  std::vector<double> all = gather_rows(world, rows);
+  std::vector<double> all = dembreak_lammps::gather_rows(world, rows);
   constexpr int bw = 16;
   std::vector<double> brows;
   for (const auto& b : model_->log().breakages)
@@ -562,7 +569,7 @@ void FixDembreak::write_files() {
                                b.rule == dembreak::breakage_rule::impact ? 0.0 : 1.0,
                                b.max_sibling_overlap, b.sibling_energy, b.table_t10,
                                static_cast<double>(b.family), b.time, b.absorbed, b.capacity});
-  std::vector<double> ball = gather_rows(world, brows);
+  std::vector<double> ball = dembreak_lammps::gather_rows(world, brows);
   if (comm->me != 0)
     return;
   const auto sorted = [](const std::vector<double>& v, int w) {

@@ -29,6 +29,7 @@
 
 namespace LAMMPS_NS {
 class FixDembreak;
+class FixDembreakDischarge;
 class FixDembreakWall;
 class PairGranularDembreak;
 } // namespace LAMMPS_NS
@@ -134,6 +135,13 @@ public:
   [[nodiscard]] double sibling_scale(int i, int j);
   [[nodiscard]] double compression_share(int i, int j);
   void add_wall(FixDembreakWall* wall);
+  /// fix dembreak/discharge: told each fragment's parent when it is inserted (its origin).
+  void add_discharge(FixDembreakDischarge* discharge);
+  /// Owned atoms leave (a discharge), collective: their open contacts end on every rank and give
+  /// their partners their energies (breakage_model::on_particle_removed for all at once); the
+  /// caller deletes them afterwards, before any force computation.
+  void remove(std::span<const int> ids);
+  [[nodiscard]] const model_type& model() const { return *model_; }
   /// The model's ContactCloser: ends, on every rank, the open contacts of the atoms queued for
   /// breakage anywhere (SPEC §3); another round while any rank had atoms.
   bool close(std::span<const int> ids, dembreak::contact_sink<int> sink);
@@ -154,6 +162,7 @@ private:
   dembreak_lammps::store store_{this};
   PairGranularDembreak* pair_ = nullptr;
   std::vector<FixDembreakWall*> walls_;
+  std::vector<FixDembreakDischarge*> discharges_;
   std::string prefix_;
   bool siblings_exist_ = false;
   bool inserted_at_setup_ = false; // this run's setup broke particles (placement_baseline)

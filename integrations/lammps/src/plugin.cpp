@@ -1,5 +1,7 @@
 // Registers the dembreak styles with LAMMPS's plugin loader (`plugin load dembreakplugin.so`).
 #include "fix_dembreak.h"
+#include "fix_dembreak_discharge.h"
+#include "fix_dembreak_feed.h"
 #include "fix_dembreak_wall.h"
 #include "pair_granular_dembreak.h"
 
@@ -18,6 +20,12 @@ Fix* make_fix(LAMMPS* lmp, int argc, char** argv) {
 }
 Fix* make_wall(LAMMPS* lmp, int argc, char** argv) {
   return new FixDembreakWall(lmp, argc, argv);
+}
+Fix* make_feed(LAMMPS* lmp, int argc, char** argv) {
+  return new FixDembreakFeed(lmp, argc, argv);
+}
+Fix* make_discharge(LAMMPS* lmp, int argc, char** argv) {
+  return new FixDembreakDischarge(lmp, argc, argv);
 }
 
 } // namespace
@@ -45,5 +53,15 @@ extern "C" __attribute__((visibility("default"))) void lammpsplugin_init(void* l
   p.name = "dembreak/wall";
   p.info = "plane wall with the dembreak contact law and energy accounting";
   p.creator.v2 = reinterpret_cast<lammpsplugin_factory2*>(&make_wall);
+  reg(&p, lmp);
+
+  p.name = "dembreak/feed";
+  p.info = "particles fed at a mass rate from a size distribution (dembreak)";
+  p.creator.v2 = reinterpret_cast<lammpsplugin_factory2*>(&make_feed);
+  reg(&p, lmp);
+
+  p.name = "dembreak/discharge";
+  p.info = "a region whose particles leave as product, and the mass ledger (dembreak)";
+  p.creator.v2 = reinterpret_cast<lammpsplugin_factory2*>(&make_discharge);
   reg(&p, lmp);
 }

@@ -1,0 +1,107 @@
+#!/usr/bin/env python3
+"""Feed and discharge in LAMMPS (ctest label `lammps`; issue 20 item 2).
+
+  flow.py chute --lmp LMP --plugin SO --root REPO [--np-list 1 2] [--time T]
+      copper ore of 10-20 mm (two size classes by mass, fix dembreak/feed at 1 kg/s) thrown at
+      20 m/s onto a 45-degree steel chute between two side walls; fix dembreak/discharge takes
+      every particle whose centre passes x = 60 mm as product. On each number of ranks the
+      ledger feed = product + hold-up + banked + lost closes to 1e-12 (with breakage), the
+      product.csv rows are the discharged masses, the fed mass is within one particle of
+      rate x time, and the product (time, uid, origin, size, mass) is the same on all of them.
+"""
+import argparse
+import csv
+import os
+import sys
+import tempfile
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from run import HEADER, results, run_lammps  # noqa: E402
+
+CHUTE = HEADER + """boundary f f f
+region box block -0.1 0.1 -0.06 0.06 -0.3 0.3
+create_box 1 box
+plugin load ${plugin}
+pair_style granular/dembreak
+pair_coeff * * 1e8 0.3 0.5 0.5
+fix B all dembreak ${material} seed 1 min_size 0.005 sibling_coefficient 0.001 file out
+neighbor 0.001 bin
+neigh_modify delay 0
+fix F all dembreak/feed 1 1.0 -0.05 0.05 -0.045 0.045 0.15 0.25 &
+    classes 2 0.010 0.015 0.5 0.015 0.020 0.5 velocity 0 0 -20 seed 3 every 20
+fix chute all dembreak/wall plane 0 0 -0.1 1 0 1 210e9 0.3 0.5 0.5
+fix side0 all dembreak/wall yplane lo -0.05 210e9 0.3 0.5 0.5
+fix side1 all dembreak/wall yplane hi 0.05 210e9 0.3 0.5 0.5
+region out block 0.06 INF INF INF INF INF
+fix D all dembreak/discharge out product product.csv fines fines.csv
+fix I all nve/sphere
+fix G all gravity 9.81 vector 0 0 -1
+timestep 3.5e-6
+thermo 5000
+thermo_style custom step atoms f_F[1] f_D[1] f_D[2] f_D[3] f_D[4] f_D[5] f_D[6] f_B[1]
+run ${n}
+print "RESULT fed $(f_F[1]:%.17g) count $(f_F[2]) feed $(f_D[1]:%.17g) product $(f_D[2]:%.17g) hold_up $(f_D[3]:%.17g) banked $(f_D[4]:%.17g) lost $(f_D[5]:%.17g) ledger $(f_D[6]:%.17g) products $(f_D[7]) broken $(f_B[1]) time $(time:%.17g)"
+"""
+
+
+def read_csv(path):
+    with open(path) as f:
+        return list(csv.DictReader(f))
+
+
+def chute(args):
+    material = os.path.join(args.root, "examples", "scenarios", "soft_copper_ore.json")
+    steps = round(args.time / 3.5e-6)
+    runs = {}
+    for np in args.np_list:
+        with tempfile.TemporaryDirectory() as d:
+            out = run_lammps(args, np, CHUTE, d, {"plugin": args.plugin, "material": material,
+                                                  "n": steps})
+            r = results(out)[-1]
+            product = read_csv(os.path.join(d, "product.csv"))
+            fines = read_csv(os.path.join(d, "fines.csv"))
+        runs[np] = (r, product)
+        banked = sum(float(f["mass"]) for f in fines)
+        print(f"{np} rank(s): fed {r['feed']:.6g} kg ({r['count']:g} particles), product "
+              f"{r['product']:.6g} kg ({len(product)} particles), hold-up {r['hold_up']:.6g} kg, "
+              f"banked {r['banked']:.6g} kg, lost {r['lost']:.3g} kg, {r['broken']:g} broken, "
+              f"ledger residual {r['ledger']:.3g}")
+        if r["broken"] < 1 or len(product) < 20:
+            raise SystemExit("FAIL: the chute broke nothing or discharged fewer than 20 particles")
+        if r["ledger"] > 1e-12:
+            raise SystemExit("FAIL: ledger residual above 1e-12")
+        if abs(r["fed"] - r["feed"]) > 1e-12 * r["feed"]:
+            raise SystemExit("FAIL: fix dembreak/feed and the discharge's ledger count different feeds")
+        # Fed by t: within one particle (at most a 20 mm sphere) of rate * t, checked every 20 steps.
+        largest = 2700 * 3.14159265358979 / 6 * 0.02**3
+        if not (0 <= 1.0 * r["time"] - r["fed"] <= largest + 20 * 3.5e-6 * 1.0):
+            raise SystemExit(f"FAIL: fed {r['fed']} kg at t = {r['time']} s, rate 1 kg/s")
+        if abs(sum(float(p["mass"]) for p in product) - r["product"]) > 1e-12 * r["product"]:
+            raise SystemExit("FAIL: product.csv's masses do not sum to the discharged mass")
+        if abs(banked - r["banked"]) > 1e-12 * max(banked, 1e-30):
+            raise SystemExit("FAIL: fines.csv does not sum to the banked mass")
+        if not any(p["uid"] != p["origin"] for p in product):
+            raise SystemExit("FAIL: no fragment was discharged (origin = uid everywhere)")
+    base = args.np_list[0]
+    for np in args.np_list[1:]:
+        key = lambda rows: [(p["time"], p["uid"], p["origin"], p["size"], p["mass"]) for p in rows]
+        if key(runs[base][1]) != key(runs[np][1]):
+            raise SystemExit(f"FAIL: the product differs between {base} and {np} ranks")
+        print(f"{base} vs {np} ranks: the same {len(runs[np][1])} product rows")
+    print("PASS")
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("case", choices=["chute"])
+    ap.add_argument("--lmp", required=True)
+    ap.add_argument("--plugin", required=True)
+    ap.add_argument("--root", required=True)
+    ap.add_argument("--np-list", type=int, nargs="+", default=[1, 2])
+    ap.add_argument("--time", type=float, default=0.25, help="simulated time (s)")
+    args = ap.parse_args()
+    {"chute": chute}[args.case](args)
+
+
+if __name__ == "__main__":
+    main()
