@@ -27,7 +27,7 @@ namespace {
 constexpr const char* usage =
     "fix dembreak/feed: ID group dembreak/feed TYPE RATE xlo xhi ylo yhi zlo zhi "
     "classes N lo hi fraction ... | sizes N d ... [within log|linear] [velocity vx vy vz] "
-    "[seed S] [attempts N] [every N] [start T] [stop T] [density RHO]";
+    "[seed S] [attempts N] [every N] [start T] [stop T] [density RHO] [file FILE]";
 } // namespace
 
 FixDembreakFeed::FixDembreakFeed(LAMMPS* lmp, int narg, char** arg) : Fix(lmp, narg, arg) {
@@ -97,6 +97,9 @@ FixDembreakFeed::FixDembreakFeed(LAMMPS* lmp, int narg, char** arg) : Fix(lmp, n
                               " is invalid: must be >= 1");
       (key == "attempts" ? attempts_ : every_) = v;
       k += 2;
+    } else if (key == "file") {
+      file_ = arg[k + 1];
+      k += 2;
     } else if (key == "start" || key == "stop" || key == "density") {
       const double v = utils::numeric(FLERR, arg[k + 1], false, lmp);
       if (key == "density" && !(v > 0.0))
@@ -148,6 +151,14 @@ void FixDembreakFeed::init() {
   }
   if (next_diameter_ == 0.0)
     draw_next();
+  if (!file_.empty() && comm->me == 0 && !csv_.is_open()) {
+    csv_.open(file_);
+    if (!csv_)
+      error->one(FLERR, "fix dembreak/feed: cannot write " + file_);
+    csv_.precision(17);
+    csv_ << "time,uid,material,size,mass\n";
+    material_ = m;
+  }
 }
 
 double FixDembreakFeed::time() const {
@@ -242,12 +253,17 @@ void FixDembreakFeed::pre_exchange() {
     ++next_tag;
     if (atom->nlocal > nlocal)
       atom->tag[atom->nlocal - 1] = next_tag;
+    if (csv_.is_open()) // every rank drew the same particle: rank 0 writes it
+      csv_ << time() << ',' << next_tag << ',' << material_ << ',' << next_diameter_ << ','
+           << next_mass_ << '\n';
     mass_ += next_mass_;
     count_ += 1.0;
     ++added;
     draw_next();
   }
   atom->natoms += added; // the same on every rank
+  if (csv_.is_open() && added > 0)
+    csv_.flush();
   if (added > 0) {
     atom->nghost = 0;
     if (atom->map_style != Atom::MAP_NONE) {
@@ -255,6 +271,15 @@ void FixDembreakFeed::pre_exchange() {
       atom->map_set();
     }
   }
+}
+
+void* FixDembreakFeed::extract(const char* name, int& type) {
+  // The largest radius this fix inserts of a type (pair granular/dembreak's cut-off).
+  if (std::strcmp(name, "radius") != 0)
+    return nullptr;
+  radius_ = type == type_ ? 0.5 * sizes_->largest() : 0.0;
+  type = 0;
+  return &radius_;
 }
 
 double FixDembreakFeed::compute_vector(int n) {

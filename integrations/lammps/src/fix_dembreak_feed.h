@@ -4,7 +4,7 @@
 //   fix ID all dembreak/feed TYPE RATE xlo xhi ylo yhi zlo zhi
 //       classes N lo1 hi1 f1 ... loN hiN fN | sizes N d1 ... dN
 //       [within log|linear] [velocity vx vy vz] [seed S] [attempts N] [every N]
-//       [start T] [stop T] [density RHO]
+//       [start T] [stop T] [density RHO] [file FILE]
 //
 // RATE in kg/s; classes: diameters [lo, hi] (m) with their mass fractions (normalised), sizes
 // inside a class uniform in log d (default) or in d; sizes: diameters taken in turn. A particle
@@ -16,7 +16,8 @@
 // or `density`. New atoms get type TYPE, the group of this fix, velocity v, IDs above every ID
 // present in the order of insertion (the same on any number of ranks), and their breakage state
 // from fix dembreak (uid = atom ID). Global vector: 1 mass fed (kg), 2 particles fed, 3 tries
-// that found a due particle no room.
+// that found a due particle no room. `file`: each fed particle a row of FILE (rank 0): time, uid,
+// material (index in fix dembreak's materials), size, mass.
 #pragma once
 
 #include "fix.h"
@@ -24,7 +25,9 @@
 #include "../../../examples/minidem/feed_sizes.hpp"
 
 #include <cstdint>
+#include <fstream>
 #include <memory>
+#include <string>
 #include <vector>
 
 namespace LAMMPS_NS {
@@ -49,6 +52,7 @@ public:
   void end_of_step() override;
   void pre_exchange() override;
   double compute_vector(int) override;
+  void* extract(const char*, int&) override;
   void write_restart(FILE*) override;
   void restart(char*) override;
 
@@ -66,6 +70,10 @@ private:
   std::unique_ptr<minidem::basic_feed_sizes<size_options>> sizes_;
   double next_diameter_ = 0.0, next_mass_ = 0.0, mass_ = 0.0, count_ = 0.0, waiting_ = 0.0;
   bigint insert_step_ = -1;
+  std::string file_;
+  std::ofstream csv_;
+  int material_ = 0;
+  double radius_ = 0.0; // extract("radius")
 };
 
 } // namespace LAMMPS_NS

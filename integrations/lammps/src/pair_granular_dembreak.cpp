@@ -137,10 +137,17 @@ void PairGranularDembreak::init_style() {
     fix_history_->pair = this;
   }
 
-  // Cut-offs from the largest radius of each type now present (fragments are smaller).
+  // Cut-offs from the largest radius of each type now present (fragments are smaller) or to be
+  // inserted by a fix (extract("radius", type), as fix pour and fix dembreak/feed give it).
   std::vector<double> local(maxrad_.size(), 0.0);
   for (int i = 0; i < atom->nlocal; i++)
     local[atom->type[i]] = std::max(local[atom->type[i]], atom->radius[i]);
+  for (int f = 0; f < modify->nfix; f++)
+    for (int t = 1; t < static_cast<int>(local.size()); t++) {
+      int type = t;
+      if (const auto* r = static_cast<const double*>(modify->fix[f]->extract("radius", type)))
+        local[static_cast<std::size_t>(t)] = std::max(local[static_cast<std::size_t>(t)], *r);
+    }
   MPI_Allreduce(local.data(), maxrad_.data(), static_cast<int>(local.size()), MPI_DOUBLE, MPI_MAX,
                 world);
 
