@@ -141,5 +141,8 @@ list(APPEND LAMMPS_TESTS lammps.wall_rotating_plate lammps.wall_swinging_plate
 # Feed and discharge (tests/flow.py): a chute on 1 and 2 ranks, the ledger closed, the same product.
 add_test(NAME lammps.flow_chute COMMAND "${DEMBREAK_PYTHON3}" "${TESTS}/flow.py" chute --np-list 1 2
   ${COMMON})
-list(APPEND LAMMPS_TESTS lammps.flow_chute)
+# integrations/lammps/run-jaw, 0.3 s of the jaw crusher on 2 ranks: the ledger and its files.
+add_test(NAME lammps.jaw_short.np2 COMMAND "${DEMBREAK_PYTHON3}" "${TESTS}/flow.py" jaw --np 2
+  ${COMMON})
+list(APPEND LAMMPS_TESTS lammps.flow_chute lammps.jaw_short.np2)
 set_tests_properties(${LAMMPS_TESTS} PROPERTIES LABELS lammps TIMEOUT 300)

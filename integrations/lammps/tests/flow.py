@@ -8,10 +8,17 @@
       ledger feed = product + hold-up + banked + lost closes to 1e-12 (with breakage), the
       product.csv rows are the discharged masses, the fed mass is within one particle of
       rate x time, and the product (time, uid, origin, size, mass) is the same on all of them.
+  flow.py jaw --lmp LMP --plugin SO --root REPO [--np 2] [--time 0.3]
+      integrations/lammps/run-jaw for a short time on N ranks: it writes summary.json (ledger
+      residual <= 1e-12, feed within one particle of the scenario's rate x time), product.csv,
+      feed.csv, fines.csv, breakages.csv, walls.csv (the swing jaw's power at each output).
 """
 import argparse
 import csv
+import json
+import math
 import os
+import subprocess
 import sys
 import tempfile
 
@@ -91,16 +98,52 @@ def chute(args):
     print("PASS")
 
 
+def jaw(args):
+    with tempfile.TemporaryDirectory() as d:
+        out = os.path.join(d, "jaw")
+        subprocess.run([os.path.join(args.root, "integrations", "lammps", "run-jaw"), "--np",
+                        str(args.np), "--duration", str(args.time), "--out", out, "--thermo", "500",
+                        "--lmp", args.lmp, "--plugin", args.plugin], check=True)
+        s = json.load(open(os.path.join(out, "summary.json")))
+        scen = json.load(open(os.path.join(out, "scenario.json")))
+        feed = read_csv(os.path.join(out, "feed.csv"))
+        walls = read_csv(os.path.join(out, "walls.csv"))
+        for name in ("product.csv", "fines.csv", "breakages.csv", "in.lmp", "log.lammps"):
+            if not os.path.exists(os.path.join(out, name)):
+                raise SystemExit(f"FAIL: run-jaw wrote no {name}")
+    m = s["mass"]
+    print(f"{args.np} ranks, {args.time} s: fed {m['feed']:.6g} kg ({len(feed)} particles), hold-up "
+          f"{m['hold_up']:.6g} kg, product {m['product']:.6g} kg, ledger residual "
+          f"{m['ledger_residual']:.3g}; {len(walls)} wall rows; "
+          f"{s['speed']['particle_steps_per_s']:.4g} particle-steps/s")
+    if m["ledger_residual"] > 1e-12:
+        raise SystemExit("FAIL: ledger residual above 1e-12")
+    fed = sum(float(f["mass"]) for f in feed)
+    if abs(fed - m["feed"]) > 1e-12 * m["feed"] or not feed:
+        raise SystemExit("FAIL: feed.csv does not sum to the ledger's feed")
+    # Choke feed: at most rate x t, and (the box empty at the start) within 1 particle of it early.
+    largest = max(c["upper"] for c in scen["feed"]["classes"])
+    due = scen["feed"]["rate"] * args.time
+    if not (due - 2700 * math.pi / 6 * largest**3 - 20 * scen["time_step"]["dt"] * scen["feed"]["rate"]
+            <= fed <= due):
+        raise SystemExit(f"FAIL: fed {fed} kg, due {due} kg")
+    if len(walls) < 2 or not any(float(w["power"]) != 0.0 for w in walls):
+        raise SystemExit("FAIL: walls.csv has no power of the swing jaw")
+    print("PASS")
+
+
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("case", choices=["chute"])
+    ap.add_argument("case", choices=["chute", "jaw"])
+    ap.add_argument("--np", type=int, default=2)
     ap.add_argument("--lmp", required=True)
     ap.add_argument("--plugin", required=True)
     ap.add_argument("--root", required=True)
     ap.add_argument("--np-list", type=int, nargs="+", default=[1, 2])
-    ap.add_argument("--time", type=float, default=0.25, help="simulated time (s)")
+    ap.add_argument("--time", type=float, default=0.0, help="simulated time (s)")
     args = ap.parse_args()
-    {"chute": chute}[args.case](args)
+    args.time = args.time or {"chute": 0.25, "jaw": 0.3}[args.case]
+    {"chute": chute, "jaw": jaw}[args.case](args)
 
 
 if __name__ == "__main__":
