@@ -12,6 +12,7 @@
 #include "modify.h"
 #include "region.h"
 #include "update.h"
+#include "utils.h"
 
 #include <algorithm>
 #include <bit>
@@ -26,7 +27,7 @@ FixDembreakDischarge::FixDembreakDischarge(LAMMPS* lmp, int narg, char** arg)
     : Fix(lmp, narg, arg) {
   if (narg < 4)
     error->all(FLERR, "fix dembreak/discharge: ID group dembreak/discharge REGION "
-                      "[product FILE] [fines FILE]");
+                      "[product FILE] [fines FILE] [every N]");
   if (igroup != 0)
     error->all(FLERR, "fix dembreak/discharge must use group all");
   region_id_ = arg[3];
@@ -38,11 +39,16 @@ FixDembreakDischarge::FixDembreakDischarge(LAMMPS* lmp, int narg, char** arg)
       error->all(FLERR, "fix dembreak/discharge: missing value for " + key);
     if (key == "product")
       product_file_ = arg[k + 1];
-    else if (key == "fines")
+    else if (key == "every") {
+      every_ = utils::inumeric(FLERR, arg[k + 1], false, lmp);
+      if (every_ < 1)
+        error->all(FLERR, "fix dembreak/discharge: every " + std::to_string(every_) +
+                              " is invalid: must be >= 1");
+    } else if (key == "fines")
       fines_file_ = arg[k + 1];
     else
       error->all(FLERR, "fix dembreak/discharge: keyword " + key +
-                            " is invalid: must be product or fines");
+                            " is invalid: must be product, fines or every");
   }
   vector_flag = 1;
   size_vector = 7;
@@ -113,6 +119,8 @@ void FixDembreakDischarge::count_feed() {
 
 void FixDembreakDischarge::end_of_step() {
   count_feed();
+  if (update->ntimestep % every_ != 0)
+    return;
   Region* region = domain->regions[domain->find_region(region_id_)];
   region->prematch();
   double** x = atom->x;

@@ -1,14 +1,14 @@
 // fix dembreak/discharge: a region whose particles leave the run as product (issue 19, minidem's
 // discharge.hpp), and the mass ledger of a run with a feed.
 //
-//   fix ID all dembreak/discharge REGION [product FILE] [fines FILE]
+//   fix ID all dembreak/discharge REGION [product FILE] [fines FILE] [every N]
 //
-// At the end of every step each owned atom of a breaking type whose centre is in the LAMMPS region
-// REGION (not queued for breakage: it leaves at the next step, as its fragments) ends its
-// contacts through fix dembreak (its partners get their energies, as
-// breakage_model::on_particle_removed) and is deleted at the next step's pre_exchange. Each is a
-// row of FILE (written by rank 0, default product.csv): time, uid, origin (the uid of the fed or
-// initial particle it was broken from), material (index in fix dembreak's materials), size
+// At the end of every N-th step (default 1; each check is a collective) each owned atom of a
+// breaking type whose centre is in the LAMMPS region REGION (not queued for breakage: it leaves at
+// the next step, as its fragments) ends its contacts through fix dembreak (its partners get their
+// energies, as breakage_model::on_particle_removed) and is deleted at the next step's pre_exchange.
+// Each is a row of FILE (written by rank 0, default product.csv): time, uid, origin (the uid of the
+// fed or initial particle it was broken from), material (index in fix dembreak's materials), size
 // (diameter), mass. `fines FILE` writes the fines bank per material and class at the end of each
 // run (material, upper edge of the class in m, mass in kg), for the product's size distribution.
 // Every atom of a breaking type the fix sees for the first time that is not a fragment (initial
@@ -74,6 +74,7 @@ private:
   std::vector<std::uint64_t> origin_; // per atom: the uid it came from, 0: not seen yet
   std::vector<char> leaving_;         // per atom: deleted at the next pre_exchange
   bigint leave_step_ = -1;
+  int every_ = 1;
   // This rank's sums (kg) and count; the totals read from a restart file are added on rank 0.
   double feed_ = 0.0, product_mass_ = 0.0, product_count_ = 0.0;
   bigint vector_step_ = -1;
