@@ -144,5 +144,8 @@ add_test(NAME lammps.flow_chute COMMAND "${DEMBREAK_PYTHON3}" "${TESTS}/flow.py"
 # integrations/lammps/run-jaw, 0.3 s of the jaw crusher on 2 ranks: the ledger and its files.
 add_test(NAME lammps.jaw_short.np2 COMMAND "${DEMBREAK_PYTHON3}" "${TESTS}/flow.py" jaw --np 2
   ${COMMON})
-list(APPEND LAMMPS_TESTS lammps.flow_chute lammps.jaw_short.np2)
+# The chute split by write_restart / read_restart vs one run: the feed and the ledger go on.
+add_test(NAME lammps.flow_restart COMMAND "${DEMBREAK_PYTHON3}" "${TESTS}/flow.py" restart
+  --np-list 1 2 ${COMMON})
+list(APPEND LAMMPS_TESTS lammps.flow_chute lammps.flow_restart lammps.jaw_short.np2)
 set_tests_properties(${LAMMPS_TESTS} PROPERTIES LABELS lammps TIMEOUT 300)

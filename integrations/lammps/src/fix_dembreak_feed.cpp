@@ -151,6 +151,13 @@ void FixDembreakFeed::init() {
   }
   if (next_diameter_ == 0.0)
     draw_next();
+  if (step0_ < 0) {
+    step0_ = update->ntimestep;
+    t0_ = update->atime + static_cast<double>(update->ntimestep - update->atimestep) * update->dt;
+  } else { // from here on at the current dt
+    t0_ = time();
+    step0_ = update->ntimestep;
+  }
   if (!file_.empty() && comm->me == 0 && !csv_.is_open()) {
     csv_.open(file_);
     if (!csv_)
@@ -162,7 +169,8 @@ void FixDembreakFeed::init() {
 }
 
 double FixDembreakFeed::time() const {
-  return update->atime + static_cast<double>(update->ntimestep - update->atimestep) * update->dt;
+  // The fix's own clock: LAMMPS's `time` restarts after read_restart and a `timestep` command.
+  return t0_ + static_cast<double>(update->ntimestep - step0_) * update->dt;
 }
 
 bool FixDembreakFeed::due() const {
@@ -288,8 +296,9 @@ double FixDembreakFeed::compute_vector(int n) {
 }
 
 void FixDembreakFeed::write_restart(FILE* fp) {
-  // The totals and the stream's place (basic_feed_sizes::state_fields), identical on every rank.
-  double s[7] = {mass_, count_, waiting_, next_diameter_, next_mass_, 0.0, 0.0};
+  // The totals, the stream's place (basic_feed_sizes::state_fields) and the clock, identical on
+  // every rank.
+  double s[8] = {mass_, count_, waiting_, next_diameter_, next_mass_, 0.0, 0.0, time()};
   std::uint64_t draws = 0, next = 0;
   auto get = [&](auto& d, auto& k) {
     draws = d;
@@ -301,13 +310,15 @@ void FixDembreakFeed::write_restart(FILE* fp) {
   if (comm->me == 0) {
     const int size = static_cast<int>(sizeof(s));
     std::fwrite(&size, sizeof(int), 1, fp);
-    std::fwrite(s, sizeof(double), 7, fp);
+    std::fwrite(s, sizeof(double), 8, fp);
   }
 }
 
 void FixDembreakFeed::restart(char* buf) {
-  double s[7];
+  double s[8];
   std::memcpy(s, buf, sizeof(s));
+  t0_ = s[7]; // at the restart's step
+  step0_ = update->ntimestep;
   mass_ = s[0];
   count_ = s[1];
   waiting_ = s[2];

@@ -70,6 +70,8 @@ private:
   std::unique_ptr<minidem::basic_feed_sizes<size_options>> sizes_;
   double next_diameter_ = 0.0, next_mass_ = 0.0, mass_ = 0.0, count_ = 0.0, waiting_ = 0.0;
   bigint insert_step_ = -1;
+  bigint step0_ = -1; // the clock: t0_ at step step0_, then update->dt per step
+  double t0_ = 0.0;
   std::string file_;
   std::ofstream csv_;
   int material_ = 0;

@@ -8,6 +8,10 @@
       ledger feed = product + hold-up + banked + lost closes to 1e-12 (with breakage), the
       product.csv rows are the discharged masses, the fed mass is within one particle of
       rate x time, and the product (time, uid, origin, size, mass) is the same on all of them.
+  flow.py restart --lmp LMP --plugin SO --root REPO [--np-list 1 2] [--time T]
+      the chute split in two halves by write_restart / read_restart against one run: the same
+      feed (count; masses to 1e-12), product, hold-up, banked, lost, products and broken; the feed
+      goes on at its rate after the restart (its own clock: LAMMPS's `time` restarts).
   flow.py jaw --lmp LMP --plugin SO --root REPO [--np 2] [--time 0.3]
       integrations/lammps/run-jaw for a short time on N ranks: it writes summary.json (ledger
       residual <= 1e-12, feed within one particle of the scenario's rate x time), product.csv,
@@ -98,6 +102,45 @@ def chute(args):
     print("PASS")
 
 
+def split_inputs():
+    """The chute as two inputs: the first half ending in write_restart, the second from it."""
+    first = CHUTE.replace("run ${n}", "run ${n}\nwrite_restart chute.restart")
+    keep = [line for line in CHUTE.split("\n")
+            if not line.startswith(("boundary", "region box", "create_box"))]
+    second = "\n".join(keep).replace("atom_modify map array\n",
+                                      "atom_modify map array\nread_restart chute.restart\n", 1)
+    return first, second.replace("product product.csv", "product product2.csv")
+
+
+def restart(args):
+    material = os.path.join(args.root, "examples", "scenarios", "soft_copper_ore.json")
+    half = round(args.time / 2 / 3.5e-6)
+    first, second = split_inputs()
+    keys = ("fed", "count", "feed", "product", "hold_up", "banked", "lost", "products", "broken")
+    for np in args.np_list:
+        v = {"plugin": args.plugin, "material": material}
+        with tempfile.TemporaryDirectory() as d:
+            whole = results(run_lammps(args, np, CHUTE, d, dict(v, n=2 * half)))[-1]
+        with tempfile.TemporaryDirectory() as d:
+            run_lammps(args, np, first, d, dict(v, n=half))
+            split = results(run_lammps(args, np, second, d, dict(v, n=half)))[-1]
+        print(f"{np} rank(s): one run " + " ".join(f"{k} {whole[k]:.17g}" for k in keys))
+        print(f"{np} rank(s): split   " + " ".join(f"{k} {split[k]:.17g}" for k in keys))
+        if split["count"] <= results_count_half(whole):
+            raise SystemExit("FAIL: the feed stopped after the restart")
+        # Counts exactly; masses to 1e-12 of the feed (the totals read from the restart file are
+        # added to the ranks' sums in another order).
+        if any(abs(split[k] - whole[k]) > (0 if k in ("count", "products", "broken") else
+                                           1e-12 * whole["feed"]) for k in keys):
+            raise SystemExit("FAIL: the split run differs from the one run")
+    print("PASS")
+
+
+def results_count_half(whole):
+    """Fewer than the whole run's particles: at least one fed after the restart."""
+    return whole["count"] / 2
+
+
 def jaw(args):
     with tempfile.TemporaryDirectory() as d:
         out = os.path.join(d, "jaw")
@@ -134,7 +177,7 @@ def jaw(args):
 
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("case", choices=["chute", "jaw"])
+    ap.add_argument("case", choices=["chute", "restart", "jaw"])
     ap.add_argument("--np", type=int, default=2)
     ap.add_argument("--lmp", required=True)
     ap.add_argument("--plugin", required=True)
@@ -142,8 +185,8 @@ def main():
     ap.add_argument("--np-list", type=int, nargs="+", default=[1, 2])
     ap.add_argument("--time", type=float, default=0.0, help="simulated time (s)")
     args = ap.parse_args()
-    args.time = args.time or {"chute": 0.25, "jaw": 0.3}[args.case]
-    {"chute": chute, "jaw": jaw}[args.case](args)
+    args.time = args.time or {"chute": 0.25, "restart": 0.28, "jaw": 0.3}[args.case]
+    {"chute": chute, "restart": restart, "jaw": jaw}[args.case](args)
 
 
 if __name__ == "__main__":
