@@ -262,6 +262,7 @@ int execute(minidem::run_state& run, const fs::path& out,
   if (!from)
     eng.run(s.warmup); // untimed (benchmarks)
   const auto t0 = clock::now();
+  const std::uint64_t particle_steps0 = run.particle_steps; // before this invocation's steps
   auto last = t0;
   std::size_t last_step = eng.steps();
   const bool tty = isatty(2) != 0;
@@ -316,7 +317,8 @@ int execute(minidem::run_state& run, const fs::path& out,
     minidem::output::close(st.out, (out / st.name).string());
   if (const auto* m = eng.model())
     minidem::output::write_fines_csv((out / "fines.csv").string(), m->fines(), eng.materials());
-  auto summary = minidem::output::summary(eng, run.start_count, wall, run.particle_steps);
+  auto summary = minidem::output::summary(eng, run.start_count, wall,
+                                          run.particle_steps - particle_steps0, run.particle_steps);
   if (feed)
     summary["feed"] = {{"mass", feed->mass()},
                        {"particles", feed->count()},

@@ -148,8 +148,10 @@ inline void write_vtk(const std::string& file, const particles& p, double time) 
 }
 
 /// The summary of a run (issue 5: steps, simulated_time, particles, broken, mass, energies, speed).
+/// `particle_steps` is Σ particles over the steps `wall_time` measured (a resumed run's own), which
+/// gives the speed; `total_particle_steps` that over the run's steps from its start.
 inline nlohmann::json summary(const engine& e, std::size_t particles_start, double wall_time,
-                              std::size_t particle_steps) {
+                              std::size_t particle_steps, std::size_t total_particle_steps) {
   double banked = 0.0, lost = 0.0;
   if (const auto* m = e.model()) {
     const auto t = m->ledger().totals();
@@ -179,6 +181,7 @@ inline nlohmann::json summary(const engine& e, std::size_t particles_start, doub
       {"open_contacts", e.contacts()},
       {"neighbour_builds", e.neighbour_builds()},
       {"threads", e.options().threads},
+      {"particle_steps", total_particle_steps},
       {"wall_time", wall_time},
       {"particle_steps_per_second", wall_time > 0.0 ? double(particle_steps) / wall_time : 0.0}};
 }
