@@ -2,10 +2,12 @@
 """minidem's speed at scale (issue 19 item 4, bench/README.md "Speed at scale").
 
     bench/scale.py [--build build] [--out out/scale] [--repeats 2] [--beds 1e4 1e5 1e6]
-                   [--no-jaw] [--no-callgrind] [--no-lammps]
+                   [--no-beds] [--no-jaw] [--no-callgrind] [--no-lammps]
+    bench/scale.py --from-log LOG        # the tables again, from a run's log (its stderr)
 
 1. The jaw crusher (examples/scenarios/jaw_crusher.json, breakage on): a checkpoint at 4.0 s
-   simulated (the chamber full, choke-fed; made once, cached under OUT/jaw), resumed to 6.5 s on
+   simulated (the chamber full, choke-fed; made once, cached under OUT/jaw/start, that run
+   stopped once the checkpoint is written), resumed to 6.5 s on
    1 and 2 threads: particle-steps/s (Σ particles over the resumed steps, summary.json), the CPU
    time per particle-step of the 1-thread run.
 2. Settled beds of 10⁴, 10⁵ and 10⁶ spheres (20×20×25, 80×50×25, 200×200×25; the spheres, walls
@@ -16,7 +18,7 @@
    lattice (x fastest, then y, then z), cached. Each bed runs with and without the breakage
    hooks: CPU time per particle-step on 1 thread (the child's user + sys from os.wait4, less a
    1-step run's, over the timed particle-steps), its ratio to the 10⁴ bed's (bound 1.3), the wall
-   rate on 2 threads with the load average beside it, and the memory per particle: VmHWM and the
+   rate on 2 threads without the hooks with the load average beside it, and the memory per particle: VmHWM and the
    last VmRSS (/proc/PID/status, sampled every 0.1 s) less those of a 1-sphere run, over N.
 3. callgrind instructions in engine::advance per particle-step, 10⁴ against 10⁵ (load-independent).
 4. bench/minidem_vs_lammps.py --sizes 20 --repeats 3 (its own tables).
@@ -24,20 +26,24 @@
 import argparse
 import json
 import os
+import re
 import subprocess
 import sys
+import tempfile
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import minidem_vs_lammps as bench  # noqa: E402
-import hooks_instructions  # noqa: E402
 
 ROOT = bench.ROOT
 TILE = 20  # the settled tile is TILE×TILE×LAYERS spheres: the bed of minidem_vs_lammps.py
 BEDS = {10_000: (1, 1), 100_000: (2, 5), 1_000_000: (10, 10)}  # spheres: tiles along x, y
 # Warm-up and timed steps per bed (fewer for the larger beds: about 2·10⁷–3·10⁸ particle-steps).
 STEPS = {10_000: (500, 2000), 100_000: (200, 600), 1_000_000: (100, 250)}
-CALLGRIND_STEPS = 40
+CALLGRIND_STEPS = 10
+# The simulated last-level cache: 32 MB, 16-way, as one EPYC CCD's L3 (the VM's CPUID reports
+# 512 MB, which valgrind would take).
+LL_BYTES = 32 * 2**20
 JAW_CHECKPOINT_TIME, JAW_END = 4.0, 6.5
 
 
@@ -49,7 +55,8 @@ def load_average():
 def run_measured(cmd, env=None):
     """Runs cmd; returns (CPU s = user + sys, VmHWM kB, last VmRSS kB, wall s)."""
     t = time.time()
-    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, env=env)
+    err = tempfile.TemporaryFile()
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=err, env=env)
     hwm = rss = 0
     status = f"/proc/{proc.pid}/status"
     while True:
@@ -67,9 +74,10 @@ def run_measured(cmd, env=None):
             pass
         time.sleep(0.1)
     proc.returncode = os.waitstatus_to_exitcode(code)
-    err = proc.stderr.read().decode(errors="replace")
     if proc.returncode != 0:
-        sys.exit(f"{' '.join(cmd)} failed ({proc.returncode}):\n{err[-2000:]}")
+        err.seek(0)
+        sys.exit(f"{' '.join(cmd)} failed ({proc.returncode}):\n"
+                 + err.read().decode(errors="replace")[-2000:])
     # ru_maxrss (kB) is the same high-water mark as VmHWM, also after the last sample.
     return usage.ru_utime + usage.ru_stime, max(hwm, usage.ru_maxrss), rss, time.time() - t
 
@@ -186,7 +194,7 @@ def bed_case(build, work, n, threads, hooks, steps, warmup, data, sx, sy, single
                   "material": 0}
     else:
         source = {"type": "lammps_data", "file": data, "material": 0}
-    out = os.path.join(work, "run")
+    out = os.path.join(work, "run", str(os.getpid()))  # one per process: runs may overlap
     cmd = minidem_cmd(build, bed_scenario(sx, sy, source, steps, warmup, hooks), out, threads)
     cpu, hwm, rss, wall = run_measured(cmd, env_bound())
     s = summary(out)
@@ -209,18 +217,23 @@ def beds(args, log):
         for n in args.beds:
             data, sx, sy = tiled_bed(args.build, work, n)
             warmup, timed = STEPS[n]
-            for hooks in (False, True):
-                name = "hooks" if hooks else "plain"
+            for name in args.cases:
+                hooks, case_data = name == "hooks", data
+                if name == "morton":  # without hooks, the bed renumbered in Morton order
+                    if n == min(args.beds) and len(args.beds) > 1:
+                        continue
+                    case_data = morton_bed(data, data.replace(".data", "_morton.data"))
                 res = results.setdefault(n, {}).setdefault(name, {})
-                empty = bed_case(args.build, work, n, 1, hooks, 1, 0, data, sx, sy, single=True)
-                base = bed_case(args.build, work, n, 1, hooks, 1, warmup, data, sx, sy)
-                one = bed_case(args.build, work, n, 1, hooks, timed, warmup, data, sx, sy)
+                empty = bed_case(args.build, work, n, 1, hooks, 1, 0, case_data, sx, sy, single=True)
+                base = bed_case(args.build, work, n, 1, hooks, 1, warmup, case_data, sx, sy)
+                one = bed_case(args.build, work, n, 1, hooks, timed, warmup, case_data, sx, sy)
                 la = load_average()
-                two = bed_case(args.build, work, n, 2, hooks, timed, warmup, data, sx, sy)
+                two = None if name != "plain" else bed_case(args.build, work, n, 2, hooks, timed, warmup,
+                                                  case_data, sx, sy)
                 timed_ps = one["particle_steps"] - base["particle_steps"]
                 cpu_ns = (one["cpu"] - base["cpu"]) / timed_ps * 1e9
                 entry = {"cpu_ns": cpu_ns, "wall1_ns": 1e9 / one["rate"],
-                         "rate2": two["rate"], "load": la,
+                         "rate2": two["rate"] if two else None, "load": la,
                          "hwm_B": (one["hwm_kB"] - empty["hwm_kB"]) * 1024 / n,
                          "rss_B": (one["rss_kB"] - empty["hwm_kB"]) * 1024 / n,
                          "empty_hwm_kB": empty["hwm_kB"], "hwm_kB": one["hwm_kB"],
@@ -240,13 +253,20 @@ def jaw(args, log):
     checkpoint = os.path.join(first, "checkpoint")
     dt = 3.5e-6
     every = round(JAW_CHECKPOINT_TIME / dt)
-    if not os.path.exists(os.path.join(first, "summary.json")):
+    if not os.path.exists(checkpoint):  # written atomically; the run is stopped once it is
         t = time.time()
-        subprocess.run([os.path.join(args.build, "examples", "minidem"), "run", scen, "--out",
-                        first, "--threads", "1", "--set", f"/run/time={JAW_END}",
-                        "--set", f"/output/checkpoint={every}", "--set", "/output/every=0"],
-                       check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-        log(f"jaw: ran 0 → {JAW_END} s with a checkpoint at step {every} in "
+        proc = subprocess.Popen([os.path.join(args.build, "examples", "minidem"), "run", scen,
+                                 "--out", first, "--threads", "1", "--set",
+                                 f"/run/time={JAW_END}", "--set", f"/output/checkpoint={every}",
+                                 "--set", "/output/every=0"],
+                                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        while proc.poll() is None and not os.path.exists(checkpoint):
+            time.sleep(0.5)
+        proc.terminate()
+        proc.wait()
+        if not os.path.exists(checkpoint):
+            sys.exit(f"the jaw's first run ended ({proc.returncode}) without {checkpoint}")
+        log(f"jaw: ran 0 → {JAW_CHECKPOINT_TIME} s to its checkpoint (step {every}) in "
             f"{time.time() - t:.0f} s")
     results = {}
     for r in range(args.repeats):
@@ -269,23 +289,78 @@ def jaw(args, log):
 
 # --- callgrind --------------------------------------------------------------------------------
 
+def morton_bed(data, path):
+    """The bed of `data` renumbered in Morton (Z-curve) order of its spheres' lattice cells."""
+    if os.path.exists(path):
+        return path
+    head, atoms, section = [], [], None
+    with open(data) as f:
+        for line in f:
+            body = line.split("#")[0].split()
+            if section != "Atoms":
+                head.append(line)
+            if body and body[0][0].isalpha():
+                section = body[0]
+            elif section == "Atoms" and body:
+                atoms.append(body)
+
+    def spread(v):  # the bits of v three apart
+        return sum(((v >> k) & 1) << (3 * k) for k in range(12))
+
+    def code(b):
+        c = [int(float(b[4 + a]) / bench.SPACING) for a in range(3)]
+        return spread(c[0]) | spread(c[1]) << 1 | spread(c[2]) << 2
+
+    atoms.sort(key=code)
+    with open(path + ".tmp", "w") as f:
+        f.write("".join(head) + "\n")
+        f.writelines(" ".join([str(k + 1)] + b[1:]) + "\n" for k, b in enumerate(atoms))
+    os.replace(path + ".tmp", path)
+    return path
+
+
+def cache_profile(minidem, scen, out):
+    """callgrind with its cache simulation on one single-threaded run: the events of
+    engine::advance (inclusive), {event: count}."""
+    os.makedirs(out, exist_ok=True)
+    path = os.path.join(out, "scenario.json")
+    with open(path, "w") as f:
+        json.dump(scen, f, indent=1)
+    profile = os.path.join(out, "callgrind.out")
+    with open(os.path.join(out, "valgrind.log"), "w") as err:
+        subprocess.run(["valgrind", "--tool=callgrind", "--cache-sim=yes", f"--LL={LL_BYTES},16,64",
+                        "--callgrind-out-file=" + profile, minidem, "run", path, "--out", out,
+                        "--threads", "1"], check=True, stdout=subprocess.DEVNULL, stderr=err)
+    text = subprocess.run(["callgrind_annotate", "--inclusive=yes", profile], check=True,
+                          capture_output=True, text=True).stdout
+    events = re.search(r"^Events shown:\s+(.*)$", text, re.M)[1].split()
+    m = re.search(r"^\s*([\d,]+ .*?)minidem::engine::advance\(double, bool\) \[", text, re.M)
+    if not m:
+        sys.exit(f"{profile}: no minidem::engine::advance in the profile")
+    counts = [int(v.replace(",", "")) for v in re.findall(r"([\d,]*\d)(?:\s*\([^)]*\))?", m[1])]
+    return dict(zip(events, counts))
+
+
 def callgrind(args, log):
+    """Per particle-step in engine::advance: instructions (Ir), L1 data misses (D1mr + D1mw)
+    and last-level data misses (DLmr + DLmw) of the 10⁴ and 10⁵ beds, and of the 10⁵ bed
+    renumbered in Morton order, CALLGRIND_STEPS steps each, no hooks."""
     bench.ensure("valgrind", "valgrind")
     work = os.path.join(args.out, "beds")
     minidem = os.path.join(args.build, "examples", "minidem")
-    counts = {}
-    for n in (10_000, 100_000):
+    results = {}
+    for label, n, morton in (("10000", 10_000, False), ("100000", 100_000, False),
+                             ("100000 Morton order", 100_000, True)):
         data, sx, sy = tiled_bed(args.build, work, n)
+        if morton:
+            data = morton_bed(data, data.replace(".data", "_morton.data"))
         source = {"type": "lammps_data", "file": data, "material": 0}
-        for hooks in (False, True):
-            scen = bed_scenario(sx, sy, source, CALLGRIND_STEPS, 0, hooks)
-            name = "hooks" if hooks else "plain"
-            count = hooks_instructions.step_instructions(
-                minidem, scen, os.path.join(args.out, "callgrind", f"{n}_{name}"))
-            counts[(n, name)] = count / (n * CALLGRIND_STEPS)
-            log(f"callgrind bed {n} {name}: {count} instructions in engine::advance, "
-                f"{counts[(n, name)]:.1f} per particle-step")
-    return counts
+        ev = cache_profile(minidem, bed_scenario(sx, sy, source, CALLGRIND_STEPS, 0, False),
+                           os.path.join(args.out, "callgrind", label.replace(" ", "_")))
+        per = {k: v / (n * CALLGRIND_STEPS) for k, v in ev.items()}
+        results[label] = per
+        log(f"callgrind {label}: " + json.dumps(per))
+    return results
 
 
 # --- the tables -------------------------------------------------------------------------------
@@ -318,22 +393,42 @@ def report(jaw_res, bed_res, cg):
         for n, cases in bed_res.items():
             for name, reps in cases.items():
                 cpu = [e["cpu_ns"] for e in reps.values()]
-                ref = median([e["cpu_ns"] for e in bed_res[small][name].values()])
+                ref = median([e["cpu_ns"] for e in bed_res[small].get(name, bed_res[small].get(
+                    "plain", reps)).values()])
                 print(f"| {n} | {name} | {median(cpu):.0f} ("
                       + " ".join(f"{x:.0f}" for x in cpu) + f") | {median(cpu) / ref:.2f} | "
                       f"{median([e['wall1_ns'] for e in reps.values()]):.0f} | "
-                      + " ".join(f"{e['rate2'] / 1e6:.2f} ({e['load']:.1f})"
-                                 for e in reps.values()) + " | "
+                      + (" ".join(f"{e['rate2'] / 1e6:.2f} ({e['load']:.1f})"
+                                  for e in reps.values() if e["rate2"]) or "–") + " | "
                       f"{median([e['hwm_B'] for e in reps.values()]):.0f} | "
                       f"{median([e['rss_B'] for e in reps.values()]):.0f} |")
     if cg:
-        print(f"\n### callgrind: instructions in engine::advance per particle-step, "
-              f"{CALLGRIND_STEPS} steps, 1 thread\n")
-        print("| hooks | 10000 | 100000 | ratio |")
-        print("|---|---|---|---|")
-        for name in ("plain", "hooks"):
-            a, b = cg[(10_000, name)], cg[(100_000, name)]
-            print(f"| {name} | {a:.0f} | {b:.0f} | {b / a:.3f} |")
+        print(f"\n### callgrind: engine::advance per particle-step, {CALLGRIND_STEPS} steps from "
+              "the start, 1 thread, no hooks, simulated caches\n")
+        print("| bed | instructions | L1 data misses | last-level data misses | instructions over "
+              "the 10000 bed's |")
+        print("|---|---|---|---|---|")
+        ref = cg["10000"]["Ir"]
+        for label, e in cg.items():
+            print(f"| {label} | {e['Ir']:.0f} | {e['D1mr'] + e['D1mw']:.1f} | "
+                  f"{e['DLmr'] + e['DLmw']:.2f} | {e['Ir'] / ref:.3f} |")
+
+
+def from_log(path):
+    """The tables of an earlier run, from the lines its log (stderr) gave per measurement."""
+    jaw_res, bed_res, cg = {}, {}, {}
+    with open(path) as f:
+        for line in f:
+            line = line.split("] ", 1)[-1].strip()
+            if m := re.match(r"bed (\d+) repeat (\d+) (\w+): (\{.*\})$", line):
+                bed_res.setdefault(int(m[1]), {}).setdefault(m[3], {})[int(m[2])] = json.loads(m[4])
+            elif m := re.match(r"jaw repeat (\d+) (\d+) threads: (\{.*\})$", line):
+                jaw_res.setdefault(int(m[2]), {})[int(m[1])] = json.loads(m[3])
+            elif m := re.match(r"callgrind (.+): (\{.*\})$", line):
+                cg[m[1]] = json.loads(m[2])
+    if not (jaw_res or bed_res or cg):
+        sys.exit(f"{path}: no lines of bench/scale.py's log")
+    report(jaw_res, bed_res, cg)
 
 
 def main():
@@ -342,11 +437,20 @@ def main():
     ap.add_argument("--out", default=os.path.join(ROOT, "out", "scale"))
     ap.add_argument("--repeats", type=int, default=2)
     ap.add_argument("--beds", type=float, nargs="+", default=[1e4, 1e5, 1e6])
+    ap.add_argument("--cases", nargs="+", choices=["plain", "hooks", "morton"],
+                    default=["plain", "hooks"],
+                    help="the beds without and with the breakage hooks, and without them "
+                    "renumbered in Morton order (not the smallest bed)")
     ap.add_argument("--no-jaw", action="store_true")
     ap.add_argument("--no-beds", action="store_true")
     ap.add_argument("--no-callgrind", action="store_true")
     ap.add_argument("--no-lammps", action="store_true")
+    ap.add_argument("--from-log", metavar="LOG",
+                    help="only print the tables of an earlier run, from its log (stderr)")
     args = ap.parse_args()
+    if args.from_log:
+        from_log(args.from_log)
+        return
     args.beds = [int(n) for n in args.beds]
     for n in args.beds:
         if n not in BEDS:
@@ -382,8 +486,7 @@ def main():
                         "--build", args.build, "--sizes", "20", "--repeats", "3",
                         "--out", os.path.join(args.out, "vs_lammps")], check=True)
     with open(os.path.join(args.out, "results.json"), "w") as f:
-        json.dump({"jaw": jaw_res, "beds": bed_res,
-                   "callgrind": {f"{n} {k}": v for (n, k), v in cg.items()}}, f, indent=1)
+        json.dump({"jaw": jaw_res, "beds": bed_res, "callgrind": cg}, f, indent=1)
 
 
 if __name__ == "__main__":
