@@ -10,17 +10,21 @@
    stopped once the checkpoint is written), resumed to 6.5 s on
    1 and 2 threads: particle-steps/s (Σ particles over the resumed steps, summary.json), the CPU
    time per particle-step of the 1-thread run.
-2. Settled beds of 10⁴, 10⁵ and 10⁶ spheres (20×20×25, 80×50×25, 200×200×25; the spheres, walls
-   and time step of bench/minidem_vs_lammps.py). One 10×10×25 tile is settled as that script
-   settles its bed (a jittered simple-cubic lattice, 30 000 steps) and the beds are laid out of
-   copies of it side by side (a tile's side is its box's, so the spheres of two tiles meet where
-   a tile met its wall), written as LAMMPS data files under OUT in the order of the n×m×25
-   lattice (x fastest, then y, then z), cached. Each bed runs with and without the breakage
-   hooks: CPU time per particle-step on 1 thread (the child's user + sys from os.wait4, less a
-   1-step run's, over the timed particle-steps), its ratio to the 10⁴ bed's (bound 1.3), the wall
-   rate on 2 threads without the hooks with the load average beside it, and the memory per particle: VmHWM and the
-   last VmRSS (/proc/PID/status, sampled every 0.1 s) less those of a 1-sphere run, over N.
-3. callgrind instructions in engine::advance per particle-step, 10⁴ against 10⁵ (load-independent).
+2. Settled beds of 10⁴, 10⁵ and 10⁶ spheres (20×20×25, 40×100×25, 200×200×25; the spheres, walls
+   and time step of bench/minidem_vs_lammps.py). The 10⁴ bed is that script's settled bed (a
+   jittered simple-cubic lattice settled for 30 000 steps); the larger ones are laid out of
+   copies of it side by side, every other one mirrored (x → 2·side − x across the seam), so that
+   a sphere that leant on its wall leans on its own image, moved off the seam so that the pair
+   bears the wall's Hertz force. They are written as LAMMPS data files under OUT/beds in the
+   order of the n×m×25 lattice (x fastest, then y, then z), cached. Each bed runs with and
+   without the breakage hooks: CPU time per particle-step on 1 thread (the child's user + sys
+   from os.wait4, less a 1-step run's, over the timed particle-steps), its ratio to the 10⁴
+   bed's (bound 1.3), the wall rate on 2 threads without the hooks with the load average beside
+   it, and the memory per sphere: the peak RSS (VmHWM in /proc/PID/status, sampled every 0.1 s,
+   and ru_maxrss) less a 1-sphere run's, over N.
+3. callgrind on engine::advance (inclusive), 10 steps from the start, 1 thread: instructions and
+   simulated L1 / last-level (32 MB) data misses per particle-step of the 10⁴ and 10⁵ beds and of
+   the 10⁵ bed renumbered in Morton order (load-independent).
 4. bench/minidem_vs_lammps.py --sizes 20 --repeats 3 (its own tables).
 """
 import argparse
@@ -235,7 +239,6 @@ def beds(args, log):
                 entry = {"cpu_ns": cpu_ns, "wall1_ns": 1e9 / one["rate"],
                          "rate2": two["rate"] if two else None, "load": la,
                          "hwm_B": (one["hwm_kB"] - empty["hwm_kB"]) * 1024 / n,
-                         "rss_B": (one["rss_kB"] - empty["hwm_kB"]) * 1024 / n,
                          "empty_hwm_kB": empty["hwm_kB"], "hwm_kB": one["hwm_kB"],
                          "kinetic_energy": one["kinetic_energy"],
                          "neighbour_builds": one["neighbour_builds"] - base["neighbour_builds"]}
@@ -386,9 +389,9 @@ def report(jaw_res, bed_res, cg):
     if bed_res:
         small = min(bed_res)
         print("\n### Settled beds, 1 thread CPU time and 2 threads wall time\n")
-        print("| spheres | hooks | CPU ns per particle-step, 1 thread (median; repeats) | "
+        print("| spheres | case | CPU ns per particle-step, 1 thread (median; repeats) | "
               f"over the {small} bed's | wall ns per particle-step, 1 thread | M particle-steps/s "
-              "2 threads (load average) | peak RSS per sphere (B) | RSS per sphere (B) |")
+              "2 threads (load average) | peak RSS per sphere (B) | neighbour builds |")
         print("|---|---|---|---|---|---|---|---|")
         for n, cases in bed_res.items():
             for name, reps in cases.items():
@@ -401,7 +404,7 @@ def report(jaw_res, bed_res, cg):
                       + (" ".join(f"{e['rate2'] / 1e6:.2f} ({e['load']:.1f})"
                                   for e in reps.values() if e["rate2"]) or "–") + " | "
                       f"{median([e['hwm_B'] for e in reps.values()]):.0f} | "
-                      f"{median([e['rss_B'] for e in reps.values()]):.0f} |")
+                      + " ".join(str(e["neighbour_builds"]) for e in reps.values()) + " |")
     if cg:
         print(f"\n### callgrind: engine::advance per particle-step, {CALLGRIND_STEPS} steps from "
               "the start, 1 thread, no hooks, simulated caches\n")
@@ -420,10 +423,13 @@ def from_log(path):
     with open(path) as f:
         for line in f:
             line = line.split("] ", 1)[-1].strip()
+            # Repeats in their order in the log (which may join several runs' logs).
             if m := re.match(r"bed (\d+) repeat (\d+) (\w+): (\{.*\})$", line):
-                bed_res.setdefault(int(m[1]), {}).setdefault(m[3], {})[int(m[2])] = json.loads(m[4])
+                reps = bed_res.setdefault(int(m[1]), {}).setdefault(m[3], {})
+                reps[len(reps) + 1] = json.loads(m[4])
             elif m := re.match(r"jaw repeat (\d+) (\d+) threads: (\{.*\})$", line):
-                jaw_res.setdefault(int(m[2]), {})[int(m[1])] = json.loads(m[3])
+                reps = jaw_res.setdefault(int(m[2]), {})
+                reps[len(reps) + 1] = json.loads(m[3])
             elif m := re.match(r"callgrind (.+): (\{.*\})$", line):
                 cg[m[1]] = json.loads(m[2])
     if not (jaw_res or bed_res or cg):
