@@ -2,14 +2,15 @@
 """minidem's speed at scale (issue 19 item 4, bench/README.md "Speed at scale").
 
     bench/scale.py [--build build] [--out out/scale] [--repeats 2] [--beds 1e4 1e5 1e6]
-                   [--no-beds] [--no-jaw] [--no-callgrind] [--no-lammps]
+                   [--cases plain hooks morton] [--no-beds] [--no-jaw] [--no-callgrind]
+                   [--no-lammps]
     bench/scale.py --from-log LOG        # the tables again, from a run's log (its stderr)
 
 1. The jaw crusher (examples/scenarios/jaw_crusher.json, breakage on): a checkpoint at 4.0 s
    simulated (the chamber full, choke-fed; made once, cached under OUT/jaw/start, that run
-   stopped once the checkpoint is written), resumed to 6.5 s on
-   1 and 2 threads: particle-steps/s (Σ particles over the resumed steps, summary.json), the CPU
-   time per particle-step of the 1-thread run.
+   stopped once the checkpoint is written), resumed to 6.5 s on 1 and 2 threads:
+   particle-steps/s (Σ particles over the resumed steps, summary.json) and the CPU time (all
+   threads') per particle-step.
 2. Settled beds of 10⁴, 10⁵ and 10⁶ spheres (20×20×25, 40×100×25, 200×200×25; the spheres, walls
    and time step of bench/minidem_vs_lammps.py). The 10⁴ bed is that script's settled bed (a
    jittered simple-cubic lattice settled for 30 000 steps); the larger ones are laid out of
