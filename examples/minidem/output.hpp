@@ -154,8 +154,10 @@ struct run_time {
 };
 
 /// The summary of a run: steps, simulated_time, particles, broken, mass, energies, speed.
+/// `particle_steps` is Σ particles over the steps `time` measured (a resumed run's own), which
+/// gives the speed; `total_particle_steps` that over the run's steps from its start.
 inline nlohmann::json summary(const engine& e, std::size_t particles_start, run_time time,
-                              std::size_t particle_steps) {
+                              std::size_t particle_steps, std::size_t total_particle_steps) {
   const double wall_time = time.wall;
   double banked = 0.0, lost = 0.0;
   if (const auto* m = e.model()) {
@@ -186,6 +188,7 @@ inline nlohmann::json summary(const engine& e, std::size_t particles_start, run_
       {"open_contacts", e.contacts()},
       {"neighbour_builds", e.neighbour_builds()},
       {"threads", e.options().threads},
+      {"particle_steps", total_particle_steps},
       {"wall_time", wall_time},
       {"cpu_time", time.cpu},
       {"particle_steps_per_second", wall_time > 0.0 ? double(particle_steps) / wall_time : 0.0}};
