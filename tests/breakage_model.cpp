@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "reference/pellets_values.hpp"
+#include "reference/stroke_values.hpp"
 #include "reference_materials.hpp"
 #include "vector_store.hpp"
 
@@ -452,7 +453,9 @@ TEST_CASE("compression, end_of_loading: a stroke that ends by unloading breaks w
 }
 
 TEST_CASE("compression energy resets at one contact; damage comes at the contact's end") {
-  model_type model({copper_ore()}, {.seed = 3, .family_table = {.families = 10}});
+  model_type model({copper_ore()}, {.seed = 3,
+                                    .family_table = {.families = 10},
+                                    .stroke_end = compression::stroke_end::contacts});
   vector_store s;
   const auto id = s.add(20e-3, density);
   model.on_particle_created(s, id, 78);
@@ -471,6 +474,144 @@ TEST_CASE("compression energy resets at one contact; damage comes at the contact
   CHECK(s.particles[id].state.compression_energy == 0.0);
   const double d = damage::tavares({.gamma = 5.0}).solve(0.3);
   CHECK(s.particles[id].state.fracture_energy == doctest::Approx(ef * (1 - d)).epsilon(1e-14));
+}
+
+namespace {
+
+/// A sphere between two steel plates, each closing on it to δ(t) = δ_a (1 − cos 2πt/T)/2, with
+/// the Hertz force F = (4/3)·E*·√R·δ^(3/2) and no damping (tests/reference/stroke_reference.py).
+struct squeeze {
+  double e_star, root_r;
+  double delta = 0.0;
+  /// One step to overlap d: both contacts' loading and signed work (SPEC §10), with the force
+  /// at the step's middle (the integral to O(Δδ²)).
+  void to(model_type& model, vector_store& s, std::size_t id, double d) {
+    const double f = 4.0 / 3.0 * e_star * root_r * std::pow(0.5 * (d + delta), 1.5);
+    model.on_compression(s, id, 2.0 * compression::work(f, d - delta), 0.0,
+                         2.0 * compression::net_work(f, d - delta));
+    delta = d;
+  }
+};
+
+/// Drives `stroke` cycles of N steps on a particle of Ef = ref::ef0 between two plates; returns
+/// the stroke (1, 2, ...) it broke in and the overlap then, checking each stroke end on the way.
+std::pair<int, double> cycle_until_broken(model_type& model, vector_store& s, std::size_t id) {
+  namespace ref = reference::stroke;
+  constexpr int steps = 20000; // per cycle
+  const double e_star = 1.0 / (1.0 / copper_ore().elastic->stiffness() + 1.0 / ref::k_steel);
+  squeeze plates{e_star, std::sqrt(0.5 * ref::diameter)};
+  const auto plate = against_steel(id, 0.0);
+  model.on_contact_begin(s, plate);
+  model.on_contact_begin(s, plate);
+  std::size_t ends = 0;
+  for (int stroke = 1; stroke <= 40; ++stroke)
+    for (int k = 1; k <= steps; ++k) {
+      plates.to(model, s, id,
+                ref::delta_a * 0.5 * (1.0 - std::cos(2.0 * std::numbers::pi * k / steps)));
+      if (model.pending() > 0) {
+        CHECK(k < steps / 2); // while loading
+        return {stroke, plates.delta};
+      }
+      const auto& damages = model.log().damages;
+      if (damages.size() == ends)
+        continue;
+      // A stroke ended: unloading, where U = the Hertz energy fell to f of its peak.
+      CAPTURE(stroke);
+      REQUIRE(damages.size() == ends + 1);
+      REQUIRE(ends < std::size(ref::damages));
+      CHECK(k > steps / 2);
+      CHECK(plates.delta == doctest::Approx(ref::delta_end).epsilon(1e-3));
+      const auto& expected = ref::damages[ends];
+      CHECK(damages[ends].ratio == doctest::Approx(expected.x).epsilon(1e-3));
+      CHECK(damages[ends].damage == doctest::Approx(expected.damage).epsilon(2e-3));
+      CHECK(damages[ends].fracture_energy ==
+            doctest::Approx(expected.fracture_energy).epsilon(2e-3));
+      CHECK(s.particles[id].state.compression_energy == 0.0);
+      ++ends;
+    }
+  return {0, 0.0};
+}
+
+} // namespace
+
+TEST_CASE("compression, stroke_end unloading: each stroke of a cyclic squeeze damages (SPEC §4)") {
+  namespace ref = reference::stroke;
+  model_type model({copper_ore()}, {.seed = 3, .family_table = {.families = 10}});
+  REQUIRE(model.options().stroke_end == compression::stroke_end::unloading);
+  REQUIRE(model.options().stroke_unload_fraction == ref::fraction);
+  vector_store s;
+  const auto id = s.add(ref::diameter, ref::density);
+  model.on_particle_created(s, id, 81);
+  s.particles[id].state.fracture_energy = ref::ef0;
+  const auto [stroke, delta] = cycle_until_broken(model, s, id);
+  CHECK(stroke == ref::breaking_stroke);
+  CHECK(model.log().damages.size() == std::size(ref::damages));
+  CHECK(delta == doctest::Approx(ref::delta_break).epsilon(1e-3));
+  // It breaks once the stroke's E_comp reaches its damaged capacity.
+  plates_closer plates{2};
+  model.apply_pending(s, plates);
+  REQUIRE(model.log().breakages.size() == 1);
+  const auto& b = model.log().breakages[0];
+  CHECK(b.capacity ==
+        doctest::Approx(std::end(ref::damages)[-1].fracture_energy * s.particles[id].mass)
+            .epsilon(2e-3));
+  CHECK(b.absorbed / b.capacity == doctest::Approx(1.0).epsilon(1e-3));
+}
+
+TEST_CASE("compression, stroke_end contacts: the strokes of a cyclic squeeze add up, no damage") {
+  namespace ref = reference::stroke;
+  model_type model({copper_ore()}, {.seed = 3,
+                                    .family_table = {.families = 10},
+                                    .stroke_end = compression::stroke_end::contacts});
+  vector_store s;
+  const auto id = s.add(ref::diameter, ref::density);
+  model.on_particle_created(s, id, 81);
+  s.particles[id].state.fracture_energy = ref::ef0;
+  const auto [stroke, delta] = cycle_until_broken(model, s, id);
+  CHECK(stroke == ref::breaking_stroke_contacts);
+  CHECK(delta == doctest::Approx(ref::delta_break_contacts).epsilon(1e-3));
+  CHECK(model.log().damages.empty());
+  CHECK(s.particles[id].state.fracture_energy == ref::ef0);
+}
+
+TEST_CASE("compression, stroke_end unloading: a stroke ending at one contact damages by E_comp") {
+  for (const auto end : {compression::stroke_end::unloading, compression::stroke_end::contacts}) {
+    CAPTURE(int(end));
+    model_type model({copper_ore()},
+                     {.seed = 3, .family_table = {.families = 10}, .stroke_end = end});
+    vector_store s;
+    const auto id = s.add(20e-3, density);
+    model.on_particle_created(s, id, 82);
+    const double ef = s.particles[id].state.fracture_energy;
+    const double capacity = ef * s.particles[id].mass;
+    const auto e = against_steel(id, 0.0);
+    model.on_contact_begin(s, e);
+    model.on_contact_begin(s, e);
+    model.on_compression(s, id, 0.3 * capacity, 0.0, 0.3 * capacity);
+    model.on_compression(s, id, 0.0, 0.0, -0.1 * capacity); // U 2/3 of its peak: not over
+    CHECK(model.log().damages.empty());
+    if (end == compression::stroke_end::unloading) {
+      CHECK(s.particles[id].state.stroke_energy == doctest::Approx(0.2 * capacity).epsilon(1e-14));
+      CHECK(s.particles[id].state.stroke_peak == doctest::Approx(0.3 * capacity).epsilon(1e-14));
+    }
+    model.on_contact_end(s, e); // back to one contact, dissipating nothing
+    CHECK(s.particles[id].state.compression_energy == 0.0);
+    CHECK(s.particles[id].state.stroke_energy == 0.0);
+    CHECK(s.particles[id].state.stroke_peak == 0.0);
+    if (end == compression::stroke_end::contacts) {
+      CHECK(model.log().damages.empty());
+      CHECK(s.particles[id].state.fracture_energy == ef);
+    } else {
+      REQUIRE(model.log().damages.size() == 1);
+      CHECK(model.log().damages[0].ratio == doctest::Approx(0.3).epsilon(1e-14));
+      const double d = damage::tavares({.gamma = 5.0}).solve(0.3);
+      CHECK(s.particles[id].state.fracture_energy == doctest::Approx(ef * (1 - d)).epsilon(1e-14));
+    }
+    CHECK_THROWS_WITH_AS(model.on_compression(s, id, 0.0, 0.0, std::nan("")),
+                         doctest::Contains("net compression work"), invalid_parameter);
+  }
+  CHECK_THROWS_WITH_AS(model_type({copper_ore()}, {.stroke_unload_fraction = 1.0}),
+                       doctest::Contains("stroke_unload_fraction"), invalid_parameter);
 }
 
 TEST_CASE("energy split: ½ between equal particles, e against other bodies (SPEC §3)") {

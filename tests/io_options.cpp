@@ -51,6 +51,8 @@ std::vector<double> fields(const model_settings& s) {
           m.sibling_energy_breaks ? 1.0 : 0.0,
           m.damage_under_compression ? 1.0 : 0.0,
           double(static_cast<int>(m.compression_trigger)),
+          double(static_cast<int>(m.stroke_end)),
+          m.stroke_unload_fraction,
           m.log_events ? 1.0 : 0.0,
           double(static_cast<int>(s.mass_balance.choice)),
           s.mass_balance.keep_surplus ? 1.0 : 0.0};
@@ -111,6 +113,10 @@ const std::vector<case_>& cases() {
        [](auto& s) {
          return s.model.compression_trigger == dembreak::compression::trigger::end_of_loading;
        }},
+      {"stroke_end", "contacts", "contacts",
+       [](auto& s) { return s.model.stroke_end == dembreak::compression::stroke_end::contacts; }},
+      {"stroke_unload_fraction", "0.25", 0.25,
+       [](auto& s) { return s.model.stroke_unload_fraction == 0.25; }},
       {"log_events", "no", false, [](auto& s) { return !s.model.log_events; }},
       {"sibling_energy_breaks", "yes", true, [](auto& s) { return s.model.sibling_energy_breaks; }},
       {"damage_under_compression", "yes", true,
@@ -243,6 +249,9 @@ TEST_CASE("bad numbers name the key, the value and the range") {
       {"family_rule", "Batch", 0, "one of batch, weighted"},
       {"compression_trigger", "end", "end", "one of stressing_event, threshold, end_of_loading"},
       {"mass_balance", "finest", "finest", "one of fines_bank, to_finest, discard"},
+      {"stroke_end", "unload", "unload", "one of contacts, unloading"},
+      {"stroke_unload_fraction", "1", 1, "a number in (0, 1)"},
+      {"stroke_unload_fraction", "0", 0, "a number in (0, 1)"},
       {"selection", "round", "round", "one of nearest, stochastic_rounding"},
   };
   for (const auto& b : list) {

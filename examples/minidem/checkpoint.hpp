@@ -247,9 +247,9 @@ struct checkpoint_access {
   template <class Io, class E> static void engine_part(Io& io, E& e) {
     io(e.kind_, e.siblings_, e.pair_shares_, e.body_shares_, e.block_start_, e.block_of_,
        e.block_pairs_, e.cross_start_, e.cross_slot_, e.mesh_start_, e.mesh_near_,
-       e.compression_work_, e.body_pairs_, e.dissipated_, e.supplied_.kinetic, e.supplied_.stored,
-       e.supplied_.walls, e.supplied_.potential_in, e.supplied_.potential_out, e.time_, e.dt_,
-       e.set_up_, e.added_mass_, e.removed_mass_, e.steps_, e.broken_, e.next_uid_,
+       e.compression_work_, e.net_work_, e.body_pairs_, e.dissipated_, e.supplied_.kinetic,
+       e.supplied_.stored, e.supplied_.walls, e.supplied_.potential_in, e.supplied_.potential_out,
+       e.time_, e.dt_, e.set_up_, e.added_mass_, e.removed_mass_, e.steps_, e.broken_, e.next_uid_,
        e.structure_changed_);
     length_only(io, e.cross_);      // zero between steps (finish_block clears each slot)
     length_only(io, e.body_force_); // of one step: read only for pairs it set in that step

@@ -687,6 +687,7 @@ private:
     }
     mesh_start_[np] = std::uint32_t(mesh_near_.size());
     compression_work_.resize(model_ ? n : 0);
+    net_work_.resize(model_ ? n : 0);
     closing_.resize(model_ ? np : 0);
   }
 
@@ -769,7 +770,7 @@ private:
       p.force[k] = p.alive[k] ? vec3(p.mass[k] * options_.gravity) : vec3::Zero();
       p.torque[k].setZero();
       if (work)
-        work[k] = 0.0;
+        work[k] = net_work_[k] = 0.0;
     }
     // The pairs to evaluate (see evaluated), found without branches.
     auto& active = out.active;
@@ -810,6 +811,7 @@ private:
         }
         if (work) { // 0 unless loading: no branch on it, it is unpredictable
           work[e.i] += x.work_i[l];
+          net_work_[e.i] += x.net_i[l];
           closing_[c] = x.closing[l];
         }
         if (e.with_body) {
@@ -819,10 +821,12 @@ private:
             p.force[e.j][k] -= x.force[k][l];
             p.torque[e.j][k] += x.lever[k][l];
           }
-          if (work)
+          if (work) {
             work[e.j] += x.work_j[l];
+            net_work_[e.j] += x.net_j[l];
+          }
         } else {
-          cross_[cross_slot_[c]] = {x.at(x.force, l), x.at(x.lever, l), x.work_j[l]};
+          cross_[cross_slot_[c]] = {x.at(x.force, l), x.at(x.lever, l), x.work_j[l], x.net_j[l]};
         }
       }
       loaded = 0;
@@ -836,20 +840,22 @@ private:
     const std::size_t lo = block_start_[b], hi = block_start_[b + 1];
     model_type* const model = model_.get();
     for (std::size_t k = lo; k < hi; ++k) {
-      double work = 0.0; // J, of the pairs from earlier blocks (SPEC §10)
+      double work = 0.0, net = 0.0; // J, of the pairs from earlier blocks (SPEC §10)
       for (std::uint32_t q = cross_start_[k]; q < cross_start_[k + 1]; ++q) {
         auto& r = cross_[q]; // zero unless touching: cleared here for the next step
         p.force[k] -= r.force;
         p.torque[k] += r.lever;
         work += r.work;
+        net += r.net;
         r = {};
       }
       p.torque[k] *= -p.radius[k];
       integrator::kick(p, half, k, k + 1);
       // Every particle, also with no work: a step without loading ends a stroke (SPEC §10).
       if (model && p.alive[k])
-        model->on_compression(p, k, compression_work_[k] + work,
-                              [this, k] { return loaders_of(k).kinetic_energy(); });
+        model->on_compression(
+            p, k, compression_work_[k] + work, [this, k] { return loaders_of(k).kinetic_energy(); },
+            net_work_[k] + net);
     }
   }
 
@@ -976,12 +982,12 @@ private:
   std::vector<double> block_work_;         // make_blocks' prefix sums, kept between rebuilds
   std::vector<std::uint32_t> block_pairs_; // pairs of block b: [block_pairs_[b], block_pairs_[b+1])
   // The pairs across blocks (i in an earlier block than j), grouped by j: phase 1 puts a
-  // touching pair's force, lever n × F and j's E_comp work (SPEC §10) into its slot
+  // touching pair's force, lever n × F and j's E_comp and signed work (SPEC §10) into its slot
   // cross_slot_[pair], phase 2 adds the slots of [cross_start_[j], cross_start_[j + 1]) to j in
   // order and clears them.
   struct cross_result {
     vec3 force = vec3::Zero(), lever = vec3::Zero();
-    double work = 0.0;
+    double work = 0.0, net = 0.0;
   };
   std::vector<std::uint32_t> cross_start_, cross_slot_;
   std::vector<cross_result> cross_;
@@ -991,6 +997,7 @@ private:
   balance::tracker balance_;                          // which blocks each thread runs
   std::vector<double> busy_;                          // s, per thread: its time in phases 1 and 2
   std::vector<double> compression_work_; // J, per particle this step (SPEC §10), with breakage
+  std::vector<double> net_work_;         // J, its signed work (compression::net_work), likewise
   std::vector<double> closing_;          // m/s, per pair this step, with breakage (loaders_of)
   std::vector<double> body_mass_;        // kg, per body: a free body's mass, 0 in prescribed motion
   std::vector<std::uint32_t> body_pairs_;

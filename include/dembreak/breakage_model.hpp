@@ -28,6 +28,7 @@
 #include <istream>
 #include <limits>
 #include <mutex>
+#include <optional>
 #include <ostream>
 #include <span>
 #include <stdexcept>
@@ -169,21 +170,26 @@ public:
   }
 
   /// This step's compression work of particle `id` (J, finite; a negative sum counts as none: Σ
-  /// over its contacts of compression::work(F_n, compression_share·Δδ), SPEC §10) and the kinetic
+  /// over its contacts of compression::work(F_n, compression_share·Δδ), SPEC §10), the kinetic
   /// energy of approach of its free loaders (J, ≥ 0: compression::approach; 0 from a host that
   /// has only displacement-driven loaders), either a number or a callable returning it, which the
   /// model calls only in the step the particle breaks — so a host may compute it from its stored
-  /// contacts then, and not for every particle every step. E_comp accumulates while the particle
-  /// has ≥ 2 contacts; the trigger policy decides whether it breaks, at Ef·m_p plus the
-  /// particle's credit (the energy of its parent's stressing event still arriving, which its
-  /// first loading spends). Call every step for every particle (the model ignores those with
-  /// fewer contacts). It writes only `id`'s state and, rarely, the queue under a lock: a host may
-  /// call it concurrently for distinct particles.
+  /// contacts then, and not for every particle every step — and the step's signed work (J,
+  /// finite: Σ compression::net_work(F_n, compression_share·Δδ), what stroke_end unloading
+  /// ends a stroke by; a host that passes none gets `work`, so its strokes end at ≤ 1 contact).
+  /// E_comp accumulates while the particle has ≥ 2 contacts; the trigger policy decides whether
+  /// it breaks, at Ef·m_p plus the particle's credit (the energy of its parent's stressing event
+  /// still arriving, which its first loading spends). Call every step for every particle (the
+  /// model ignores those with fewer contacts). It writes only `id`'s state and, rarely, the queue
+  /// or the log under a lock: a host may call it concurrently for distinct particles.
   template <class Approach = double>
   requires std::convertible_to<Approach, double> || std::is_invocable_r_v<double, Approach&>
-  void on_compression(Store& s, id_type id, double work, Approach&& approach = 0.0) {
+  void on_compression(Store& s, id_type id, double work, Approach&& approach = 0.0,
+                      std::optional<double> net = std::nullopt) {
     if (!std::isfinite(work)) [[unlikely]]
       require(false, "compression work", work, "finite (J)");
+    if (net && !std::isfinite(*net)) [[unlikely]]
+      require(false, "net compression work", *net, "finite (J)");
     auto& st = traits::state(s, id);
     if (st.pending || st.contacts < 2)
       return;
@@ -194,6 +200,13 @@ public:
     if (d.breaks) [[unlikely]]
       queue_compression(st, id, d, cap, approach); // a bad K throws here, before any change
     st.compression_energy = d.compression_energy;
+    if (options_.stroke_end == compression::stroke_end::unloading && !d.breaks) {
+      st.stroke_energy = compression::strain_energy(st.stroke_energy, net.value_or(w));
+      st.stroke_peak = std::max(st.stroke_peak, st.stroke_energy);
+      if (compression::unloaded(st.stroke_energy, st.stroke_peak, options_.stroke_unload_fraction))
+          [[unlikely]]
+        end_stroke(s, id, st, true);
+    }
   }
 
   /// The simulated time (s) the host is at, for the event log (breakage_record::time).
@@ -494,6 +507,8 @@ public:
     for (const bool b : {o.sibling_energy_breaks, o.damage_under_compression, o.log_events})
       w.boolean(b);
     w.u64(std::uint64_t(o.compression_trigger));
+    w.u64(std::uint64_t(o.stroke_end));
+    w.f64(o.stroke_unload_fraction);
     if constexpr (requires(const mass_balance_type& m) {
                     m.choice;
                     m.keep_surplus;
@@ -620,15 +635,45 @@ private:
       st.sibling_group = 0;
     if (st.contacts > 1)
       return;
+    end_stroke(s, id, st, false);
+  }
+
+  /// Particle `id`'s loading stroke is over (model_options::stroke_end, §10): the trigger may
+  /// break it; unbroken, stroke_end unloading damages it by its E_comp as an impact would (§4,
+  /// x = E_comp/(Ef·m_p) less what the credit covers). E_comp, U and its peak reset. `shared`:
+  /// called from on_compression, which may run concurrently (the log is locked).
+  void end_stroke(Store& s, id_type id, particle_state& st, bool shared) {
     if (!st.pending && st.compression_energy > 0.0) {
       const double cap = capacity(s, id, st) + st.credit;
       const auto d = trigger_.unloaded(st.compression_energy, cap);
-      if (d.breaks)
+      if (d.breaks) {
+        std::unique_lock lock(queue_mutex_, std::defer_lock);
+        if (shared)
+          lock.lock();
         queue(st, id, d.e_ef - st.credit, st.compression_energy, cap, 0.0, no_normal(),
               breakage_rule::compression);
+      } else if (options_.stroke_end == compression::stroke_end::unloading) {
+        const double e = spend_credit(st, st.compression_energy);
+        if (e > 0.0)
+          damage(st, static_cast<std::size_t>(traits::material(s, id)), e / capacity(s, id, st),
+                 shared);
+      }
       st.credit = 0.0; // a loading stroke is over: so is the parent's event
     }
     st.compression_energy = 0.0;
+    st.stroke_energy = st.stroke_peak = 0.0;
+  }
+
+  /// Tavares's damage of a particle by an event of x = E/(Ef·m_p) < 1 (SPEC §4), logged.
+  void damage(particle_state& st, std::size_t material, double x, bool shared = false) {
+    const double d = materials_[material].damage.solve(x);
+    st.fracture_energy *= 1.0 - d;
+    if (!options_.log_events)
+      return;
+    std::unique_lock lock(queue_mutex_, std::defer_lock);
+    if (shared)
+      lock.lock();
+    log_.damages.push_back({st.uid, x, d, st.fracture_energy});
   }
 
   /// A contact of a queued particle ended while its contacts are closed: the deepest gives the
@@ -656,11 +701,7 @@ private:
     if (e_ef >= cap) {
       queue(st, id, e_ef, e_ef, cap, 0.0, e.normal, breakage_rule::impact);
     } else if (e_ef > 0.0) {
-      const double x = e_ef / cap;
-      const double d = materials_[material].damage.solve(x);
-      st.fracture_energy *= 1.0 - d;
-      if (options_.log_events)
-        log_.damages.push_back({st.uid, x, d, st.fracture_energy});
+      damage(st, material, e_ef / cap);
     }
   }
 

@@ -21,7 +21,18 @@
 // | expression          | type     | meaning                                                      |
 // |---------------------|----------|--------------------------------------------------------------|
 // | t.step(e, w, c)     | decision | at a step with ≥ 2 contacts: the new E_comp; break, and E_ef  |
-// | t.unloaded(e, c)    | decision | the particle is back to ≤ 1 contact: break now, and E_ef      |
+// | t.unloaded(e, c)    | decision | the stroke is over (stroke_end): break now, and E_ef          |
+// clang-format on
+//
+// When a loading stroke ends (model_options::stroke_end, docs/stressing_events.md):
+//
+// clang-format off
+// | stroke_end          | the stroke ends when                               | at its end, unbroken        |
+// |---------------------|----------------------------------------------------|-----------------------------|
+// | contacts            | the particle is back to ≤ 1 contact (SPEC §10)      | E_comp resets, no damage    |
+// | unloading (default) | ≤ 1 contact, or its net strain energy U, the signed | damaged as by an impact     |
+// |                     | work Σ F_n·Δδ_i of the stroke clamped at ≥ 0, falls | with x = E_comp/(Ef·m_p)    |
+// |                     | below stroke_unload_fraction of the stroke's peak U | (SPEC §4); E_comp, U reset  |
 // clang-format on
 #pragma once
 
@@ -129,6 +140,29 @@ using trigger = selectable::trigger;
 static_assert(CompressionTrigger<stressing_event> && CompressionTrigger<threshold> &&
               CompressionTrigger<end_of_loading> && CompressionTrigger<selectable>);
 
+/// When a loading stroke ends (the table above).
+enum class stroke_end { contacts, unloading };
+inline constexpr std::array<std::string_view, 2> stroke_end_names{"contacts", "unloading"};
+
+/// The stroke end of a name: "contacts" or "unloading".
+[[nodiscard]] inline stroke_end stroke_end_named(std::string_view name) {
+  for (std::size_t k = 0; k < stroke_end_names.size(); ++k)
+    if (name == stroke_end_names[k])
+      return static_cast<stroke_end>(k);
+  throw invalid_parameter("stroke_end = '" + std::string(name) +
+                          "' is invalid: must be one of contacts, unloading");
+}
+
+/// A stroke's net strain energy U (J) after a step of signed work `net` (J): clamped at ≥ 0.
+[[nodiscard]] inline double strain_energy(double u, double net) noexcept {
+  return std::max(u + net, 0.0);
+}
+
+/// Whether a stroke of peak net strain energy `peak` (J) is over at U = u: u < fraction·peak.
+[[nodiscard]] inline bool unloaded(double u, double peak, double fraction) noexcept {
+  return u < fraction * peak;
+}
+
 /// Particle i's share of a contact overlap: δ_i = δ·k_j/(k_i + k_j) against a particle j
 /// (the Hertz compliance split, half for equal materials); the whole overlap against geometry.
 [[nodiscard]] inline double overlap_share(double k_i, double k_j, bool against_geometry) {
@@ -138,6 +172,12 @@ static_assert(CompressionTrigger<stressing_event> && CompressionTrigger<threshol
 /// dE_comp = F_n·max(0, Δδ_i) (J): only loading adds energy (eq. III.9).
 [[nodiscard]] inline double work(double normal_force, double share_change) {
   return normal_force * std::max(0.0, share_change);
+}
+
+/// The signed work F_n·Δδ_i (J) of a contact in one step: loading adds, unloading takes back
+/// (the stroke's net strain energy U, stroke_end unloading).
+[[nodiscard]] inline double net_work(double normal_force, double share_change) {
+  return normal_force * share_change;
 }
 
 /// K, the kinetic energy a particle's free loaders still bring (J), from its loading contacts of

@@ -63,10 +63,12 @@ namespace dembreak {
 struct particle_state {
   double fracture_energy = 0.0;    // J/kg, Ef (reduced by damage, §4)
   double compression_energy = 0.0; // J, E_comp accumulated under continuous compression (§10)
-  double credit = 0.0;   // J, its parent's event's energy still arriving: added to its capacity for
-                         // its first loading stroke, spent by contact ends (compression.hpp)
-  std::uint64_t uid = 0; // unique id, keys the particle's random streams
-  std::uint64_t events = 0;           // random-stream counter: draws made for this particle so far
+  double credit = 0.0; // J, its parent's event's energy still arriving: added to its capacity for
+                       // its first loading stroke, spent by contact ends (compression.hpp)
+  double stroke_energy = 0.0; // J, U: the stroke's net strain energy (stroke_end unloading, §10)
+  double stroke_peak = 0.0;   // J, the stroke's peak U
+  std::uint64_t uid = 0;      // unique id, keys the particle's random streams
+  std::uint64_t events = 0;   // random-stream counter: draws made for this particle so far
   std::uint64_t sibling_group = 0;    // parent uid while overlapping siblings (§9), else 0
   std::uint32_t contacts = 0;         // contacts now open (on_contact_begin − on_contact_end)
   std::uint32_t sibling_contacts = 0; // of those, contacts with siblings of the same group

@@ -32,7 +32,14 @@ struct model_options {
   // literal reading: a damage drop mid-stroke then breaks particles past 1.02 Ef·m_p).
   bool damage_under_compression = false;
   compression::trigger compression_trigger = compression::trigger::stressing_event; // §10
-  bool log_events = true; // keep the event log
+  // When a loading stroke ends (§10, compression.hpp): at ≤ 1 contact, or also when its net
+  // strain energy U falls below stroke_unload_fraction of its peak; an unbroken particle is then
+  // damaged by the stroke's E_comp (§4). 0.5: a stroke is over once half its stored energy is
+  // given back, far outside the few-% wobble of a loaded contact network and well inside what a
+  // jaw's or a mill's release gives back.
+  compression::stroke_end stroke_end = compression::stroke_end::unloading;
+  double stroke_unload_fraction = 0.5; // -, in (0, 1)
+  bool log_events = true;              // keep the event log
 
   void validate() const {
     energy_split.validate();
@@ -44,6 +51,9 @@ struct model_options {
     require(std::isfinite(sibling_coefficient) && sibling_coefficient > 0.0 &&
                 sibling_coefficient <= 1.0,
             "sibling_coefficient", sibling_coefficient, "in (0, 1]");
+    require(std::isfinite(stroke_unload_fraction) && stroke_unload_fraction > 0.0 &&
+                stroke_unload_fraction < 1.0,
+            "stroke_unload_fraction", stroke_unload_fraction, "in (0, 1)");
   }
 };
 

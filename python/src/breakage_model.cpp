@@ -198,10 +198,14 @@ public:
 
   /// This step's compression work per particle (SPEC §10): one call per step for the particles
   /// the host loads (the model ignores those with fewer than 2 contacts), with the kinetic
-  /// energy its free loaders still bring (compression::approach; none: 0).
-  void compression(const array_i& ids, const array_d& work, const py::object& approach) {
+  /// energy its free loaders still bring (compression::approach; none: 0) and its signed work
+  /// (compression::net_work, stroke_end unloading; none: the work).
+  void compression(const array_i& ids, const array_d& work, const py::object& approach,
+                   const py::object& net) {
     const py::ssize_t n = ids.size();
     check_length("work", work.size(), n);
+    const array_d signed_work = net.is_none() ? work : net.cast<array_d>();
+    check_length("net", signed_work.size(), n);
     array_d k_j = approach.is_none() ? array_d(n) : approach.cast<array_d>();
     if (approach.is_none())
       std::fill(k_j.mutable_data(), k_j.mutable_data() + n, 0.0);
@@ -212,9 +216,11 @@ public:
               "finite (J)");
       require(std::isfinite(at(k_j, k)) && at(k_j, k) >= 0.0, "approach[" + std::to_string(k) + "]",
               at(k_j, k), "finite and >= 0 (J)");
+      require(std::isfinite(at(signed_work, k)), "net[" + std::to_string(k) + "]",
+              at(signed_work, k), "finite (J)");
     }
     for (py::ssize_t k = 0; k < n; ++k)
-      model_.on_compression(store_, id("ids", ids, k), at(work, k), at(k_j, k));
+      model_.on_compression(store_, id("ids", ids, k), at(work, k), at(k_j, k), at(signed_work, k));
   }
 
   /// δ_i/δ of each contact for its first body's compression work (0 for a sibling release).
@@ -500,11 +506,12 @@ removed and the fragments to insert, with their parents.)doc")
            "Contacts that end with dissipated energies e_norm, e_tang (J): energy split, breakage "
            "test, damage (SPEC §3–4). second = -1: geometry of stiffness[k] (Pa, default steel).")
       .def("compression", &host_model::compression, py::arg("ids"), py::arg("work"),
-           py::arg("approach") = py::none(),
+           py::arg("approach") = py::none(), py::arg("net") = py::none(),
            "This step's compression work (J) of particles `ids`, once per step: the sum over "
            "each particle's contacts of F_n * max(0, share * overlap change) (SPEC §10); "
            "approach: the kinetic energy (J) their free loaders still bring (default 0; "
-           "docs/stressing_events.md).")
+           "docs/stressing_events.md); net: the sum of F_n * share * overlap change, signed "
+           "(default: work), by which stroke_end unloading ends a stroke.")
       .def("compression_share", &host_model::compression_share, py::arg("first"), py::arg("second"),
            py::arg("stiffness") = py::none(),
            "The share of each contact's overlap change in its first body's compression work.")

@@ -145,8 +145,8 @@ TEST_CASE("truncated, corrupted, foreign and wrong-material checkpoints are refu
     auto bad = bytes;
     bad[8] = char(bad[8] + 1); // the version's low byte (little-endian machines)
     CHECK_THROWS_WITH((void)file_of(bad, "v.ckpt"),
-                      "v.ckpt: not a valid checkpoint: format version 2, this program reads "
-                      "version 1");
+                      "v.ckpt: not a valid checkpoint: format version 3, this program reads "
+                      "version 2");
     bad = bytes;
     bad[0] = 'X';
     CHECK_THROWS_WITH((void)file_of(bad, "m.ckpt"), doctest::Contains("no checkpoint magic"));

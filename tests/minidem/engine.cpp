@@ -189,6 +189,64 @@ TEST_CASE("two spheres squeezed by a piston gather E_comp = ∫F dδ_i (SPEC §1
   }
 }
 
+TEST_CASE("a sphere under a swinging plate: a stroke ends when it unloads (SPEC §10, §4)") {
+  // A floor z = 0 and a plate above, normal −z, swinging about the y axis through a pivot L
+  // away: θ = −A cos 2πft, so over the sphere (x = 0) the plate is at 2R − 2δ_p − LA(1 − cos 2πft)
+  // and each of the two contacts is at δ_p + (LA/2)(1 − cos 2πft), slowly (f far below the
+  // sphere's own frequency). Each loading half-cycle puts the Hertz work
+  // 2·(8/15) E* √R [(δ_p + LA)^(5/2) − δ_p^(5/2)] into E_comp. With stroke_end unloading each
+  // stroke ends on the way back and damages the sphere by its E_comp; with contacts (the sphere
+  // never leaves its two contacts) E_comp sums every stroke and nothing damages it.
+  const double L = 0.1, A = 1e-3, f = 10.0, preload = 2e-5;
+  const double stroke = 2.0 * 8.0 / 15.0 * e_star * std::sqrt(radius) *
+                        (std::pow(preload + L * A, 2.5) - std::pow(preload, 2.5));
+  const int cycles = 4;
+  for (const auto end : {dembreak::compression::stroke_end::unloading,
+                         dembreak::compression::stroke_end::contacts}) {
+    CAPTURE(int(end));
+    engine eng({test_material()}, options(0.3, 0.5, 0.05));
+    eng.enable_breakage({weak_ore(1e12)}, {.seed = 1, .stroke_end = end}); // never breaks
+    eng.add_body(plane_body({0, 0, 0}, {0, 0, 1}, 0.3, 0.5));
+    const double top = 2 * radius - 2 * preload - L * A;
+    auto plate = plane_body({0, 0, top}, {0, 0, -1}, 0.3, 0.5);
+    plate.motion.type = dembreak::host::motion::kind::swing;
+    plate.motion.pivot = {-L, 0, top};
+    plate.motion.axis = {0, 1, 0};
+    plate.motion.amplitude = A, plate.motion.frequency = f;
+    plate.motion.phase = -std::numbers::pi / 2.0;
+    eng.add_body(plate);
+    const auto id = eng.add_particle({.position = {0, 0, radius}, .radius = radius});
+    const double ef = eng.store().state[id].fracture_energy;
+    const double mass = eng.store().mass[id];
+    double peak = 0.0; // the largest E_comp seen
+    while (eng.time() < cycles / f) {
+      eng.step();
+      peak = std::max(peak, eng.store().state[id].compression_energy);
+      REQUIRE(eng.store().state[id].contacts == 2);
+    }
+    const auto& damages = eng.model()->log().damages;
+    if (end == dembreak::compression::stroke_end::contacts) {
+      CHECK(damages.empty());
+      CHECK(peak == doctest::Approx(cycles * stroke).epsilon(0.02));
+      continue;
+    }
+    CHECK(peak == doctest::Approx(stroke).epsilon(0.02));
+    // One stroke end per cycle, and a few of the sphere's first vibrations (its contacts start
+    // at rest with the preload), each under 5 % of a stroke.
+    int strokes = 0;
+    double before = ef; // J/kg, Ef before each stroke's damage
+    for (const auto& d : damages) {
+      const double e_comp = d.ratio * before * mass; // x = E_comp/(Ef m)
+      CAPTURE(e_comp / stroke);
+      CHECK((e_comp < 0.05 * stroke || e_comp == doctest::Approx(stroke).epsilon(0.02)));
+      strokes += e_comp > 0.5 * stroke ? 1 : 0;
+      CHECK(d.fracture_energy == doctest::Approx(before * (1.0 - d.damage)).epsilon(1e-12));
+      before = d.fracture_energy;
+    }
+    CHECK(strokes == cycles);
+  }
+}
+
 TEST_CASE("breakage conserves mass exactly and carries the momentum to the fragments") {
   // Each particle receives E_ef/m = (1 − e²)·v²/2 = 1350 J/kg > the largest Ef (4 E50 = 1164 J/kg).
   const auto ore = weak_ore(60.0);

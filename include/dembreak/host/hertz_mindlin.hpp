@@ -89,9 +89,11 @@ struct batch {
   double ftx[lanes], fty[lanes], ftz[lanes]; // F_t of the last step
   double e_norm[lanes], e_tang[lanes], overlap[lanes], baseline[lanes], touching[lanes];
   // Out, by component: the force on i (−force on j), the lever n × F (the torque on either
-  // body is −R n × F), and the unit normal from j to i; the bodies' dE_comp (SPEC §10) and the
-  // contact's closing speed (compression::closing_speed, 0 when open: for compression::approach).
+  // body is −R n × F), and the unit normal from j to i; the bodies' dE_comp and signed work
+  // (SPEC §10, compression::work and net_work) and the contact's closing speed
+  // (compression::closing_speed, 0 when open: for compression::approach).
   double force[3][lanes], lever[3][lanes], normal[3][lanes], work_i[lanes], work_j[lanes];
+  double net_i[lanes], net_j[lanes];
   double closing[lanes];
 
   /// Lane l: particles i and j, d = x_i − x_j, v = v_i − v_j, w = R_i ω_i + R_j ω_j, `scale` on
@@ -239,6 +241,8 @@ evaluate(batch& b, double dt, bool baseline) {
     // SPEC §10: dE_comp = F_n·max(0, δ_i(t) − δ_i(t − dt)), F_n + F_nd.
     b.work_i[l] = dembreak::compression::work(fnc, b.share_i[l] * change);
     b.work_j[l] = dembreak::compression::work(fnc, b.share_j[l] * change);
+    b.net_i[l] = dembreak::compression::net_work(fnc, b.share_i[l] * change);
+    b.net_j[l] = dembreak::compression::net_work(fnc, b.share_j[l] * change);
     b.closing[l] = closed ? 0.0 : dembreak::compression::closing_speed(v_n);
   }
 }

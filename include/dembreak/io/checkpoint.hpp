@@ -34,7 +34,7 @@
 namespace dembreak::io::checkpoint {
 
 inline constexpr char magic[8] = {'D', 'M', 'B', 'R', 'K', 'C', 'K', 'P'};
-inline constexpr std::uint32_t format_version = 1;
+inline constexpr std::uint32_t format_version = 2;
 inline constexpr std::uint32_t byte_order_mark = 0x01020304;
 
 /// Builds a section's bytes.
@@ -289,6 +289,8 @@ inline void put(writer& w, const particle_state& s) {
   w.f64(s.fracture_energy);
   w.f64(s.compression_energy);
   w.f64(s.credit);
+  w.f64(s.stroke_energy);
+  w.f64(s.stroke_peak);
   w.u64(s.uid);
   w.u64(s.events);
   w.u64(s.sibling_group);
@@ -301,6 +303,8 @@ inline particle_state get_particle_state(reader& r) {
   s.fracture_energy = r.f64();
   s.compression_energy = r.f64();
   s.credit = r.f64();
+  s.stroke_energy = r.f64();
+  s.stroke_peak = r.f64();
   s.uid = r.u64();
   s.events = r.u64();
   s.sibling_group = r.u64();

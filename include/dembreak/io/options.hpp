@@ -251,6 +251,16 @@ option choice(std::string_view name, Field field,
            {"end_of_loading", compression::trigger::end_of_loading}},
           "at Ef·m_p with the stressing event's energy, at Ef·m_p with E_comp (SPEC §10), or when "
           "the loading stroke is over (compression.hpp)"),
+      choice<compression::stroke_end>(
+          "stroke_end", [](s & x) -> auto& { return x.model.stroke_end; },
+          {{"contacts", compression::stroke_end::contacts},
+           {"unloading", compression::stroke_end::unloading}},
+          "a loading stroke ends at <= 1 contact, or also when its net strain energy falls below "
+          "stroke_unload_fraction of its peak, damaging an unbroken particle (SPEC §10)"),
+      real(
+          "stroke_unload_fraction", [](s & x) -> auto& { return x.model.stroke_unload_fraction; },
+          0, 1, true, true,
+          "stroke_end unloading: the stroke is over below this fraction of its peak U"),
       flag(
           "log_events", [](s & x) -> auto& { return x.model.log_events; },
           "keep the event log of breakages and damage"),

@@ -76,7 +76,7 @@ double from_bits(std::uint64_t u) {
   return std::bit_cast<double>(u);
 }
 
-// buf[0..8]: the library's state.
+// buf[0..10]: the library's state.
 void pack_state(const dembreak::particle_state& s, double* buf) {
   buf[0] = s.fracture_energy;
   buf[1] = s.compression_energy;
@@ -87,6 +87,8 @@ void pack_state(const dembreak::particle_state& s, double* buf) {
   buf[6] = s.sibling_contacts;
   buf[7] = s.pending ? 1.0 : 0.0;
   buf[8] = s.credit;
+  buf[9] = s.stroke_energy;
+  buf[10] = s.stroke_peak;
 }
 
 dembreak::particle_state unpack_state(const double* buf) {
@@ -100,6 +102,8 @@ dembreak::particle_state unpack_state(const double* buf) {
   s.sibling_contacts = static_cast<std::uint32_t>(buf[6]);
   s.pending = buf[7] != 0.0;
   s.credit = buf[8];
+  s.stroke_energy = buf[9];
+  s.stroke_peak = buf[10];
   return s;
 }
 
@@ -346,6 +350,7 @@ void FixDembreak::pre_force(int) {
   // minidem counts them; begins and ends within the step count from the next one).
   const int nlocal = atom->nlocal;
   std::fill(work_.begin(), work_.begin() + nlocal, 0.0);
+  std::fill(net_.begin(), net_.begin() + nlocal, 0.0);
   std::fill(approach_.begin(), approach_.begin() + nlocal, dembreak::compression::approach{});
   for (int i = 0; i < nlocal; i++)
     compressible_[static_cast<std::size_t>(i)] =
@@ -361,7 +366,8 @@ void FixDembreak::end_of_step() {
     for (int i = 0; i < atom->nlocal; i++)
       if (compressible_[static_cast<std::size_t>(i)] != 0)
         model_->on_compression(store_, i, work_[static_cast<std::size_t>(i)],
-                               approach_[static_cast<std::size_t>(i)].kinetic_energy());
+                               approach_[static_cast<std::size_t>(i)].kinetic_energy(),
+                               net_[static_cast<std::size_t>(i)]);
   } catch (const std::exception& e) {
     error->one(FLERR, std::string("fix dembreak: ") + e.what());
   }
@@ -602,6 +608,7 @@ void FixDembreak::write_files() {
 void FixDembreak::grow_arrays(int nmax) {
   states.resize(static_cast<std::size_t>(nmax));
   work_.resize(static_cast<std::size_t>(nmax), 0.0);
+  net_.resize(static_cast<std::size_t>(nmax), 0.0);
   approach_.resize(static_cast<std::size_t>(nmax));
   compressible_.resize(static_cast<std::size_t>(nmax), 0);
 }

@@ -60,7 +60,7 @@ public:
   using model_type = dembreak::breakage_model<dembreak_lammps::store, dembreak::selectable_config>;
   using event = dembreak::contact_event<int>;
   using body_type = dembreak::contact_body<int>;
-  static constexpr int state_size = 9; // doubles per atom in exchange and restart buffers
+  static constexpr int state_size = 11; // doubles per atom in exchange and restart buffers
 
   FixDembreak(class LAMMPS*, int, char**);
   ~FixDembreak() override;
@@ -110,6 +110,8 @@ public:
   /// and fix dembreak/wall (zeroed in pre_force); end_of_step hands each sum to the model once
   /// (on_compression). Indices < nlocal only: a ghost's side is counted by its owner.
   [[nodiscard]] double* compression_work() { return work_.data(); }
+  /// The same for the signed work, compression::net_work (stroke_end unloading).
+  [[nodiscard]] double* compression_net_work() { return net_.data(); }
   /// The same for each owned atom's loaders (compression::approach: atoms are free loaders,
   /// walls in prescribed motion), for the stressing event's energy.
   [[nodiscard]] dembreak::compression::approach* compression_approach() { return approach_.data(); }
@@ -158,6 +160,7 @@ private:
   bool siblings_exist_ = false;
   bool inserted_at_setup_ = false; // this run's setup broke particles (placement_baseline)
   std::vector<double> work_;       // per atom: this step's compression work (J), SPEC §10
+  std::vector<double> net_;        // per atom: this step's signed work (J), SPEC §10
   std::vector<dembreak::compression::approach> approach_; // per atom: its loaders this step
   std::vector<char> compressible_; // per atom: ≥ 2 contacts at the start of this step
   std::vector<double> shares_;     // (ntypes + 1)²: δ_i/δ by type pair, row ti

@@ -325,6 +325,7 @@ void FixDembreakWall::post_force(int) {
       s[slot_size - 1] = 1.0;
       if (work != nullptr && lanes.share_i[l] > 0.0) { // SPEC §10: the whole overlap
         work[i] += lanes.work_i[l];
+        fix_->compression_net_work()[i] += lanes.net_i[l];
         fix_->compression_approach()[i].add_prescribed(lanes.closing[l]); // prescribed motion
       }
       const vec3 force = law::batch::at(lanes.force, l); // on the particle

@@ -189,6 +189,7 @@ void PairGranularDembreak::compute(int eflag, int vflag) {
   // This step's compression work per owned atom (SPEC §10), zeroed in fix dembreak's pre_force,
   // added to by this loop and fix dembreak/wall, handed to the model at the end of the step.
   double* work = fix_ != nullptr && !setup ? fix_->compression_work() : nullptr;
+  double* net = work != nullptr ? fix_->compression_net_work() : nullptr;
   auto* approach = work != nullptr ? fix_->compression_approach() : nullptr;
   const double* shares = fix_ != nullptr ? fix_->overlap_shares() : nullptr;
   const int nshares = atom->ntypes + 1;
@@ -236,10 +237,12 @@ void PairGranularDembreak::compute(int eflag, int vflag) {
       // Each side's free loader is the other atom (compression::approach).
       if (work != nullptr) {
         work[i] += lanes.work_i[l];
+        net[i] += lanes.net_i[l];
         if (lanes.share_i[l] > 0.0)
           approach[i].add_free(rmass[j], lanes.closing[l]);
         if (j < nlocal) {
           work[j] += lanes.work_j[l];
+          net[j] += lanes.net_j[l];
           if (lanes.share_j[l] > 0.0)
             approach[j].add_free(rmass[i], lanes.closing[l]);
         }
