@@ -493,10 +493,19 @@ struct squeeze {
   }
 };
 
-/// Drives `stroke` cycles of N steps on a particle of Ef = ref::ef0 between two plates; returns
-/// the stroke (1, 2, ...) it broke in and the overlap then, checking each stroke end on the way.
-std::pair<int, double> cycle_until_broken(model_type& model, vector_store& s, std::size_t id) {
+struct broken_at {
+  std::size_t id; // the particle
+  int stroke;     // 1, 2, ...: the stroke it broke in
+  double delta;   // m, the overlap then
+};
+
+/// Adds a particle of Ef = ref::ef0 to `s` and squeezes it in cycles of N steps between two
+/// plates until it breaks, checking each stroke end on the way.
+broken_at cycle_until_broken(model_type& model, vector_store& s) {
   namespace ref = reference::stroke;
+  const auto id = s.add(ref::diameter, ref::density);
+  model.on_particle_created(s, id, 81);
+  s.particles[id].state.fracture_energy = ref::ef0;
   constexpr int steps = 20000; // per cycle
   const double e_star = 1.0 / (1.0 / copper_ore().elastic->stiffness() + 1.0 / ref::k_steel);
   squeeze plates{e_star, std::sqrt(0.5 * ref::diameter)};
@@ -510,7 +519,7 @@ std::pair<int, double> cycle_until_broken(model_type& model, vector_store& s, st
                 ref::delta_a * 0.5 * (1.0 - std::cos(2.0 * std::numbers::pi * k / steps)));
       if (model.pending() > 0) {
         CHECK(k < steps / 2); // while loading
-        return {stroke, plates.delta};
+        return {id, stroke, plates.delta};
       }
       const auto& damages = model.log().damages;
       if (damages.size() == ends)
@@ -529,21 +538,19 @@ std::pair<int, double> cycle_until_broken(model_type& model, vector_store& s, st
       CHECK(s.particles[id].state.compression_energy == 0.0);
       ++ends;
     }
-  return {0, 0.0};
+  return {id, 0, 0.0};
 }
 
 } // namespace
 
 TEST_CASE("compression, stroke_end unloading: each stroke of a cyclic squeeze damages (SPEC §4)") {
   namespace ref = reference::stroke;
-  model_type model({copper_ore()}, {.seed = 3, .family_table = {.families = 10}});
-  REQUIRE(model.options().stroke_end == compression::stroke_end::unloading);
-  REQUIRE(model.options().stroke_unload_fraction == ref::fraction);
+  model_type model({copper_ore()}, {.seed = 3,
+                                    .family_table = {.families = 10},
+                                    .stroke_end = compression::stroke_end::unloading});
+  REQUIRE(model.options().stroke_unload_fraction == ref::fraction); // the default
   vector_store s;
-  const auto id = s.add(ref::diameter, ref::density);
-  model.on_particle_created(s, id, 81);
-  s.particles[id].state.fracture_energy = ref::ef0;
-  const auto [stroke, delta] = cycle_until_broken(model, s, id);
+  const auto [id, stroke, delta] = cycle_until_broken(model, s);
   CHECK(stroke == ref::breaking_stroke);
   CHECK(model.log().damages.size() == std::size(ref::damages));
   CHECK(delta == doctest::Approx(ref::delta_break).epsilon(1e-3));
@@ -560,14 +567,10 @@ TEST_CASE("compression, stroke_end unloading: each stroke of a cyclic squeeze da
 
 TEST_CASE("compression, stroke_end contacts: the strokes of a cyclic squeeze add up, no damage") {
   namespace ref = reference::stroke;
-  model_type model({copper_ore()}, {.seed = 3,
-                                    .family_table = {.families = 10},
-                                    .stroke_end = compression::stroke_end::contacts});
+  model_type model({copper_ore()}, {.seed = 3, .family_table = {.families = 10}});
+  REQUIRE(model.options().stroke_end == compression::stroke_end::contacts); // the default
   vector_store s;
-  const auto id = s.add(ref::diameter, ref::density);
-  model.on_particle_created(s, id, 81);
-  s.particles[id].state.fracture_energy = ref::ef0;
-  const auto [stroke, delta] = cycle_until_broken(model, s, id);
+  const auto [id, stroke, delta] = cycle_until_broken(model, s);
   CHECK(stroke == ref::breaking_stroke_contacts);
   CHECK(delta == doctest::Approx(ref::delta_break_contacts).epsilon(1e-3));
   CHECK(model.log().damages.empty());

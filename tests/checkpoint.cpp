@@ -139,3 +139,38 @@ TEST_CASE("io::checkpoint: sections round-trip bit-exactly; reading past one's e
   CHECK(error_of([&] { (void)io::checkpoint::read_file(again, "t.ckpt", "other"); }) ==
         "t.ckpt: not a valid checkpoint: written by 'test', expected 'other'");
 }
+
+TEST_CASE("io::checkpoint: a particle's state round-trips field by field") {
+  const particle_state a{.fracture_energy = 12.5,
+                         .compression_energy = 0.25,
+                         .credit = 0.125,
+                         .stroke_energy = 0.0625,
+                         .stroke_peak = 0.5,
+                         .uid = 7,
+                         .events = 3,
+                         .sibling_group = 5,
+                         .contacts = 2,
+                         .sibling_contacts = 1,
+                         .pending = true};
+  io::checkpoint::writer w;
+  io::checkpoint::put(w, a);
+  io::checkpoint::file f;
+  f.add("state", w);
+  std::ostringstream out;
+  io::checkpoint::write_file(out, "test", f);
+  std::istringstream in(out.str());
+  auto r = io::checkpoint::read_file(in, "s.ckpt", "test").section("state");
+  const auto b = io::checkpoint::get_particle_state(r);
+  r.finish();
+  CHECK(b.fracture_energy == a.fracture_energy);
+  CHECK(b.compression_energy == a.compression_energy);
+  CHECK(b.credit == a.credit);
+  CHECK(b.stroke_energy == a.stroke_energy);
+  CHECK(b.stroke_peak == a.stroke_peak);
+  CHECK(b.uid == a.uid);
+  CHECK(b.events == a.events);
+  CHECK(b.sibling_group == a.sibling_group);
+  CHECK(b.contacts == a.contacts);
+  CHECK(b.sibling_contacts == a.sibling_contacts);
+  CHECK(b.pending == a.pending);
+}

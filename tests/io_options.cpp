@@ -113,8 +113,8 @@ const std::vector<case_>& cases() {
        [](auto& s) {
          return s.model.compression_trigger == dembreak::compression::trigger::end_of_loading;
        }},
-      {"stroke_end", "contacts", "contacts",
-       [](auto& s) { return s.model.stroke_end == dembreak::compression::stroke_end::contacts; }},
+      {"stroke_end", "unloading", "unloading",
+       [](auto& s) { return s.model.stroke_end == dembreak::compression::stroke_end::unloading; }},
       {"stroke_unload_fraction", "0.25", 0.25,
        [](auto& s) { return s.model.stroke_unload_fraction == 0.25; }},
       {"log_events", "no", false, [](auto& s) { return !s.model.log_events; }},

@@ -32,12 +32,13 @@ struct model_options {
   // literal reading: a damage drop mid-stroke then breaks particles past 1.02 Ef·m_p).
   bool damage_under_compression = false;
   compression::trigger compression_trigger = compression::trigger::stressing_event; // §10
-  // When a loading stroke ends (§10, compression.hpp): at ≤ 1 contact, or also when its net
-  // strain energy U falls below stroke_unload_fraction of its peak; an unbroken particle is then
+  // When a loading stroke ends (§10, compression.hpp): at ≤ 1 contact (contacts, the default:
+  // it passes the regime matrix, docs/stressing_events.md), or also when its net strain energy U
+  // falls below stroke_unload_fraction of its peak (unloading); an unbroken particle is then
   // damaged by the stroke's E_comp (§4). 0.5: a stroke is over once half its stored energy is
-  // given back, far outside the few-% wobble of a loaded contact network and well inside what a
-  // jaw's or a mill's release gives back.
-  compression::stroke_end stroke_end = compression::stroke_end::unloading;
+  // given back, outside the few-% wobble of a loaded contact network and well inside what a
+  // jaw's opening gives back.
+  compression::stroke_end stroke_end = compression::stroke_end::contacts;
   double stroke_unload_fraction = 0.5; // -, in (0, 1)
   bool log_events = true;              // keep the event log
 
