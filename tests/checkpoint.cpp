@@ -159,7 +159,8 @@ TEST_CASE("io::checkpoint: a particle's state round-trips field by field") {
   std::ostringstream out;
   io::checkpoint::write_file(out, "test", f);
   std::istringstream in(out.str());
-  auto r = io::checkpoint::read_file(in, "s.ckpt", "test").section("state");
+  const auto g = io::checkpoint::read_file(in, "s.ckpt", "test");
+  auto r = g.section("state");
   const auto b = io::checkpoint::get_particle_state(r);
   r.finish();
   CHECK(b.fracture_energy == a.fracture_energy);
