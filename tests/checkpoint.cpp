@@ -114,17 +114,27 @@ TEST_CASE("a model refuses another model's, a truncated or a corrupted state, un
   CHECK(state_of(b) == before);
 }
 
+namespace {
+
+/// The bytes of a checkpoint of kind "test" with one section `name` written by `w`.
+std::string one_section(const std::string& name, const io::checkpoint::writer& w) {
+  io::checkpoint::file f;
+  f.add(name, w);
+  std::ostringstream out;
+  io::checkpoint::write_file(out, "test", f);
+  return out.str();
+}
+
+} // namespace
+
 TEST_CASE("io::checkpoint: sections round-trip bit-exactly; reading past one's end is refused") {
   io::checkpoint::writer w;
   w.f64(0x1.fffffffffffffp-1022);
   w.f64(-0.0);
   w.text("fines");
   w.values(std::vector<std::uint32_t>{1, 2, 3});
-  io::checkpoint::file f;
-  f.add("part", w);
-  std::ostringstream out;
-  io::checkpoint::write_file(out, "test", f);
-  std::istringstream in(out.str());
+  const std::string bytes = one_section("part", w);
+  std::istringstream in(bytes);
   const auto g = io::checkpoint::read_file(in, "t.ckpt", "test");
   auto r = g.section("part");
   CHECK(r.f64() == 0x1.fffffffffffffp-1022);
@@ -135,7 +145,7 @@ TEST_CASE("io::checkpoint: sections round-trip bit-exactly; reading past one's e
   CHECK(error_of([&] { (void)r.u64(); }) ==
         "t.ckpt: section 'part': truncated (8 bytes wanted, 0 left)");
   CHECK(error_of([&] { (void)g.section("none"); }) == "t.ckpt: checkpoint has no section 'none'");
-  std::istringstream again(out.str());
+  std::istringstream again(bytes);
   CHECK(error_of([&] { (void)io::checkpoint::read_file(again, "t.ckpt", "other"); }) ==
         "t.ckpt: not a valid checkpoint: written by 'test', expected 'other'");
 }
@@ -154,11 +164,7 @@ TEST_CASE("io::checkpoint: a particle's state round-trips field by field") {
                          .pending = true};
   io::checkpoint::writer w;
   io::checkpoint::put(w, a);
-  io::checkpoint::file f;
-  f.add("state", w);
-  std::ostringstream out;
-  io::checkpoint::write_file(out, "test", f);
-  std::istringstream in(out.str());
+  std::istringstream in(one_section("state", w));
   const auto g = io::checkpoint::read_file(in, "s.ckpt", "test");
   auto r = g.section("state");
   const auto b = io::checkpoint::get_particle_state(r);
