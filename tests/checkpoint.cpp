@@ -118,17 +118,27 @@ TEST_CASE("a model refuses another model's, a truncated or a corrupted state, un
   CHECK(state_of(b) == before);
 }
 
+namespace {
+
+/// The bytes of a checkpoint of kind "test" with one section `name` written by `w`.
+std::string one_section(const std::string& name, const io::checkpoint::writer& w) {
+  io::checkpoint::file f;
+  f.add(name, w);
+  std::ostringstream out;
+  io::checkpoint::write_file(out, "test", f);
+  return out.str();
+}
+
+} // namespace
+
 TEST_CASE("io::checkpoint: sections round-trip bit-exactly; reading past one's end is refused") {
   io::checkpoint::writer w;
   w.f64(0x1.fffffffffffffp-1022);
   w.f64(-0.0);
   w.text("fines");
   w.values(std::vector<std::uint32_t>{1, 2, 3});
-  io::checkpoint::file f;
-  f.add("part", w);
-  std::ostringstream out;
-  io::checkpoint::write_file(out, "test", f);
-  std::istringstream in(out.str());
+  const std::string bytes = one_section("part", w);
+  std::istringstream in(bytes);
   const auto g = io::checkpoint::read_file(in, "t.ckpt", "test");
   auto r = g.section("part");
   CHECK(r.f64() == 0x1.fffffffffffffp-1022);
@@ -139,7 +149,7 @@ TEST_CASE("io::checkpoint: sections round-trip bit-exactly; reading past one's e
   CHECK(error_of([&] { (void)r.u64(); }) ==
         "t.ckpt: section 'part': truncated (8 bytes wanted, 0 left)");
   CHECK(error_of([&] { (void)g.section("none"); }) == "t.ckpt: checkpoint has no section 'none'");
-  std::istringstream again(out.str());
+  std::istringstream again(bytes);
   CHECK(error_of([&] { (void)io::checkpoint::read_file(again, "t.ckpt", "other"); }) ==
         "t.ckpt: not a valid checkpoint: written by 'test', expected 'other'");
 }
@@ -222,4 +232,35 @@ TEST_CASE("set_queue: queued particles moved to other ids break as where they we
     CHECK(pb.fragments[k].diameter == pa.fragments[k].diameter);
     CHECK(pb.fragments[k].state.uid == pa.fragments[k].state.uid);
   }
+
+TEST_CASE("io::checkpoint: a particle's state round-trips field by field") {
+  const particle_state a{.fracture_energy = 12.5,
+                         .compression_energy = 0.25,
+                         .credit = 0.125,
+                         .stroke_energy = 0.0625,
+                         .stroke_peak = 0.5,
+                         .uid = 7,
+                         .events = 3,
+                         .sibling_group = 5,
+                         .contacts = 2,
+                         .sibling_contacts = 1,
+                         .pending = true};
+  io::checkpoint::writer w;
+  io::checkpoint::put(w, a);
+  std::istringstream in(one_section("state", w));
+  const auto g = io::checkpoint::read_file(in, "s.ckpt", "test");
+  auto r = g.section("state");
+  const auto b = io::checkpoint::get_particle_state(r);
+  r.finish();
+  CHECK(b.fracture_energy == a.fracture_energy);
+  CHECK(b.compression_energy == a.compression_energy);
+  CHECK(b.credit == a.credit);
+  CHECK(b.stroke_energy == a.stroke_energy);
+  CHECK(b.stroke_peak == a.stroke_peak);
+  CHECK(b.uid == a.uid);
+  CHECK(b.events == a.events);
+  CHECK(b.sibling_group == a.sibling_group);
+  CHECK(b.contacts == a.contacts);
+  CHECK(b.sibling_contacts == a.sibling_contacts);
+  CHECK(b.pending == a.pending);
 }
