@@ -232,6 +232,7 @@ TEST_CASE("set_queue: queued particles moved to other ids break as where they we
     CHECK(pb.fragments[k].diameter == pa.fragments[k].diameter);
     CHECK(pb.fragments[k].state.uid == pa.fragments[k].state.uid);
   }
+}
 
 TEST_CASE("io::checkpoint: a particle's state round-trips field by field") {
   const particle_state a{.fracture_energy = 12.5,
