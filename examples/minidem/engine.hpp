@@ -480,7 +480,8 @@ private:
       const auto start = clock::now();
       s.guard(schedule::phase_1, [&] {
         for (std::size_t k = first; k < last; ++k)
-          force_block(k, dt, baseline, s);
+          uses_net_work() ? force_block<true>(k, dt, baseline, s)
+                          : force_block<false>(k, dt, baseline, s);
       });
       s.busy = clock::now() - start;
       schedule::barrier(nt);
@@ -760,17 +761,26 @@ private:
            ((p.position[e.i] - p.position[j]).squaredNorm() < reach * reach);
   }
 
+  /// Whether the model ends strokes by the signed work (breakage_model::uses_net_work): only
+  /// then are the contacts' net works summed.
+  [[nodiscard]] bool uses_net_work() const { return model_ && model_->uses_net_work(); }
+
   /// Phase 1 for the particles of block b: gravity, then the pairs of its particles in pair
-  /// order, added to both particles when j is in the block too (else kept for phase 2).
+  /// order, added to both particles when j is in the block too (else kept for phase 2). Net:
+  /// the contacts' signed work is summed too (uses_net_work).
+  template <bool Net>
   void force_block(std::size_t b, double dt, bool baseline, thread_scratch& out) {
     const auto p = arrays_now();
     const std::size_t lo = block_start_[b], hi = block_start_[b + 1];
     double* const work = model_ ? compression_work_.data() : nullptr; // SPEC §10, with breakage
+    double* const net = Net ? net_work_.data() : nullptr;             // stroke_end unloading
     for (std::size_t k = lo; k < hi; ++k) {
       p.force[k] = p.alive[k] ? vec3(p.mass[k] * options_.gravity) : vec3::Zero();
       p.torque[k].setZero();
       if (work)
-        work[k] = net_work_[k] = 0.0;
+        work[k] = 0.0;
+      if constexpr (Net)
+        net[k] = 0.0;
     }
     // The pairs to evaluate (see evaluated), found without branches.
     auto& active = out.active;
@@ -811,8 +821,9 @@ private:
         }
         if (work) { // 0 unless loading: no branch on it, it is unpredictable
           work[e.i] += x.work_i[l];
-          net_work_[e.i] += x.net_i[l];
           closing_[c] = x.closing[l];
+          if constexpr (Net)
+            net[e.i] += x.net_i[l];
         }
         if (e.with_body) {
           body_force_[c] = x.at(x.force, l);
@@ -821,10 +832,10 @@ private:
             p.force[e.j][k] -= x.force[k][l];
             p.torque[e.j][k] += x.lever[k][l];
           }
-          if (work) {
+          if (work)
             work[e.j] += x.work_j[l];
-            net_work_[e.j] += x.net_j[l];
-          }
+          if constexpr (Net)
+            net[e.j] += x.net_j[l];
         } else {
           cross_[cross_slot_[c]] = {x.at(x.force, l), x.at(x.lever, l), x.work_j[l], x.net_j[l]};
         }
@@ -839,6 +850,7 @@ private:
     auto& p = particles_;
     const std::size_t lo = block_start_[b], hi = block_start_[b + 1];
     model_type* const model = model_.get();
+    const bool with_net = uses_net_work();
     for (std::size_t k = lo; k < hi; ++k) {
       double work = 0.0, net = 0.0; // J, of the pairs from earlier blocks (SPEC §10)
       for (std::uint32_t q = cross_start_[k]; q < cross_start_[k + 1]; ++q) {
@@ -855,7 +867,7 @@ private:
       if (model && p.alive[k])
         model->on_compression(
             p, k, compression_work_[k] + work, [this, k] { return loaders_of(k).kinetic_energy(); },
-            net_work_[k] + net);
+            with_net ? std::optional<double>(net_work_[k] + net) : std::nullopt);
     }
   }
 

@@ -222,6 +222,12 @@ public:
     }
   }
 
+  /// Whether on_compression uses its `net` argument (model_options::stroke_end unloading): a
+  /// host may skip summing the contacts' signed work otherwise.
+  [[nodiscard]] bool uses_net_work() const noexcept {
+    return options_.stroke_end == compression::stroke_end::unloading;
+  }
+
   /// The simulated time (s) the host is at, for the event log (breakage_record::time).
   void set_time(double time) noexcept { time_ = time; }
 
