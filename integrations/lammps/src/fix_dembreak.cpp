@@ -32,6 +32,7 @@
 #include <limits>
 #include <map>
 #include <numeric>
+#include <optional>
 #include <sstream>
 #include <utility>
 
@@ -392,28 +393,28 @@ void FixDembreak::pre_force(int) {
   if (neighbor->ago == 0)
     initialise_new_atoms(); // atoms other fixes inserted at this reneighbouring
   process_events();         // any left from the setup (a wall's, computed after setup())
-  // SPEC §10 for this step: no work yet, and the particles with ≥ 2 contacts at its start (as
-  // minidem counts them; begins and ends within the step count from the next one).
+  // SPEC §10 for this step: no work yet.
   const int nlocal = atom->nlocal;
   std::fill(work_.begin(), work_.begin() + nlocal, 0.0);
-  std::fill(net_.begin(), net_.begin() + nlocal, 0.0);
-  std::fill(approach_.begin(), approach_.begin() + nlocal, dembreak::compression::approach{});
-  for (int i = 0; i < nlocal; i++)
-    compressible_[static_cast<std::size_t>(i)] =
-        states[static_cast<std::size_t>(i)].contacts >= 2 ? 1 : 0;
+  approach_step_ = -1; // the loaders of this step are summed when asked (loaders_energy)
+  if (uses_net_work())
+    std::fill(net_.begin(), net_.begin() + nlocal, 0.0);
   if (siblings_exist_)
     comm->forward_comm_fix(this); // ghosts' sibling groups for the model's answers (SPEC §9)
 }
 
 void FixDembreak::end_of_step() {
-  // SPEC §10: once per owned atom with ≥ 2 contacts at the start of the step, its contacts'
-  // summed work of this step, then the step's contact begins and ends (minidem's order).
+  // SPEC §10: once per owned atom, its contacts' summed work of this step, then the step's
+  // contact begins and ends (minidem's order). The model takes the work of the particles with
+  // ≥ 2 contacts at the start of the step: the contact counts are still those here, since the
+  // step's events wait for process_events and fix dembreak/discharge, which removes atoms, must
+  // come after this fix.
   try {
+    const bool net = uses_net_work();
     for (int i = 0; i < atom->nlocal; i++)
-      if (compressible_[static_cast<std::size_t>(i)] != 0)
-        model_->on_compression(store_, i, work_[static_cast<std::size_t>(i)],
-                               approach_[static_cast<std::size_t>(i)].kinetic_energy(),
-                               net_[static_cast<std::size_t>(i)]);
+      model_->on_compression(
+          store_, i, work_[static_cast<std::size_t>(i)], [this, i] { return loaders_energy(i); },
+          net ? std::optional<double>(net_[static_cast<std::size_t>(i)]) : std::nullopt);
   } catch (const std::exception& e) {
     error->one(FLERR, std::string("fix dembreak: ") + e.what());
   }
@@ -425,6 +426,18 @@ void FixDembreak::end_of_step() {
   MPI_Allreduce(&mine, &any, 1, MPI_INT, MPI_MAX, world);
   if (any != 0)
     next_reneighbor = update->ntimestep + 1; // break them in the next pre_exchange
+}
+
+double FixDembreak::loaders_energy(int i) {
+  if (approach_step_ != update->ntimestep) {
+    std::fill(approach_.begin(), approach_.begin() + atom->nlocal,
+              dembreak::compression::approach{});
+    pair_->add_loaders(approach_.data());
+    for (const auto* w : walls_)
+      w->add_loaders(approach_.data());
+    approach_step_ = update->ntimestep;
+  }
+  return approach_[static_cast<std::size_t>(i)].kinetic_energy();
 }
 
 void FixDembreak::setup_pre_exchange() {
@@ -766,7 +779,6 @@ void FixDembreak::grow_arrays(int nmax) {
   work_.resize(static_cast<std::size_t>(nmax), 0.0);
   net_.resize(static_cast<std::size_t>(nmax), 0.0);
   approach_.resize(static_cast<std::size_t>(nmax));
-  compressible_.resize(static_cast<std::size_t>(nmax), 0);
 }
 
 void FixDembreak::copy_arrays(int i, int j, int) {

@@ -117,11 +117,9 @@ public:
   /// and fix dembreak/wall (zeroed in pre_force); end_of_step hands each sum to the model once
   /// (on_compression). Indices < nlocal only: a ghost's side is counted by its owner.
   [[nodiscard]] double* compression_work() { return work_.data(); }
-  /// The same for the signed work, compression::net_work (stroke_end unloading).
+  /// The same for the signed work, compression::net_work, summed only if uses_net_work().
   [[nodiscard]] double* compression_net_work() { return net_.data(); }
-  /// The same for each owned atom's loaders (compression::approach: atoms are free loaders,
-  /// walls in prescribed motion), for the stressing event's energy.
-  [[nodiscard]] dembreak::compression::approach* compression_approach() { return approach_.data(); }
+  [[nodiscard]] bool uses_net_work() const { return model_->uses_net_work(); }
   /// δ_i/δ of an atom of type ti against one of type tj (SPEC §10, the library's compliance
   /// split; 1 against a NULL type, which is geometry; 0 for a NULL type ti, which never breaks).
   /// Fixed per pair of types, since the stiffness is the material's.
@@ -179,6 +177,10 @@ private:
   void break_pending();
   bool break_pending_anywhere();
   void process_events();
+  /// Owned atom i's loaders of this step (compression::approach), for the stressing event's K:
+  /// the pair style's and the walls' contacts, summed for all atoms at the first question of a
+  /// step (end_of_step asks only when a particle breaks).
+  [[nodiscard]] double loaders_energy(int i);
   void write_files();
 
   std::unique_ptr<model_type> model_;
@@ -193,8 +195,8 @@ private:
   std::vector<double> work_; // per atom: this step's compression work (J), SPEC §10
   std::vector<double> net_;  // per atom: this step's signed work (J), SPEC §10
   std::vector<dembreak::compression::approach> approach_; // per atom: its loaders this step
-  std::vector<char> compressible_; // per atom: ≥ 2 contacts at the start of this step
-  std::vector<double> shares_;     // (ntypes + 1)²: δ_i/δ by type pair, row ti
+  bigint approach_step_ = -1;                             // the step approach_ holds, −1: none
+  std::vector<double> shares_; // (ntypes + 1)²: δ_i/δ by type pair, row ti
   struct queued_event {
     event e;
     bool begin;

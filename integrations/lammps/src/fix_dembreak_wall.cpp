@@ -286,6 +286,7 @@ void FixDembreakWall::post_force(int) {
   const bool setup = update->setupflag != 0;
   // This step's compression work per atom (SPEC §10), summed with the pair style's; none in setup.
   double* work = fix_ != nullptr && !setup ? fix_->compression_work() : nullptr;
+  double* net = work != nullptr && fix_->uses_net_work() ? fix_->compression_net_work() : nullptr;
   load_.fill(0.0);
   reduced_step_ = -1; // compute_vector reduces the new loads
 
@@ -325,8 +326,8 @@ void FixDembreakWall::post_force(int) {
       s[slot_size - 1] = 1.0;
       if (work != nullptr && lanes.share_i[l] > 0.0) { // SPEC §10: the whole overlap
         work[i] += lanes.work_i[l];
-        fix_->compression_net_work()[i] += lanes.net_i[l];
-        fix_->compression_approach()[i].add_prescribed(lanes.closing[l]); // prescribed motion
+        if (net != nullptr)
+          net[i] += lanes.net_i[l];
       }
       const vec3 force = law::batch::at(lanes.force, l); // on the particle
       for (int k = 0; k < 3; ++k) {
@@ -445,6 +446,14 @@ void FixDembreakWall::close_contact(int i, const dembreak::contact_sink<int>& si
   energy_ += e.e_norm + e.e_tang;
   fix_->report_end(e, true, sink);
   std::memset(s, 0, sizeof(double) * slot_size);
+}
+
+void FixDembreakWall::add_loaders(dembreak::compression::approach* out) const {
+  for (int i = 0; i < atom->nlocal; i++) {
+    const double* s = &slots_[static_cast<std::size_t>(i) * slot_size];
+    if (s[slot_size - 1] != 0.0 && fix_->wall_share(atom->type[i]) > 0.0)
+      out[i].add_prescribed(s[dembreak_lammps::closing_slot]);
+  }
 }
 
 void FixDembreakWall::grow_arrays(int nmax) {

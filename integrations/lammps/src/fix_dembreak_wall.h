@@ -47,7 +47,7 @@ class FixDembreak;
 
 class FixDembreakWall : public Fix {
 public:
-  // δ_t (3), F_nd (3), F_t (3), E_norm, E_tang, δ, δ0 (history_slots.h), touching
+  // δ_t (3), F_nd (3), F_t (3), E_norm, E_tang, δ, δ0, closing speed (history_slots.h), touching
   static constexpr int slot_size = dembreak_lammps::history_doubles + 1;
 
   FixDembreakWall(class LAMMPS*, int, char**);
@@ -80,6 +80,9 @@ public:
   /// Ends owned atom i's open contact with the plane, if any, reporting it to `sink` (the
   /// model's cascade of a breaking particle's contacts, SPEC §3).
   void close_contact(int i, const dembreak::contact_sink<int>& sink);
+  /// SPEC §10, the stressing event's K: adds to out[i], for each owned atom i the wall compresses,
+  /// the wall as a body in prescribed motion closing at the last step's closing speed.
+  void add_loaders(dembreak::compression::approach* out) const;
 
 private:
   using vec3 = dembreak::host::vec3;

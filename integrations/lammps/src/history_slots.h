@@ -1,12 +1,15 @@
-// The contact history of SPEC §13 packed into 13 doubles of a FixNeighHistory slot (pair style)
+// The contact history of SPEC §13 packed into 14 doubles of a FixNeighHistory slot (pair style)
 // or a per-atom wall slot (fix dembreak/wall): shared so that both read and write it alike.
+// Slots 0–12 are the contact law's history; slot 13 is the step's closing speed (the loaders'
+// kinetic energy K of SPEC §10 reads it, only when a particle breaks: closing_slot).
 #pragma once
 
 #include <dembreak/host/hertz_mindlin.hpp>
 
 namespace dembreak_lammps {
 
-inline constexpr int history_doubles = 13;
+inline constexpr int history_doubles = 14;
+inline constexpr int closing_slot = 13; // m/s, compression::closing_speed of the last step
 
 /// A slot's history; `touching` is LAMMPS's touch flag, set exactly when the slot holds a
 /// contact (its overlap > 0, history::touching).
@@ -34,11 +37,12 @@ inline void store_history(const dembreak::host::hertz_mindlin::history& in, doub
   h[12] = in.baseline;
 }
 
-/// Lane l of a contact batch back into a slot (pair style and wall fix).
+/// Lane l of a contact batch back into a slot (pair style and wall fix), with its closing speed.
 inline void store_lane(const dembreak::host::hertz_mindlin::batch& b, int l, double* h) {
   dembreak::host::hertz_mindlin::history out;
   b.store_history(l, out);
   store_history(out, h);
+  h[closing_slot] = b.closing[l];
 }
 
 } // namespace dembreak_lammps

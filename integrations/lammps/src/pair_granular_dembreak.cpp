@@ -172,6 +172,17 @@ void PairGranularDembreak::transfer_history(double* source, double* target) {
     target[k] = source[k]; // energies and overlap are the pair's
 }
 
+inline PairGranularDembreak::shares_type
+PairGranularDembreak::compression_shares(int i, int j, int ti, int tj, bool sibling) {
+  if (!sibling) { // fixed per pair of types (the stiffnesses are the materials')
+    const double* shares = fix_->overlap_shares();
+    const int n = ntypes_ + 1;
+    return {shares[ti * n + tj], shares[tj * n + ti]};
+  }
+  // A sibling release is no compression (the model's answer); a ghost's side is its owner's.
+  return {fix_->compression_share(i, j), j < atom->nlocal ? fix_->compression_share(j, i) : 0.0};
+}
+
 void PairGranularDembreak::compute(int eflag, int vflag) {
   ev_init(eflag, vflag);
   double** x = atom->x;
@@ -196,10 +207,9 @@ void PairGranularDembreak::compute(int eflag, int vflag) {
   // This step's compression work per owned atom (SPEC §10), zeroed in fix dembreak's pre_force,
   // added to by this loop and fix dembreak/wall, handed to the model at the end of the step.
   double* work = fix_ != nullptr && !setup ? fix_->compression_work() : nullptr;
-  double* net = work != nullptr ? fix_->compression_net_work() : nullptr;
-  auto* approach = work != nullptr ? fix_->compression_approach() : nullptr;
-  const double* shares = fix_ != nullptr ? fix_->overlap_shares() : nullptr;
-  const int nshares = atom->ntypes + 1;
+  // The signed work only when the model uses it (stroke_end unloading); the loaders' kinetic
+  // energy is the model's question after the step, from the closing speeds (add_loaders).
+  double* net = work != nullptr && fix_->uses_net_work() ? fix_->compression_net_work() : nullptr;
   const bool siblings = fix_ != nullptr && fix_->siblings_exist(); // SPEC §9, fixed in a step
   // The contacts go through the contact law eight at a time (the host kit's hertz_mindlin::batch);
   // per lane: i, j and j's place in i's list.
@@ -241,18 +251,15 @@ void PairGranularDembreak::compute(int eflag, int vflag) {
       // SPEC §10: each owned side's work, summed per atom (fix dembreak hands the sums to the
       // model at the end of the step). A ghost's side is counted by its owner, where the pair is
       // computed too (newton off).
-      // Each side's free loader is the other atom (compression::approach).
       if (work != nullptr) {
         work[i] += lanes.work_i[l];
-        net[i] += lanes.net_i[l];
-        if (lanes.share_i[l] > 0.0)
-          approach[i].add_free(rmass[j], lanes.closing[l]);
-        if (j < nlocal) {
+        if (j < nlocal)
           work[j] += lanes.work_j[l];
+      }
+      if (net != nullptr) {
+        net[i] += lanes.net_i[l];
+        if (j < nlocal)
           net[j] += lanes.net_j[l];
-          if (lanes.share_j[l] > 0.0)
-            approach[j].add_free(rmass[i], lanes.closing[l]);
-        }
       }
       // Force and torque on i (and, newton off, on j only when j is owned).
       for (int k = 0; k < 3; k++) {
@@ -292,20 +299,16 @@ void PairGranularDembreak::compute(int eflag, int vflag) {
       const int l = loaded;
       const int tj = type[j];
       // SPEC §9–10, the model's answers: the sibling repulsion factor and each side's share of
-      // the overlap change in its compression work (none for a sibling release). Contacts that
-      // begin overlapped (fragments) start from that overlap (the placement baseline).
-      double scale = 1.0;
-      double share_i = work != nullptr ? shares[ti * nshares + tj] : 0.0;
-      double share_j = work != nullptr ? shares[tj * nshares + ti] : 0.0;
-      if (siblings && fix_->is_sibling_contact(i, j)) {
-        scale = fix_->sibling_scale(i, j);
-        share_i = work != nullptr ? fix_->compression_share(i, j) : 0.0;
-        share_j = work != nullptr && j < nlocal ? fix_->compression_share(j, i) : 0.0;
-      }
+      // the overlap change in its compression work. Contacts that begin overlapped (fragments)
+      // start from that overlap (the placement baseline).
+      const bool sibling = siblings && fix_->is_sibling_contact(i, j);
       lanes.load_pair(l, at(ti, tj), d, ri, rj, mi, rmass[j], vi - vec3(v[j][0], v[j][1], v[j][2]),
-                      ri * wi + rj * vec3(omega[j][0], omega[j][1], omega[j][2]), scale);
-      lanes.share_i[l] = share_i;
-      lanes.share_j[l] = share_j;
+                      ri * wi + rj * vec3(omega[j][0], omega[j][1], omega[j][2]),
+                      sibling ? fix_->sibling_scale(i, j) : 1.0);
+      const auto share =
+          work != nullptr ? compression_shares(i, j, ti, tj, sibling) : shares_type{};
+      lanes.share_i[l] = share[0];
+      lanes.share_j[l] = share[1];
       lanes.load_history(
           l, dembreak_lammps::load_history(&allhistory[history_size * jj], touch[jj] != 0));
       pairs[l] = {i, j, jj};
@@ -317,6 +320,32 @@ void PairGranularDembreak::compute(int eflag, int vflag) {
   }
   if (loaded > 0)
     finish();
+}
+
+void PairGranularDembreak::add_loaders(dembreak::compression::approach* out) {
+  if (list == nullptr || fix_history_ == nullptr || fix_history_->firstflag == nullptr)
+    return;
+  const double* rmass = atom->rmass;
+  const int* type = atom->type;
+  const int nlocal = atom->nlocal;
+  const bool siblings = fix_->siblings_exist();
+  for (int ii = 0; ii < list->inum; ii++) {
+    const int i = list->ilist[ii];
+    const int* touch = fix_history_->firstflag[i];
+    const double* values = fix_history_->firstvalue[i];
+    for (int jj = 0; jj < list->numneigh[i]; jj++) {
+      if (touch[jj] == 0)
+        continue;
+      const int j = list->firstneigh[i][jj] & NEIGHMASK;
+      const double a = values[history_size * jj + dembreak_lammps::closing_slot];
+      const auto share =
+          compression_shares(i, j, type[i], type[j], siblings && fix_->is_sibling_contact(i, j));
+      if (share[0] > 0.0)
+        out[i].add_free(rmass[j], a);
+      if (j < nlocal && share[1] > 0.0)
+        out[j].add_free(rmass[i], a);
+    }
+  }
 }
 
 long PairGranularDembreak::count_overlaps() const {

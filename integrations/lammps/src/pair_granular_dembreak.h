@@ -15,6 +15,10 @@
 
 #include "history_slots.h"
 
+#include <dembreak/compression.hpp>
+
+#include <array>
+
 #include <vector>
 
 namespace LAMMPS_NS {
@@ -24,7 +28,8 @@ class FixDembreak;
 
 class PairGranularDembreak : public Pair {
 public:
-  // History slots of one contact: δ_t (3), F_nd (3), F_t (3), E_norm, E_tang, δ.
+  // History slots of one contact: δ_t (3), F_nd (3), F_t (3), E_norm, E_tang, δ, δ0, closing
+  // speed (history_slots.h).
   static constexpr int history_size = dembreak_lammps::history_doubles;
 
   explicit PairGranularDembreak(class LAMMPS*);
@@ -45,10 +50,18 @@ public:
   [[nodiscard]] double type_youngs(int type) const { return youngs_[type]; }
   [[nodiscard]] double type_poisson(int type) const { return poisson_[type]; }
   [[nodiscard]] FixNeighHistory* neigh_history() const { return fix_history_; }
+  /// SPEC §10, the stressing event's K (compression::approach): adds to out[i], for each owned
+  /// atom i, its touching contacts of the last step that compress it (share > 0), each partner a
+  /// free loader closing at the step's closing speed. Sums in the neighbour list's order.
+  void add_loaders(dembreak::compression::approach* out);
   /// Owned particle sides now overlapping another particle (independent of the history flags).
   [[nodiscard]] long count_overlaps() const;
 
 private:
+  using shares_type = std::array<double, 2>;
+  /// Each side's share δ_i/δ of the overlap change in its compression work (SPEC §10): by the
+  /// pair of types, or the model's answer for siblings (fix dembreak).
+  [[nodiscard]] shares_type compression_shares(int i, int j, int ti, int tj, bool sibling);
   using coefficients =
       dembreak::host::hertz_mindlin::pair_constants; // made by pair_constants::make
   void allocate();
