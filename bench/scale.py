@@ -21,8 +21,7 @@
    without the breakage hooks: CPU time per particle-step on 1 thread (the child's user + sys
    from os.wait4, less a 1-step run's, over the timed particle-steps), its ratio to the 10⁴
    bed's (bound 1.3), the wall rate on 2 threads without the hooks with the load average beside
-   it, and the memory per sphere: the peak RSS (VmHWM in /proc/PID/status, sampled every 0.1 s,
-   and ru_maxrss) less a 1-sphere run's, over N.
+   it, and the memory per sphere: the peak RSS (GNU time's %M) less a 1-sphere run's, over N.
 3. callgrind on engine::advance (inclusive), 10 steps from the start, 1 thread: instructions and
    simulated L1 / last-level (32 MB) data misses per particle-step of the 10⁴ and 10⁵ beds and of
    the 10⁵ bed renumbered in Morton order (load-independent).
@@ -57,34 +56,25 @@ def load_average():
         return float(f.read().split()[0])
 
 
+MAXRSS = "scale.py maxrss kB:"
+
+
 def run_measured(cmd, env=None):
-    """Runs cmd; returns (CPU s = user + sys, VmHWM kB, last VmRSS kB, wall s)."""
+    """Runs cmd; returns (CPU s = user + sys, peak RSS kB, wall s). The peak is GNU time's %M
+    of the program itself: os.wait4's ru_maxrss would count the forked Python's pages before
+    the exec."""
     t = time.time()
     err = tempfile.TemporaryFile()
-    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=err, env=env)
-    hwm = rss = 0
-    status = f"/proc/{proc.pid}/status"
-    while True:
-        pid, code, usage = os.wait4(proc.pid, os.WNOHANG)
-        if pid == proc.pid:
-            break
-        try:
-            with open(status) as f:
-                for line in f:
-                    if line.startswith("VmHWM:"):
-                        hwm = max(hwm, int(line.split()[1]))
-                    elif line.startswith("VmRSS:"):
-                        rss = int(line.split()[1])
-        except (FileNotFoundError, ProcessLookupError, ValueError):
-            pass
-        time.sleep(0.1)
+    proc = subprocess.Popen(["/usr/bin/time", "-f", MAXRSS + " %M", *cmd],
+                            stdout=subprocess.DEVNULL, stderr=err, env=env)
+    _, code, usage = os.wait4(proc.pid, 0)
     proc.returncode = os.waitstatus_to_exitcode(code)
+    err.seek(0)
+    text = err.read().decode(errors="replace")
     if proc.returncode != 0:
-        err.seek(0)
-        sys.exit(f"{' '.join(cmd)} failed ({proc.returncode}):\n"
-                 + err.read().decode(errors="replace")[-2000:])
-    # ru_maxrss (kB) is the same high-water mark as VmHWM, also after the last sample.
-    return usage.ru_utime + usage.ru_stime, max(hwm, usage.ru_maxrss), rss, time.time() - t
+        sys.exit(f"{' '.join(cmd)} failed ({proc.returncode}):\n" + text[-2000:])
+    peak = [int(line.split()[-1]) for line in text.splitlines() if line.startswith(MAXRSS)]
+    return usage.ru_utime + usage.ru_stime, peak[-1], time.time() - t
 
 
 def minidem_cmd(build, scen, out, threads):
@@ -201,11 +191,11 @@ def bed_case(build, work, n, threads, hooks, steps, warmup, data, sx, sy, single
         source = {"type": "lammps_data", "file": data, "material": 0}
     out = os.path.join(work, "run", str(os.getpid()))  # one per process: runs may overlap
     cmd = minidem_cmd(build, bed_scenario(sx, sy, source, steps, warmup, hooks), out, threads)
-    cpu, hwm, rss, wall = run_measured(cmd, env_bound())
+    cpu, hwm, wall = run_measured(cmd, env_bound())
     s = summary(out)
     if hooks and s["broken"] != 0:
         print(f"warning: {s['broken']} spheres broke", file=sys.stderr)
-    return {"cpu": cpu, "hwm_kB": hwm, "rss_kB": rss, "wall": wall,
+    return {"cpu": cpu, "hwm_kB": hwm, "wall": wall,
             "rate": s["particle_steps_per_second"], "particle_steps": s["particle_steps"],
             "kinetic_energy": s["kinetic_energy"], "neighbour_builds": s["neighbour_builds"]}
 
@@ -277,7 +267,7 @@ def jaw(args, log):
         for threads in (1, 2):
             out = os.path.join(work, f"resume{threads}")
             la = load_average()
-            cpu, hwm, rss, wall = run_measured(
+            cpu, hwm, wall = run_measured(
                 [os.path.join(args.build, "examples", "minidem"), "resume", checkpoint, "--out",
                  out, "--threads", str(threads)], env_bound())
             s = summary(out)

@@ -547,8 +547,8 @@ TEST_CASE("compression, stroke_end unloading: each stroke of a cyclic squeeze da
   namespace ref = reference::stroke;
   model_type model({copper_ore()}, {.seed = 3,
                                     .family_table = {.families = 10},
-                                    .stroke_end = compression::stroke_end::unloading});
-  REQUIRE(model.options().stroke_unload_fraction == ref::fraction); // the default
+                                    .stroke_end = compression::stroke_end::unloading,
+                                    .stroke_unload_fraction = ref::fraction});
   vector_store s;
   const auto [id, stroke, delta] = cycle_until_broken(model, s);
   CHECK(stroke == ref::breaking_stroke);
@@ -567,8 +567,9 @@ TEST_CASE("compression, stroke_end unloading: each stroke of a cyclic squeeze da
 
 TEST_CASE("compression, stroke_end contacts: the strokes of a cyclic squeeze add up, no damage") {
   namespace ref = reference::stroke;
-  model_type model({copper_ore()}, {.seed = 3, .family_table = {.families = 10}});
-  REQUIRE(model.options().stroke_end == compression::stroke_end::contacts); // the default
+  model_type model({copper_ore()}, {.seed = 3,
+                                    .family_table = {.families = 10},
+                                    .stroke_end = compression::stroke_end::contacts});
   vector_store s;
   const auto [id, stroke, delta] = cycle_until_broken(model, s);
   CHECK(stroke == ref::breaking_stroke_contacts);

@@ -113,10 +113,10 @@ const std::vector<case_>& cases() {
        [](auto& s) {
          return s.model.compression_trigger == dembreak::compression::trigger::end_of_loading;
        }},
-      {"stroke_end", "unloading", "unloading",
-       [](auto& s) { return s.model.stroke_end == dembreak::compression::stroke_end::unloading; }},
-      {"stroke_unload_fraction", "0.25", 0.25,
-       [](auto& s) { return s.model.stroke_unload_fraction == 0.25; }},
+      {"stroke_end", "contacts", "contacts",
+       [](auto& s) { return s.model.stroke_end == dembreak::compression::stroke_end::contacts; }},
+      {"stroke_unload_fraction", "0.5", 0.5,
+       [](auto& s) { return s.model.stroke_unload_fraction == 0.5; }},
       {"log_events", "no", false, [](auto& s) { return !s.model.log_events; }},
       {"sibling_energy_breaks", "yes", true, [](auto& s) { return s.model.sibling_energy_breaks; }},
       {"damage_under_compression", "yes", true,

@@ -84,7 +84,7 @@
 //                "keep_surplus": false,  true: a family heavier than its parent is kept (SPEC §8)
 //                "compression_trigger": "stressing_event" | "threshold" | "end_of_loading",
 //                (SPEC §10, docs/stressing_events.md)
-//                "stroke_end": "contacts" | "unloading", "stroke_unload_fraction": 0.5,
+//                "stroke_end": "unloading" | "contacts", "stroke_unload_fraction": 0.25,
 //                ...}  besides "enabled", any option of dembreak/io/options.hpp, by the names
 //                of docs/embedding.md (the same as fix dembreak's keywords and dembreak-calc's
 //                flags): c_n, c_t, e_min, k_steel, ratio, classes, t10_step, selection, ...

@@ -29,10 +29,10 @@
 // clang-format off
 // | stroke_end          | the stroke ends when                               | at its end, unbroken        |
 // |---------------------|----------------------------------------------------|-----------------------------|
-// | contacts (default)  | the particle is back to ≤ 1 contact (SPEC §10)      | E_comp resets, no damage    |
-// | unloading           | ≤ 1 contact, or its net strain energy U, the signed | damaged as by an impact     |
+// | unloading (default) | ≤ 1 contact, or its net strain energy U, the signed | damaged as by an impact     |
 // |                     | work Σ F_n·Δδ_i of the stroke clamped at ≥ 0, falls | with x = E_comp/(Ef·m_p)    |
 // |                     | below stroke_unload_fraction of the stroke's peak U | (SPEC §4); E_comp, U reset  |
+// | contacts            | the particle is back to ≤ 1 contact (SPEC §10)      | E_comp resets, no damage    |
 // clang-format on
 #pragma once
 

@@ -32,15 +32,17 @@ struct model_options {
   // literal reading: a damage drop mid-stroke then breaks particles past 1.02 Ef·m_p).
   bool damage_under_compression = false;
   compression::trigger compression_trigger = compression::trigger::stressing_event; // §10
-  // When a loading stroke ends (§10, compression.hpp): at ≤ 1 contact (contacts, the default:
-  // it passes the regime matrix, docs/stressing_events.md), or also when its net strain energy U
-  // falls below stroke_unload_fraction of its peak (unloading); an unbroken particle is then
-  // damaged by the stroke's E_comp (§4). 0.5: a stroke is over once half its stored energy is
-  // given back, outside the few-% wobble of a loaded contact network and well inside what a
-  // jaw's opening gives back.
-  compression::stroke_end stroke_end = compression::stroke_end::contacts;
-  double stroke_unload_fraction = 0.5; // -, in (0, 1)
-  bool log_events = true;              // keep the event log
+  // When a loading stroke ends (§10, compression.hpp, docs/stressing_events.md): when its net
+  // strain energy U falls below stroke_unload_fraction of its peak, or at ≤ 1 contact
+  // (unloading, the default); an unbroken particle is then damaged by the stroke's E_comp (§4).
+  // contacts: only at ≤ 1 contact, SPEC §10 as written, under which a particle held in a
+  // choke-fed crusher sums the loading half of every cycle (more breakage energy than the
+  // machine's work). 0.25: a stroke is over once three quarters of its stored energy are given
+  // back, outside the wobble of a loaded contact network (0.5 ends strokes of a piston-loaded
+  // bed mid-loading, docs/stressing_events.md) and inside what a jaw's opening gives back.
+  compression::stroke_end stroke_end = compression::stroke_end::unloading;
+  double stroke_unload_fraction = 0.25; // -, in (0, 1)
+  bool log_events = true;               // keep the event log
 
   void validate() const {
     energy_split.validate();
