@@ -155,4 +155,8 @@ add_test(NAME lammps.jaw_short.np2 COMMAND "${DEMBREAK_PYTHON3}" "${TESTS}/flow.
 add_test(NAME lammps.flow_restart COMMAND "${DEMBREAK_PYTHON3}" "${TESTS}/flow.py" restart
   --np-list 1 2 ${COMMON})
 list(APPEND LAMMPS_TESTS lammps.flow_chute lammps.flow_restart lammps.jaw_short.np2)
+# The jaw on 1 rank, 1 rank with atom sorting off and 2 ranks: the same breakages and final
+# positions (order-independent sums and the canonical order of the contact events).
+add_test(NAME lammps.jaw_orders COMMAND "${DEMBREAK_PYTHON3}" "${TESTS}/flow.py" orders ${COMMON})
+list(APPEND LAMMPS_TESTS lammps.jaw_orders)
 set_tests_properties(${LAMMPS_TESTS} PROPERTIES LABELS lammps TIMEOUT 300)

@@ -207,7 +207,7 @@ FixDembreak::FixDembreak(LAMMPS* lmp, int narg, char** arg) : Fix(lmp, narg, arg
   force_reneighbor = 1;
   next_reneighbor = -1;
   nevery = 1;
-  comm_forward = 1;
+  comm_forward = 2; // sibling groups, and uids at reneighbouring (order_key)
 
   grow_arrays(atom->nmax);
   atom->add_callback(Atom::GROW);
@@ -307,13 +307,44 @@ FixDembreak::body_type FixDembreak::body(int i) const {
                            states[static_cast<std::size_t>(i)].sibling_group);
 }
 
-void FixDembreak::begin(const event& e) {
-  if (!e.first.is_geometry() || !e.second.is_geometry())
-    events_.push_back({e, true, false});
+std::uint64_t FixDembreak::order_key(int i) const {
+  return type_material[static_cast<std::size_t>(atom->type[i])] >= 0
+             ? states[static_cast<std::size_t>(i)].uid
+             : static_cast<std::uint64_t>(atom->tag[i]);
 }
 
-void FixDembreak::end(const event& e, bool count_energy) {
-  events_.push_back({e, false, count_energy});
+FixDembreak::contact_key FixDembreak::pair_key(int i, int j) const {
+  const auto a = order_key(i), b = order_key(j);
+  return {.first = std::min(a, b), .second = std::max(a, b)};
+}
+
+FixDembreak::contact_key FixDembreak::wall_key(int i, const FixDembreakWall* wall) const {
+  const auto at = std::find(walls_.begin(), walls_.end(), wall);
+  return {.first = order_key(i), .wall = static_cast<std::uint32_t>(at - walls_.begin() + 1)};
+}
+
+void FixDembreak::add_work(dembreak_lammps::fixed& sum, double w, int i) {
+  using dembreak_lammps::work_sum;
+  if (!work_sum::in_range(w) || !work_sum::add(sum, work_sum::from(w))) [[unlikely]]
+    error->one(FLERR, fmt::format("fix dembreak: the compression work of atom {} in one step "
+                                  "(a contact's {} J, or its sum) is beyond the range of the "
+                                  "order-independent sums (|w| < {} J)",
+                                  atom->tag[i], w, work_sum::limit));
+}
+
+void FixDembreak::begin(const event& e, const contact_key& key) {
+  if (!e.first.is_geometry() || !e.second.is_geometry())
+    events_.push_back({e, true, false, key});
+}
+
+void FixDembreak::end(const event& e, bool count_energy, const contact_key& key) {
+  events_.push_back({e, false, count_energy, key});
+}
+
+void FixDembreak::sort_events() {
+  std::stable_sort(events_.begin(), events_.end(), [](const auto& a, const auto& b) {
+    return a.key != b.key ? a.key < b.key : a.begin && !b.begin;
+  });
 }
 
 void FixDembreak::report_end(const event& e, bool count_energy,
@@ -328,7 +359,9 @@ void FixDembreak::report_end(const event& e, bool count_energy,
 }
 
 void FixDembreak::process_events() {
-  // In the order the pair style and the walls found them (SPEC §3–4, §9).
+  // In the order of their keys, whatever the order the pair style and the walls found them in
+  // (SPEC §3–4, §9): a particle's events reach it in the same sequence on any number of ranks.
+  sort_events();
   auto on_end = [&](const event& e) { model_->on_contact_end(store_, e); };
   const dembreak::contact_sink<int> to_model(on_end);
   try {
@@ -376,8 +409,9 @@ void FixDembreak::setup_pre_force(int) {
     mine = states[static_cast<std::size_t>(i)].sibling_group != 0 ? 1 : 0;
   MPI_Allreduce(&mine, &any, 1, MPI_INT, MPI_MAX, world);
   siblings_exist_ = siblings_exist_ || any != 0;
-  if (siblings_exist_)
-    comm->forward_comm_fix(this);
+  forward_uids_ = true; // the ghosts' order keys
+  comm->forward_comm_fix(this, 2);
+  forward_uids_ = false;
 }
 
 void FixDembreak::setup(int) {
@@ -390,17 +424,22 @@ void FixDembreak::setup(int) {
 }
 
 void FixDembreak::pre_force(int) {
-  if (neighbor->ago == 0)
+  const bool rebuilt = neighbor->ago == 0;
+  if (rebuilt)
     initialise_new_atoms(); // atoms other fixes inserted at this reneighbouring
   process_events();         // any left from the setup (a wall's, computed after setup())
   // SPEC §10 for this step: no work yet.
   const int nlocal = atom->nlocal;
-  std::fill(work_.begin(), work_.begin() + nlocal, 0.0);
+  std::fill(work_.begin(), work_.begin() + nlocal, dembreak_lammps::fixed{0});
   approach_step_ = -1; // the loaders of this step are summed when asked (loaders_energy)
   if (uses_net_work())
-    std::fill(net_.begin(), net_.begin() + nlocal, 0.0);
-  if (siblings_exist_)
-    comm->forward_comm_fix(this); // ghosts' sibling groups for the model's answers (SPEC §9)
+    std::fill(net_.begin(), net_.begin() + nlocal, dembreak_lammps::fixed{0});
+  // Ghosts' sibling groups for the model's answers (SPEC §9) and, for new ghosts, their uids
+  // (order_key: a ghost keeps its atom and uid until the next reneighbouring).
+  forward_uids_ = rebuilt;
+  if (rebuilt || siblings_exist_)
+    comm->forward_comm_fix(this, rebuilt ? 2 : 1);
+  forward_uids_ = false;
 }
 
 void FixDembreak::end_of_step() {
@@ -411,10 +450,13 @@ void FixDembreak::end_of_step() {
   // come after this fix.
   try {
     const bool net = uses_net_work();
+    using dembreak_lammps::work_sum;
     for (int i = 0; i < atom->nlocal; i++)
       model_->on_compression(
-          store_, i, work_[static_cast<std::size_t>(i)], [this, i] { return loaders_energy(i); },
-          net ? std::optional<double>(net_[static_cast<std::size_t>(i)]) : std::nullopt);
+          store_, i, work_sum::to(work_[static_cast<std::size_t>(i)]),
+          [this, i] { return loaders_energy(i); },
+          net ? std::optional<double>(work_sum::to(net_[static_cast<std::size_t>(i)]))
+              : std::nullopt);
   } catch (const std::exception& e) {
     error->one(FLERR, std::string("fix dembreak: ") + e.what());
   }
@@ -577,6 +619,9 @@ bool FixDembreak::close(std::span<const int> ids, dembreak::contact_sink<int> si
   const bool pairs = list != nullptr && history != nullptr && history->firstflag != nullptr;
   double** x = atom->x;
   const int nlocal = atom->nlocal;
+  // The ends go to `sink` in the order of their keys (a partner of two going atoms is damaged
+  // by them in the same sequence on any number of ranks), after all are found.
+  std::vector<queued_event> ends;
   for (int ii = 0; pairs && ii < list->inum; ii++) {
     const int i = list->ilist[ii];
     int* touch = history->firstflag[i];
@@ -594,14 +639,19 @@ bool FixDembreak::close(std::span<const int> ids, dembreak::contact_sink<int> si
       e.e_tang = std::max(slot[10], 0.0);
       e.normal = n.norm() > 0.0 ? Eigen::Vector3d(n.normalized()) : Eigen::Vector3d(0, 0, 1);
       e.overlap = std::max(slot[11] - slot[12], 0.0);
-      report_end(e, j < nlocal || tag[i] < tag[j], sink);
+      ends.push_back({e, false, j < nlocal || tag[i] < tag[j], pair_key(i, j)});
       touch[jj] = 0; // and the slot cleared, as the pair style does at a contact's end
       std::fill_n(slot, PairGranularDembreak::history_size, 0.0);
     }
   }
   for (const int i : ids)
     for (auto* w : walls_)
-      w->close_contact(i, sink);
+      if (const auto e = w->close_contact(i))
+        ends.push_back({*e, false, true, wall_key(i, w)});
+  std::stable_sort(ends.begin(), ends.end(),
+                   [](const auto& a, const auto& b) { return a.key < b.key; });
+  for (const auto& q : ends)
+    report_end(q.e, q.count_energy, sink);
   return true;
 }
 
@@ -729,14 +779,20 @@ void FixDembreak::write_files() {
   if (comm->me != 0)
     return;
   // By uid, then by the last column descending (a damaged particle's Ef only falls: its damages
-  // in the order they happened).
+  // in the order they happened), then by the other columns (damages too small to change Ef: in
+  // the same order whichever rank logged them).
   const auto sorted = [](const std::vector<double>& v, int w) {
     const auto n = static_cast<std::size_t>(w);
     std::vector<std::size_t> order(v.size() / n);
     std::iota(order.begin(), order.end(), 0);
     std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
       const auto ua = to_bits(v[a * n]), ub = to_bits(v[b * n]);
-      return ua != ub ? ua < ub : v[a * n + n - 1] > v[b * n + n - 1];
+      if (ua != ub)
+        return ua < ub;
+      if (v[a * n + n - 1] != v[b * n + n - 1])
+        return v[a * n + n - 1] > v[b * n + n - 1];
+      return std::lexicographical_compare(&v[a * n + 1], &v[a * n + n - 1], &v[b * n + 1],
+                                          &v[b * n + n - 1]);
     });
     return order;
   };
@@ -776,8 +832,8 @@ void FixDembreak::grow_arrays(int nmax) {
   states.resize(static_cast<std::size_t>(nmax));
   queued_.resize(static_cast<std::size_t>(nmax));
   motion_.resize(static_cast<std::size_t>(nmax));
-  work_.resize(static_cast<std::size_t>(nmax), 0.0);
-  net_.resize(static_cast<std::size_t>(nmax), 0.0);
+  work_.resize(static_cast<std::size_t>(nmax), 0);
+  net_.resize(static_cast<std::size_t>(nmax), 0);
   approach_.resize(static_cast<std::size_t>(nmax));
 }
 
@@ -962,15 +1018,23 @@ void FixDembreak::restart(char* buf) {
 }
 
 int FixDembreak::pack_forward_comm(int n, int* list, double* buf, int, int*) {
+  int m = 0;
   for (int k = 0; k < n; k++) {
-    buf[k] = from_bits(states[static_cast<std::size_t>(list[k])].sibling_group);
+    const auto& s = states[static_cast<std::size_t>(list[k])];
+    buf[m++] = from_bits(s.sibling_group);
+    if (forward_uids_)
+      buf[m++] = from_bits(s.uid);
   }
-  return n;
+  return m;
 }
 
 void FixDembreak::unpack_forward_comm(int n, int first, double* buf) {
+  int m = 0;
   for (int k = 0; k < n; k++) {
-    states[static_cast<std::size_t>(first + k)].sibling_group = to_bits(buf[2 * k]);
+    auto& s = states[static_cast<std::size_t>(first + k)];
+    s.sibling_group = to_bits(buf[m++]);
+    if (forward_uids_)
+      s.uid = to_bits(buf[m++]);
   }
 }
 

@@ -22,8 +22,11 @@
 
 #include "fix.h"
 
+#include "fixed_sum.h"
+
 #include <dembreak/breakage_model.hpp>
 
+#include <compare>
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -105,20 +108,38 @@ public:
   /// is remote (its material and sibling group; its owner handles its side), a NULL type is
   /// geometry of its pair stiffness.
   [[nodiscard]] body_type body(int i) const;
+  /// A contact's place in the canonical order of a step's events: the order keys of its two
+  /// atoms (order_key), smaller first, for a pair; the atom's and the wall's rank among the walls
+  /// (from 1) for a wall. The same on any number of ranks and for any atom order.
+  struct contact_key {
+    std::uint64_t first = 0, second = 0;
+    std::uint32_t wall = 0;
+    auto operator<=>(const contact_key&) const = default;
+  };
+  /// An atom's order key: its uid (a breaking type, ghosts too: forwarded at every
+  /// reneighbouring), its atom ID for a NULL type (geometry, which keeps the input's IDs).
+  [[nodiscard]] std::uint64_t order_key(int i) const;
+  [[nodiscard]] contact_key pair_key(int i, int j) const;
+  [[nodiscard]] contact_key wall_key(int i, const FixDembreakWall* wall) const;
   /// A contact began / ended this step: reported to the model after the step (end_of_step),
-  /// after the step's compression work, as minidem does; `count_energy` counts its energy in
-  /// the fix's total (once per pair over the ranks).
-  void begin(const event& e);
-  void end(const event& e, bool count_energy);
+  /// after the step's compression work, as minidem does, in the order of their keys (SPEC §3–4:
+  /// a particle's contact ends damage it in sequence); `count_energy` counts its energy in the
+  /// fix's total (once per pair over the ranks).
+  void begin(const event& e, const contact_key& key);
+  void end(const event& e, bool count_energy, const contact_key& key);
   /// A contact ended now, for the model's cascade: the counters, then `sink`.
   void report_end(const event& e, bool count_energy, const dembreak::contact_sink<int>& sink);
   /// SPEC §10, the per-contact part: each owned atom's compression work of this step,
   /// compression::work(F_n, δ_i share · Δδ) summed over its contacts by pair granular/dembreak
-  /// and fix dembreak/wall (zeroed in pre_force); end_of_step hands each sum to the model once
-  /// (on_compression). Indices < nlocal only: a ghost's side is counted by its owner.
-  [[nodiscard]] double* compression_work() { return work_.data(); }
+  /// and fix dembreak/wall in fixed point (fixed_sum.h: work_sum, order-independent; zeroed in
+  /// pre_force); end_of_step hands each sum to the model once (on_compression). Indices < nlocal
+  /// only: a ghost's side is counted by its owner.
+  [[nodiscard]] dembreak_lammps::fixed* compression_work() { return work_.data(); }
   /// The same for the signed work, compression::net_work, summed only if uses_net_work().
-  [[nodiscard]] double* compression_net_work() { return net_.data(); }
+  [[nodiscard]] dembreak_lammps::fixed* compression_net_work() { return net_.data(); }
+  /// Adds a contact's work w (J) of atom i to `sum` (compression_work()[i] or the net one);
+  /// a term or a sum beyond work_sum's range is an error naming it and the atom.
+  void add_work(dembreak_lammps::fixed& sum, double w, int i);
   [[nodiscard]] bool uses_net_work() const { return model_->uses_net_work(); }
   /// δ_i/δ of an atom of type ti against one of type tj (SPEC §10, the library's compliance
   /// split; 1 against a NULL type, which is geometry; 0 for a NULL type ti, which never breaks).
@@ -192,8 +213,8 @@ private:
   bool siblings_exist_ = false;
   bool inserted_at_setup_ = false; // this run's setup broke particles (placement_baseline)
   std::vector<model_type::pending_break> queued_; // per atom: its queued breakage, if pending
-  std::vector<double> work_; // per atom: this step's compression work (J), SPEC §10
-  std::vector<double> net_;  // per atom: this step's signed work (J), SPEC §10
+  std::vector<dembreak_lammps::fixed> work_; // per atom: this step's compression work, SPEC §10
+  std::vector<dembreak_lammps::fixed> net_;  // per atom: this step's signed work, SPEC §10
   std::vector<dembreak::compression::approach> approach_; // per atom: its loaders this step
   bigint approach_step_ = -1;                             // the step approach_ holds, −1: none
   std::vector<double> shares_; // (ntypes + 1)²: δ_i/δ by type pair, row ti
@@ -201,8 +222,12 @@ private:
     event e;
     bool begin;
     bool count_energy;
+    contact_key key;
   };
-  std::vector<queued_event> events_; // this step's contact begins and ends, in order
+  std::vector<queued_event> events_; // this step's contact begins and ends, as found
+  /// events_ to the model in the order of their keys (begins before ends of the same key).
+  void sort_events();
+  bool forward_uids_ = false; // forward communication carries uids (order_key) too
 
   // Per-rank counters, summed over ranks for output (rank 0 adds those of a restart file).
   double begins_ = 0, ends_ = 0, energy_ = 0, broken_ = 0, fragments_ = 0;

@@ -285,8 +285,8 @@ void FixDembreakWall::post_force(int) {
   using event = FixDembreak::event;
   const bool setup = update->setupflag != 0;
   // This step's compression work per atom (SPEC §10), summed with the pair style's; none in setup.
-  double* work = fix_ != nullptr && !setup ? fix_->compression_work() : nullptr;
-  double* net = work != nullptr && fix_->uses_net_work() ? fix_->compression_net_work() : nullptr;
+  auto* work = fix_ != nullptr && !setup ? fix_->compression_work() : nullptr;
+  auto* net = work != nullptr && fix_->uses_net_work() ? fix_->compression_net_work() : nullptr;
   load_.fill(0.0);
   reduced_step_ = -1; // compute_vector reduces the new loads
 
@@ -314,21 +314,23 @@ void FixDembreakWall::post_force(int) {
         if (fix_ != nullptr) {
           event e{.first = fix_->body(i), .second = wall, .e_norm = e_norm, .e_tang = e_tang};
           e.normal = n;
-          fix_->end(e, true);
+          fix_->end(e, true, fix_->wall_key(i, this));
         }
         std::memset(s, 0, sizeof(double) * slot_size);
         continue;
       }
       if (!touching && fix_ != nullptr)
-        fix_->begin({.first = fix_->body(i), .second = wall, .normal = n});
+        fix_->begin({.first = fix_->body(i), .second = wall, .normal = n}, fix_->wall_key(i, this));
       if (!setup || !touching)
         dembreak_lammps::store_lane(lanes, l, s);
       s[slot_size - 1] = 1.0;
       if (work != nullptr && lanes.share_i[l] > 0.0) { // SPEC §10: the whole overlap
-        work[i] += lanes.work_i[l];
+        fix_->add_work(work[i], lanes.work_i[l], i);
         if (net != nullptr)
-          net[i] += lanes.net_i[l];
+          fix_->add_work(net[i], lanes.net_i[l], i);
       }
+      // Force and torque: added after the pair style's sums, one contact per atom and wall, the
+      // walls in the order of the fixes, so independent of the atom order too.
       const vec3 force = law::batch::at(lanes.force, l); // on the particle
       for (int k = 0; k < 3; ++k) {
         f[i][k] += force[k];
@@ -431,10 +433,10 @@ long FixDembreakWall::count_overlaps() const {
   return count;
 }
 
-void FixDembreakWall::close_contact(int i, const dembreak::contact_sink<int>& sink) {
+std::optional<dembreak::contact_event<int>> FixDembreakWall::close_contact(int i) {
   double* s = &slots_[static_cast<std::size_t>(i) * slot_size];
   if (s[slot_size - 1] == 0.0)
-    return;
+    return std::nullopt;
   const vec3 n = contact(i).normal;
   FixDembreak::event e{.first = fix_->body(i),
                        .second =
@@ -444,8 +446,8 @@ void FixDembreakWall::close_contact(int i, const dembreak::contact_sink<int>& si
                        .normal = n,
                        .overlap = std::max(s[11] - s[12], 0.0)};
   energy_ += e.e_norm + e.e_tang;
-  fix_->report_end(e, true, sink);
   std::memset(s, 0, sizeof(double) * slot_size);
+  return e;
 }
 
 void FixDembreakWall::add_loaders(dembreak::compression::approach* out) const {

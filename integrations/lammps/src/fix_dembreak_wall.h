@@ -38,7 +38,7 @@
 
 #include <array>
 #include <memory>
-
+#include <optional>
 #include <vector>
 
 namespace LAMMPS_NS {
@@ -77,9 +77,9 @@ public:
 
   /// Owned particles of breakable types now overlapping the plane.
   [[nodiscard]] long count_overlaps() const;
-  /// Ends owned atom i's open contact with the plane, if any, reporting it to `sink` (the
-  /// model's cascade of a breaking particle's contacts, SPEC §3).
-  void close_contact(int i, const dembreak::contact_sink<int>& sink);
+  /// Ends owned atom i's open contact with the wall, if any, and returns it for the model's
+  /// cascade of a breaking particle's contacts (SPEC §3; fix dembreak reports it in order).
+  [[nodiscard]] std::optional<dembreak::contact_event<int>> close_contact(int i);
   /// SPEC §10, the stressing event's K: adds to out[i], for each owned atom i the wall compresses,
   /// the wall as a body in prescribed motion closing at the last step's closing speed.
   void add_loaders(dembreak::compression::approach* out) const;

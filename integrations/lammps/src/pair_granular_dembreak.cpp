@@ -20,8 +20,12 @@
 
 #include "history_slots.h"
 
+#include <algorithm>
 #include <cmath>
+#include <compare>
+#include <cstdint>
 #include <cstring>
+#include <vector>
 
 using namespace LAMMPS_NS;
 namespace law = dembreak::host::hertz_mindlin;
@@ -206,11 +210,14 @@ void PairGranularDembreak::compute(int eflag, int vflag) {
   const bool setup = update->setupflag != 0;
   // This step's compression work per owned atom (SPEC §10), zeroed in fix dembreak's pre_force,
   // added to by this loop and fix dembreak/wall, handed to the model at the end of the step.
-  double* work = fix_ != nullptr && !setup ? fix_->compression_work() : nullptr;
+  auto* work = fix_ != nullptr && !setup ? fix_->compression_work() : nullptr;
   // The signed work only when the model uses it (stroke_end unloading); the loaders' kinetic
   // energy is the model's question after the step, from the closing speeds (add_loaders).
-  double* net = work != nullptr && fix_->uses_net_work() ? fix_->compression_net_work() : nullptr;
+  auto* net = work != nullptr && fix_->uses_net_work() ? fix_->compression_net_work() : nullptr;
   const bool siblings = fix_ != nullptr && fix_->siblings_exist(); // SPEC §9, fixed in a step
+  using dembreak_lammps::force_sum;
+  if (sums_.size() < static_cast<std::size_t>(nlocal))
+    sums_.resize(static_cast<std::size_t>(nlocal)); // zero
   // The contacts go through the contact law eight at a time (the host kit's hertz_mindlin::batch);
   // per lane: i, j and j's place in i's list.
   law::batch lanes{};
@@ -235,7 +242,7 @@ void PairGranularDembreak::compute(int eflag, int vflag) {
           e.e_norm = std::max(lanes.e_norm[l], 0.0);
           e.e_tang = std::max(lanes.e_tang[l], 0.0);
           e.normal = law::batch::at(lanes.normal, l);
-          fix_->end(e, j < nlocal || tag[i] < tag[j]);
+          fix_->end(e, j < nlocal || tag[i] < tag[j], fix_->pair_key(i, j));
         }
         std::memset(slot, 0, sizeof(double) * history_size);
         touch = 0;
@@ -244,7 +251,8 @@ void PairGranularDembreak::compute(int eflag, int vflag) {
       if (touch == 0 && fix_ != nullptr)
         fix_->begin({.first = fix_->body(i),
                      .second = fix_->body(j),
-                     .normal = law::batch::at(lanes.normal, l)});
+                     .normal = law::batch::at(lanes.normal, l)},
+                    fix_->pair_key(i, j));
       if (!setup || touch == 0)
         dembreak_lammps::store_lane(lanes, l, slot);
       touch = 1;
@@ -252,23 +260,30 @@ void PairGranularDembreak::compute(int eflag, int vflag) {
       // model at the end of the step). A ghost's side is counted by its owner, where the pair is
       // computed too (newton off).
       if (work != nullptr) {
-        work[i] += lanes.work_i[l];
+        fix_->add_work(work[i], lanes.work_i[l], i);
         if (j < nlocal)
-          work[j] += lanes.work_j[l];
+          fix_->add_work(work[j], lanes.work_j[l], j);
       }
       if (net != nullptr) {
-        net[i] += lanes.net_i[l];
+        fix_->add_work(net[i], lanes.net_i[l], i);
         if (j < nlocal)
-          net[j] += lanes.net_j[l];
+          fix_->add_work(net[j], lanes.net_j[l], j);
       }
-      // Force and torque on i (and, newton off, on j only when j is owned).
+      // Force and lever on i (and, newton off, on j only when j is owned), each converted once:
+      // j gets exactly the negated force and the same lever (d, v and the history are exactly
+      // antisymmetric under i ↔ j, so is the pair's result whichever atom is i).
+      atom_sums& si = sums_[static_cast<std::size_t>(i)];
+      atom_sums& sj = sums_[static_cast<std::size_t>(j < nlocal ? j : i)];
       for (int k = 0; k < 3; k++) {
-        f[i][k] += lanes.force[k][l];
-        torque[i][k] -= radius[i] * lanes.lever[k][l];
-        if (j < nlocal) {
-          f[j][k] -= lanes.force[k][l];
-          torque[j][k] -= radius[j] * lanes.lever[k][l];
-        }
+        const double fk = lanes.force[k][l], lk = lanes.lever[k][l];
+        if (!force_sum::in_range(fk) || !force_sum::in_range(lk)) [[unlikely]]
+          out_of_range(i, j, force_sum::in_range(fk) ? lk : fk);
+        const auto qf = force_sum::from(fk), ql = force_sum::from(lk);
+        bool fits = force_sum::add(si.force[k], qf) && force_sum::add(si.lever[k], ql);
+        if (j < nlocal)
+          fits = fits && force_sum::add(sj.force[k], -qf) && force_sum::add(sj.lever[k], ql);
+        if (!fits) [[unlikely]]
+          out_of_range(i, j, fk);
       }
       if (evflag)
         ev_tally_xyz(i, j, nlocal, 0, 0.0, 0.0, lanes.force[0][l], lanes.force[1][l],
@@ -320,6 +335,23 @@ void PairGranularDembreak::compute(int eflag, int vflag) {
   }
   if (loaded > 0)
     finish();
+  // The sums onto f and torque (which other styles may have filled), once per atom.
+  for (int i = 0; i < nlocal; i++) {
+    atom_sums& s = sums_[static_cast<std::size_t>(i)];
+    for (int k = 0; k < 3; k++) {
+      f[i][k] += force_sum::to(s.force[k]);
+      torque[i][k] -= radius[i] * force_sum::to(s.lever[k]);
+    }
+    s = {};
+  }
+}
+
+void PairGranularDembreak::out_of_range(int i, int j, double value) const {
+  error->one(FLERR,
+             fmt::format("pair granular/dembreak: the contact of atoms {} and {} (a force "
+                         "or torque lever component of {} N, or an atom's sum of them) is "
+                         "beyond the range of the order-independent sums (|F| < {} N)",
+                         atom->tag[i], atom->tag[j], value, dembreak_lammps::force_sum::limit));
 }
 
 void PairGranularDembreak::add_loaders(dembreak::compression::approach* out) {
@@ -329,6 +361,14 @@ void PairGranularDembreak::add_loaders(dembreak::compression::approach* out) {
   const int* type = atom->type;
   const int nlocal = atom->nlocal;
   const bool siblings = fix_->siblings_exist();
+  // Each atom's loaders, then summed in the order of (atom, partner's key, values).
+  struct loader {
+    int atom;
+    std::uint64_t key;
+    double mass, closing;
+    auto operator<=>(const loader&) const = default;
+  };
+  std::vector<loader> loaders;
   for (int ii = 0; ii < list->inum; ii++) {
     const int i = list->ilist[ii];
     const int* touch = fix_history_->firstflag[i];
@@ -341,11 +381,14 @@ void PairGranularDembreak::add_loaders(dembreak::compression::approach* out) {
       const auto share =
           compression_shares(i, j, type[i], type[j], siblings && fix_->is_sibling_contact(i, j));
       if (share[0] > 0.0)
-        out[i].add_free(rmass[j], a);
+        loaders.push_back({i, fix_->order_key(j), rmass[j], a});
       if (j < nlocal && share[1] > 0.0)
-        out[j].add_free(rmass[i], a);
+        loaders.push_back({j, fix_->order_key(i), rmass[i], a});
     }
   }
+  std::sort(loaders.begin(), loaders.end());
+  for (const auto& l : loaders)
+    out[l.atom].add_free(l.mass, l.closing);
 }
 
 long PairGranularDembreak::count_overlaps() const {

@@ -1,7 +1,9 @@
 // pair_style granular/dembreak: Hertz–Mindlin no-slip (SPEC §13, the reference engine's law) with
 // per-contact normal and tangential dissipated energies kept in FixNeighHistory slots, contact
 // begins and ends reported to fix dembreak (SPEC §11), the sibling force scale (SPEC §9) and each
-// owned atom's compression work of the step, summed over its contacts (SPEC §10).
+// owned atom's compression work of the step, summed over its contacts (SPEC §10). Each owned
+// atom's force, torque and works are sums in fixed point (fixed_sum.h), independent of the order
+// of its contacts: of the atom order and of the number of ranks.
 //
 //   pair_style granular/dembreak
 //   pair_coeff I J Y nu e mu                # both types: Young's modulus, Poisson ratio
@@ -13,6 +15,7 @@
 
 #include "pair.h"
 
+#include "fixed_sum.h"
 #include "history_slots.h"
 
 #include <dembreak/compression.hpp>
@@ -52,7 +55,8 @@ public:
   [[nodiscard]] FixNeighHistory* neigh_history() const { return fix_history_; }
   /// SPEC §10, the stressing event's K (compression::approach): adds to out[i], for each owned
   /// atom i, its touching contacts of the last step that compress it (share > 0), each partner a
-  /// free loader closing at the step's closing speed. Sums in the neighbour list's order.
+  /// free loader closing at the step's closing speed. Sums in the order of the partners' order
+  /// keys (FixDembreak::order_key), whatever the neighbour list's order.
   void add_loaders(dembreak::compression::approach* out);
   /// Owned particle sides now overlapping another particle (independent of the history flags).
   [[nodiscard]] long count_overlaps() const;
@@ -69,6 +73,15 @@ private:
     return coeffs_[static_cast<std::size_t>(i * (ntypes_ + 1) + j)];
   }
 
+  /// A contact's force or lever beyond force_sum's range: an error naming the atoms.
+  [[noreturn]] void out_of_range(int i, int j, double value) const;
+
+  // Per owned atom, the step's sums of its contacts' forces and levers n × F (the torque is
+  // −R Σ n × F), fixed point; zero between computes.
+  struct atom_sums {
+    dembreak_lammps::fixed force[3], lever[3];
+  };
+  std::vector<atom_sums> sums_;
   int ntypes_ = 0;
   std::vector<coefficients> coeffs_;
   std::vector<double> youngs_, poisson_, maxrad_;

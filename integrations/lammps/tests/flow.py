@@ -16,6 +16,13 @@
       integrations/lammps/run-jaw for a short time on N ranks: it writes summary.json (ledger
       residual <= 1e-12, feed within one particle of the scenario's rate x time), product.csv,
       feed.csv, fines.csv, breakages.csv, walls.csv (the swing jaw's power at each output).
+  flow.py orders --lmp LMP --plugin SO --root REPO [--time 1.5]
+      run-jaw three times: 1 rank, 1 rank with atom sorting off (`atom_modify sort 0 0.0`: another
+      atom order, so other neighbour-list orders), 2 ranks. Each atom's forces, torques and works
+      are sums independent of the order of its contacts, and the step's contact events reach the
+      model in a canonical order, so the three give identical breakages.csv, damages.csv and
+      product.csv rows and identical particles.csv (uid, size, mass, Ef, x, y, z to the last
+      digit written, 17 significant).
 """
 import argparse
 import csv
@@ -175,9 +182,45 @@ def jaw(args):
     print("PASS")
 
 
+def orders(args):
+    runs = [("1 rank", 1, []), ("1 rank, sort off", 1, ["--command", "atom_modify sort 0 0.0"]),
+            ("2 ranks", 2, [])]
+    files = ("breakages.csv", "damages.csv", "product.csv", "particles.csv")
+    got = []
+    with tempfile.TemporaryDirectory() as d:
+        for k, (name, np, extra) in enumerate(runs):
+            out = os.path.join(d, f"run{k}")
+            subprocess.run([os.path.join(args.root, "integrations", "lammps", "run-jaw"), "--np",
+                            str(np), "--duration", str(args.time), "--out", out, "--thermo",
+                            "5000", "--lmp", args.lmp, "--plugin", args.plugin] + extra,
+                           check=True, stdout=subprocess.DEVNULL)
+            # damages.csv is fix dembreak's (file PREFIX = OUT/lammps).
+            rows = {f: open(os.path.join(out, "lammps." + f if f == "damages.csv" else f)).read()
+                    .splitlines() for f in files}
+            got.append(rows)
+            print(f"{name}: {len(rows['breakages.csv']) - 1} breakages, "
+                  f"{len(rows['damages.csv']) - 1} damages, {len(rows['product.csv']) - 1} product "
+                  f"spheres, {len(rows['particles.csv']) - 1} particles")
+    failed = False
+    for (name, _, _), rows in zip(runs[1:], got[1:]):
+        for f in files:
+            a, b = got[0][f], rows[f]
+            same = next((i for i, (x, y) in enumerate(zip(a, b)) if x != y), min(len(a), len(b)))
+            if a != b:
+                failed = True
+                print(f"FAIL: {f} of '{name}' differs from 1 rank's from row {same} "
+                      f"({len(a) - 1} vs {len(b) - 1} rows):\n  {a[same] if same < len(a) else '-'}"
+                      f"\n  {b[same] if same < len(b) else '-'}")
+    if len(got[0]["breakages.csv"]) < 2:
+        raise SystemExit("FAIL: no breakage in the run: the test shows nothing")
+    if failed:
+        raise SystemExit(1)
+    print("PASS")
+
+
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("case", choices=["chute", "restart", "jaw"])
+    ap.add_argument("case", choices=["chute", "restart", "jaw", "orders"])
     ap.add_argument("--np", type=int, default=2)
     ap.add_argument("--lmp", required=True)
     ap.add_argument("--plugin", required=True)
@@ -185,8 +228,8 @@ def main():
     ap.add_argument("--np-list", type=int, nargs="+", default=[1, 2])
     ap.add_argument("--time", type=float, default=0.0, help="simulated time (s)")
     args = ap.parse_args()
-    args.time = args.time or {"chute": 0.25, "restart": 0.28, "jaw": 0.3}[args.case]
-    {"chute": chute, "restart": restart, "jaw": jaw}[args.case](args)
+    args.time = args.time or {"chute": 0.25, "restart": 0.28, "jaw": 0.3, "orders": 1.5}[args.case]
+    {"chute": chute, "restart": restart, "jaw": jaw, "orders": orders}[args.case](args)
 
 
 if __name__ == "__main__":
