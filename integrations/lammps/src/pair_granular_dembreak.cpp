@@ -75,9 +75,12 @@ void PairGranularDembreak::allocate() {
   maxrad_.assign(static_cast<std::size_t>(n + 1), 0.0);
 }
 
-void PairGranularDembreak::settings(int narg, char**) {
-  if (narg != 0)
-    error->all(FLERR, "pair_style granular/dembreak takes no arguments");
+void PairGranularDembreak::settings(int narg, char** arg) {
+  if (narg > 1 || (narg == 1 && strcmp(arg[0], "ordered") != 0))
+    error->all(FLERR, fmt::format("pair_style granular/dembreak: unknown setting '{}'; valid: "
+                                  "none or 'ordered' (order-independent force sums)",
+                                  narg > 0 ? arg[narg - 1] : ""));
+  ordered_ = narg == 1;
 }
 
 void PairGranularDembreak::coeff(int narg, char** arg) {
@@ -216,8 +219,8 @@ void PairGranularDembreak::compute(int eflag, int vflag) {
   auto* net = work != nullptr && fix_->uses_net_work() ? fix_->compression_net_work() : nullptr;
   const bool siblings = fix_ != nullptr && fix_->siblings_exist(); // SPEC §9, fixed in a step
   using dembreak_lammps::force_sum;
-  if (sums_.size() < static_cast<std::size_t>(nlocal))
-    sums_.resize(static_cast<std::size_t>(nlocal)); // zero
+  if (sums_.size() < static_cast<std::size_t>(std::max(nlocal, 1)))
+    sums_.resize(static_cast<std::size_t>(std::max(nlocal, 1))); // zero
   // The contacts go through the contact law eight at a time (the host kit's hertz_mindlin::batch);
   // per lane: i, j and j's place in i's list.
   law::batch lanes{};
@@ -272,9 +275,19 @@ void PairGranularDembreak::compute(int eflag, int vflag) {
       // Force and lever on i (and, newton off, on j only when j is owned), each converted once:
       // j gets exactly the negated force and the same lever (d, v and the history are exactly
       // antisymmetric under i ↔ j, so is the pair's result whichever atom is i).
-      atom_sums& si = sums_[static_cast<std::size_t>(i)];
-      atom_sums& sj = sums_[static_cast<std::size_t>(j < nlocal ? j : i)];
-      for (int k = 0; k < 3; k++) {
+      if (!ordered_) { // double sums, in the neighbour list's order
+        for (int k = 0; k < 3; k++) {
+          f[i][k] += lanes.force[k][l];
+          torque[i][k] -= radius[i] * lanes.lever[k][l];
+          if (j < nlocal) {
+            f[j][k] -= lanes.force[k][l];
+            torque[j][k] -= radius[j] * lanes.lever[k][l];
+          }
+        }
+      }
+      atom_sums& si = sums_[static_cast<std::size_t>(ordered_ ? i : 0)];
+      atom_sums& sj = sums_[static_cast<std::size_t>(ordered_ && j < nlocal ? j : 0)];
+      for (int k = 0; ordered_ && k < 3; k++) {
         const double fk = lanes.force[k][l], lk = lanes.lever[k][l];
         if (!force_sum::in_range(fk) || !force_sum::in_range(lk)) [[unlikely]]
           out_of_range(i, j, force_sum::in_range(fk) ? lk : fk);
@@ -336,7 +349,7 @@ void PairGranularDembreak::compute(int eflag, int vflag) {
   if (loaded > 0)
     finish();
   // The sums onto f and torque (which other styles may have filled), once per atom.
-  for (int i = 0; i < nlocal; i++) {
+  for (int i = 0; ordered_ && i < nlocal; i++) {
     atom_sums& s = sums_[static_cast<std::size_t>(i)];
     for (int k = 0; k < 3; k++) {
       f[i][k] += force_sum::to(s.force[k]);

@@ -2,10 +2,10 @@
 // per-contact normal and tangential dissipated energies kept in FixNeighHistory slots, contact
 // begins and ends reported to fix dembreak (SPEC §11), the sibling force scale (SPEC §9) and each
 // owned atom's compression work of the step, summed over its contacts (SPEC §10). Each owned
-// atom's force, torque and works are sums in fixed point (fixed_sum.h), independent of the order
-// of its contacts: of the atom order and of the number of ranks.
+// atom's works are sums in fixed point (fixed_sum.h), independent of the order of its contacts
+// (of the atom order and of the number of ranks); with `ordered` its force and torque too.
 //
-//   pair_style granular/dembreak
+//   pair_style granular/dembreak [ordered]
 //   pair_coeff I J Y nu e mu                # both types: Young's modulus, Poisson ratio
 //   pair_coeff I J Yi nui Yj nuj e mu       # e restitution, mu friction of the pair
 //
@@ -82,6 +82,7 @@ private:
     dembreak_lammps::fixed force[3], lever[3];
   };
   std::vector<atom_sums> sums_;
+  bool ordered_ = false; // force and torque in fixed point (the `ordered` setting)
   int ntypes_ = 0;
   std::vector<coefficients> coeffs_;
   std::vector<double> youngs_, poisson_, maxrad_;
