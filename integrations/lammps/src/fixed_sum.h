@@ -7,8 +7,9 @@
 // (in_range) or a sum that would leave it (add) as an error naming it.
 //
 // 64-bit integers rather than 128: a 128-bit sum costs a double → __int128 conversion in software
-// (or a two-part exact split) and twice the memory per sum, which measured 2–5 times the time of
-// the double sums it replaces; the 64-bit sum costs what the double sum did.
+// (or a two-part exact split) and twice the memory per sum, which measured 3–12 times the time of
+// the double sums it replaces in a micro-benchmark of the sums alone; the 64-bit sum about the
+// same as the double sum.
 #pragma once
 
 #include <cmath>
