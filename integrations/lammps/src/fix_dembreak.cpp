@@ -323,13 +323,12 @@ FixDembreak::contact_key FixDembreak::wall_key(int i, const FixDembreakWall* wal
   return {.first = order_key(i), .wall = static_cast<std::uint32_t>(at - walls_.begin() + 1)};
 }
 
-void FixDembreak::add_work(dembreak_lammps::fixed& sum, double w, int i) {
+void FixDembreak::work_out_of_range(double w, int i) {
   using dembreak_lammps::work_sum;
-  if (!work_sum::in_range(w) || !work_sum::add(sum, work_sum::from(w))) [[unlikely]]
-    error->one(FLERR, fmt::format("fix dembreak: the compression work of atom {} in one step "
-                                  "(a contact's {} J, or its sum) is beyond the range of the "
-                                  "order-independent sums (|w| < {} J)",
-                                  atom->tag[i], w, work_sum::limit));
+  error->one(FLERR, fmt::format("fix dembreak: the compression work of atom {} in one step "
+                                "(a contact's {} J, or its sum) is beyond the range of the "
+                                "order-independent sums (|w| < {} J)",
+                                atom->tag[i], w, work_sum::limit));
 }
 
 void FixDembreak::begin(const event& e, const contact_key& key) {

@@ -139,7 +139,11 @@ public:
   [[nodiscard]] dembreak_lammps::fixed* compression_net_work() { return net_.data(); }
   /// Adds a contact's work w (J) of atom i to `sum` (compression_work()[i] or the net one);
   /// a term or a sum beyond work_sum's range is an error naming it and the atom.
-  void add_work(dembreak_lammps::fixed& sum, double w, int i);
+  void add_work(dembreak_lammps::fixed& sum, double w, int i) {
+    using dembreak_lammps::work_sum;
+    if (!work_sum::in_range(w) || !work_sum::add(sum, work_sum::from(w))) [[unlikely]]
+      work_out_of_range(w, i);
+  }
   [[nodiscard]] bool uses_net_work() const { return model_->uses_net_work(); }
   /// δ_i/δ of an atom of type ti against one of type tj (SPEC §10, the library's compliance
   /// split; 1 against a NULL type, which is geometry; 0 for a NULL type ti, which never breaks).
@@ -179,6 +183,7 @@ public:
   std::vector<int> type_material; // per type: index into the model's materials, −1: NULL
 
 private:
+  void work_out_of_range(double w, int i); // add_work's error
   void initialise_new_atoms();
   /// Per atom, the model's queued breakages (they move with their atoms: sort, exchange,
   /// restart), and the model's queue from them, with the atoms' indices now.
