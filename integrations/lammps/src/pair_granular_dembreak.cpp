@@ -219,8 +219,8 @@ void PairGranularDembreak::compute(int eflag, int vflag) {
   auto* net = work != nullptr && fix_->uses_net_work() ? fix_->compression_net_work() : nullptr;
   const bool siblings = fix_ != nullptr && fix_->siblings_exist(); // SPEC §9, fixed in a step
   using dembreak_lammps::force_sum;
-  if (sums_.size() < static_cast<std::size_t>(std::max(nlocal, 1)))
-    sums_.resize(static_cast<std::size_t>(std::max(nlocal, 1))); // zero
+  if (ordered_ && sums_.size() < static_cast<std::size_t>(nlocal))
+    sums_.resize(static_cast<std::size_t>(nlocal)); // zero
   // The contacts go through the contact law eight at a time (the host kit's hertz_mindlin::batch);
   // per lane: i, j and j's place in i's list.
   law::batch lanes{};
@@ -285,16 +285,17 @@ void PairGranularDembreak::compute(int eflag, int vflag) {
           }
         }
       }
-      atom_sums& si = sums_[static_cast<std::size_t>(ordered_ ? i : 0)];
-      atom_sums& sj = sums_[static_cast<std::size_t>(ordered_ && j < nlocal ? j : 0)];
       for (int k = 0; ordered_ && k < 3; k++) {
+        atom_sums& si = sums_[static_cast<std::size_t>(i)];
         const double fk = lanes.force[k][l], lk = lanes.lever[k][l];
         if (!force_sum::in_range(fk) || !force_sum::in_range(lk)) [[unlikely]]
           out_of_range(i, j, force_sum::in_range(fk) ? lk : fk);
         const auto qf = force_sum::from(fk), ql = force_sum::from(lk);
         bool fits = force_sum::add(si.force[k], qf) && force_sum::add(si.lever[k], ql);
-        if (j < nlocal)
+        if (j < nlocal) {
+          atom_sums& sj = sums_[static_cast<std::size_t>(j)];
           fits = fits && force_sum::add(sj.force[k], -qf) && force_sum::add(sj.lever[k], ql);
+        }
         if (!fits) [[unlikely]]
           out_of_range(i, j, fk);
       }
