@@ -565,6 +565,14 @@ TEST_CASE("compression, stroke_end unloading: each stroke of a cyclic squeeze da
   CHECK(b.absorbed / b.capacity == doctest::Approx(1.0).epsilon(1e-3));
 }
 
+TEST_CASE("the default stroke rule is the one the validation label passes with") {
+  // docs/stressing_events.md: unloading at f = 0.25 passes every row; f = 0.5 fails the piston
+  // bed, contacts counts a choke-fed jaw's cycles again.
+  const model_options defaults;
+  CHECK(defaults.stroke_end == compression::stroke_end::unloading);
+  CHECK(defaults.stroke_unload_fraction == 0.25);
+}
+
 TEST_CASE("compression, stroke_end contacts: the strokes of a cyclic squeeze add up, no damage") {
   namespace ref = reference::stroke;
   model_type model({copper_ore()}, {.seed = 3,
