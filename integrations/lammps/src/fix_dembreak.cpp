@@ -46,9 +46,6 @@ using traits = dembreak::particle_store_traits<dembreak_lammps::store>;
 double traits::diameter(const store& s, id_type i) {
   return 2.0 * s.fix->atom->radius[i];
 }
-double traits::mass(const store& s, id_type i) {
-  return s.fix->atom->rmass[i];
-}
 Eigen::Vector3d traits::position(const store& s, id_type i) {
   const double* x = s.fix->atom->x[i];
   return {x[0], x[1], x[2]};
@@ -63,11 +60,6 @@ Eigen::Vector3d traits::angular_velocity(const store& s, id_type i) {
 }
 std::size_t traits::material(const store& s, id_type i) {
   return static_cast<std::size_t>(s.fix->type_material[s.fix->atom->type[i]]);
-}
-dembreak::particle_state& traits::state(store& s, id_type i) {
-  if (i >= s.fix->atom->nlocal) // a ghost is a remote body (FixDembreak::body)
-    s.fix->error->one(FLERR, "fix dembreak: the model asked for the state of a ghost atom");
-  return s.fix->states[static_cast<std::size_t>(i)];
 }
 
 // --- the fix ------------------------------------------------------------------------------------
@@ -229,6 +221,8 @@ void FixDembreak::init() {
   pair_ = dynamic_cast<PairGranularDembreak*>(force->pair_match("granular/dembreak", 1));
   if (pair_ == nullptr)
     error->all(FLERR, "fix dembreak requires pair_style granular/dembreak");
+  ordered_sums_ = pair_->ordered(); // the work sums' kind follows the pair style
+  size_works(atom->nmax);
   // The history fix must pack its per-pair data before this fix deletes and inserts atoms.
   const int mine = modify->find_fix(id);
   const int history = modify->find_fix("NEIGH_HISTORY_GRDB");
@@ -321,6 +315,10 @@ FixDembreak::contact_key FixDembreak::pair_key(int i, int j) const {
 FixDembreak::contact_key FixDembreak::wall_key(int i, const FixDembreakWall* wall) const {
   const auto at = std::find(walls_.begin(), walls_.end(), wall);
   return {.first = order_key(i), .wall = static_cast<std::uint32_t>(at - walls_.begin() + 1)};
+}
+
+void FixDembreak::ghost_state_error() {
+  error->one(FLERR, "fix dembreak: the model asked for the state of a ghost atom");
 }
 
 void FixDembreak::work_out_of_range(double w, int i) {
@@ -429,10 +427,11 @@ void FixDembreak::pre_force(int) {
   process_events();         // any left from the setup (a wall's, computed after setup())
   // SPEC §10 for this step: no work yet.
   const int nlocal = atom->nlocal;
-  std::fill(work_.begin(), work_.begin() + nlocal, dembreak_lammps::fixed{0});
+  if (ordered_sums_)
+    std::fill(fixed_works_.begin(), fixed_works_.begin() + nlocal, fixed_work{});
+  else
+    std::fill(works_.begin(), works_.begin() + nlocal, step_work{});
   approach_step_ = -1; // the loaders of this step are summed when asked (loaders_energy)
-  if (uses_net_work())
-    std::fill(net_.begin(), net_.begin() + nlocal, dembreak_lammps::fixed{0});
   // Ghosts' sibling groups for the model's answers (SPEC §9) and, for new ghosts, their uids
   // (order_key: a ghost keeps its atom and uid until the next reneighbouring).
   forward_uids_ = rebuilt;
@@ -450,12 +449,14 @@ void FixDembreak::end_of_step() {
   try {
     const bool net = uses_net_work();
     using dembreak_lammps::work_sum;
-    for (int i = 0; i < atom->nlocal; i++)
+    for (int i = 0; i < atom->nlocal; i++) {
+      const auto k = static_cast<std::size_t>(i);
+      const double work = ordered_sums_ ? work_sum::to(fixed_works_[k].work) : works_[k].work;
+      const double signed_work = ordered_sums_ ? work_sum::to(fixed_works_[k].net) : works_[k].net;
       model_->on_compression(
-          store_, i, work_sum::to(work_[static_cast<std::size_t>(i)]),
-          [this, i] { return loaders_energy(i); },
-          net ? std::optional<double>(work_sum::to(net_[static_cast<std::size_t>(i)]))
-              : std::nullopt);
+          store_, i, work, [this, i] { return loaders_energy(i); },
+          net ? std::optional<double>(signed_work) : std::nullopt);
+    }
   } catch (const std::exception& e) {
     error->one(FLERR, std::string("fix dembreak: ") + e.what());
   }
@@ -831,9 +832,14 @@ void FixDembreak::grow_arrays(int nmax) {
   states.resize(static_cast<std::size_t>(nmax));
   queued_.resize(static_cast<std::size_t>(nmax));
   motion_.resize(static_cast<std::size_t>(nmax));
-  work_.resize(static_cast<std::size_t>(nmax), 0);
-  net_.resize(static_cast<std::size_t>(nmax), 0);
+  size_works(nmax);
   approach_.resize(static_cast<std::size_t>(nmax));
+}
+
+void FixDembreak::size_works(int nmax) {
+  const auto n = static_cast<std::size_t>(nmax);
+  works_.resize(ordered_sums_ ? 0 : n);
+  fixed_works_.resize(ordered_sums_ ? n : 0);
 }
 
 void FixDembreak::copy_arrays(int i, int j, int) {

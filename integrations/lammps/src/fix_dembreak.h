@@ -20,6 +20,7 @@
 // Contact counts are per particle side (a particle–particle contact counts twice).
 #pragma once
 
+#include "atom.h"
 #include "fix.h"
 
 #include "fixed_sum.h"
@@ -51,7 +52,7 @@ template <> struct dembreak::particle_store_traits<dembreak_lammps::store> {
   using store = dembreak_lammps::store;
   using id_type = int;
   static double diameter(const store& s, id_type i);
-  static double mass(const store& s, id_type i);
+  static double mass(const store& s, id_type i); // inline below, as state: once per atom and step
   static Eigen::Vector3d position(const store& s, id_type i);
   static Eigen::Vector3d velocity(const store& s, id_type i);
   static Eigen::Vector3d angular_velocity(const store& s, id_type i);
@@ -130,19 +131,29 @@ public:
   /// A contact ended now, for the model's cascade: the counters, then `sink`.
   void report_end(const event& e, bool count_energy, const dembreak::contact_sink<int>& sink);
   /// SPEC §10, the per-contact part: each owned atom's compression work of this step,
-  /// compression::work(F_n, δ_i share · Δδ) summed over its contacts by pair granular/dembreak
-  /// and fix dembreak/wall in fixed point (fixed_sum.h: work_sum, order-independent; zeroed in
-  /// pre_force); end_of_step hands each sum to the model once (on_compression). Indices < nlocal
-  /// only: a ghost's side is counted by its owner.
-  [[nodiscard]] dembreak_lammps::fixed* compression_work() { return work_.data(); }
-  /// The same for the signed work, compression::net_work, summed only if uses_net_work().
-  [[nodiscard]] dembreak_lammps::fixed* compression_net_work() { return net_.data(); }
-  /// Adds a contact's work w (J) of atom i to `sum` (compression_work()[i] or the net one);
-  /// a term or a sum beyond work_sum's range is an error naming it and the atom.
-  void add_work(dembreak_lammps::fixed& sum, double w, int i) {
+  /// compression::work(F_n, δ_i share · Δδ), and its signed work, compression::net_work (summed
+  /// only if uses_net_work()), summed over its contacts by pair granular/dembreak and fix
+  /// dembreak/wall (zeroed in pre_force); end_of_step hands each atom's sums to the model once
+  /// (on_compression). Double sums in the order of the contacts, as the forces are; under
+  /// `pair_style granular/dembreak ordered` fixed-point sums (fixed_sum.h: work_sum), independent
+  /// of the order. Adds a contact's work w and, if `with_net`, its signed work n (J) to atom i's
+  /// sums; in fixed point, a term or a sum beyond work_sum's range is an error naming it and the
+  /// atom. Indices < nlocal only: a ghost's side is counted by its owner.
+  void add_work(int i, double w, double n, bool with_net) {
+    const auto k = static_cast<std::size_t>(i);
+    if (!ordered_sums_) {
+      works_[k].work += w;
+      if (with_net)
+        works_[k].net += n;
+      return;
+    }
     using dembreak_lammps::work_sum;
-    if (!work_sum::in_range(w) || !work_sum::add(sum, work_sum::from(w))) [[unlikely]]
+    auto& q = fixed_works_[k];
+    if (!work_sum::in_range(w) || !work_sum::add(q.work, work_sum::from(w))) [[unlikely]]
       work_out_of_range(w, i);
+    if (with_net && (!work_sum::in_range(n) || !work_sum::add(q.net, work_sum::from(n))))
+        [[unlikely]]
+      work_out_of_range(n, i);
   }
   [[nodiscard]] bool uses_net_work() const { return model_->uses_net_work(); }
   /// δ_i/δ of an atom of type ti against one of type tj (SPEC §10, the library's compliance
@@ -184,7 +195,9 @@ public:
 
 private:
   void work_out_of_range(double w, int i); // add_work's error
+  void ghost_state_error();                // the state of a ghost asked for: error->one
   void initialise_new_atoms();
+  void size_works(int nmax); // works_ or fixed_works_ to nmax atoms, the other empty
   /// Per atom, the model's queued breakages (they move with their atoms: sort, exchange,
   /// restart), and the model's queue from them, with the atoms' indices now.
   void stash_queue();
@@ -218,8 +231,17 @@ private:
   bool siblings_exist_ = false;
   bool inserted_at_setup_ = false; // this run's setup broke particles (placement_baseline)
   std::vector<model_type::pending_break> queued_; // per atom: its queued breakage, if pending
-  std::vector<dembreak_lammps::fixed> work_; // per atom: this step's compression work, SPEC §10
-  std::vector<dembreak_lammps::fixed> net_;  // per atom: this step's signed work, SPEC §10
+  // Per atom, this step's compression and signed work (SPEC §10, add_work): in doubles, or in
+  // fixed point under the pair style's `ordered` (ordered_sums_; the other vector stays empty).
+  struct step_work {
+    double work = 0.0, net = 0.0; // J
+  };
+  struct fixed_work {
+    dembreak_lammps::fixed work = 0, net = 0; // work_sum counts
+  };
+  std::vector<step_work> works_;
+  std::vector<fixed_work> fixed_works_;
+  bool ordered_sums_ = false;
   std::vector<dembreak::compression::approach> approach_; // per atom: its loaders this step
   bigint approach_step_ = -1;                             // the step approach_ holds, −1: none
   std::vector<double> shares_; // (ntypes + 1)²: δ_i/δ by type pair, row ti
@@ -255,3 +277,15 @@ private:
 };
 
 } // namespace LAMMPS_NS
+
+// The two the model reads for every atom in every step (on_compression), inline.
+inline double dembreak::particle_store_traits<dembreak_lammps::store>::mass(const store& s,
+                                                                            id_type i) {
+  return s.fix->atom->rmass[i];
+}
+inline dembreak::particle_state&
+dembreak::particle_store_traits<dembreak_lammps::store>::state(store& s, id_type i) {
+  if (i >= s.fix->atom->nlocal) [[unlikely]] // a ghost is a remote body (FixDembreak::body)
+    s.fix->ghost_state_error();
+  return s.fix->states[static_cast<std::size_t>(i)];
+}

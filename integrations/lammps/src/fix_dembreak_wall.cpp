@@ -285,8 +285,8 @@ void FixDembreakWall::post_force(int) {
   using event = FixDembreak::event;
   const bool setup = update->setupflag != 0;
   // This step's compression work per atom (SPEC §10), summed with the pair style's; none in setup.
-  auto* work = fix_ != nullptr && !setup ? fix_->compression_work() : nullptr;
-  auto* net = work != nullptr && fix_->uses_net_work() ? fix_->compression_net_work() : nullptr;
+  const bool work = fix_ != nullptr && !setup;
+  const bool net = work && fix_->uses_net_work();
   load_.fill(0.0);
   reduced_step_ = -1; // compute_vector reduces the new loads
 
@@ -324,10 +324,8 @@ void FixDembreakWall::post_force(int) {
       if (!setup || !touching)
         dembreak_lammps::store_lane(lanes, l, s);
       s[slot_size - 1] = 1.0;
-      if (work != nullptr && lanes.share_i[l] > 0.0) { // SPEC §10: the whole overlap
-        fix_->add_work(work[i], lanes.work_i[l], i);
-        if (net != nullptr)
-          fix_->add_work(net[i], lanes.net_i[l], i);
+      if (work && lanes.share_i[l] > 0.0) { // SPEC §10: the whole overlap
+        fix_->add_work(i, lanes.work_i[l], lanes.net_i[l], net);
       }
       // Force and torque: added after the pair style's sums, one contact per atom and wall, the
       // walls in the order of the fixes, so independent of the atom order too.
@@ -363,7 +361,7 @@ void FixDembreakWall::post_force(int) {
     lanes.load_body(l, constants_[atom->type[i]], touch.normal, touch.overlap, radius[i], rmass[i],
                     vec3(v[i][0], v[i][1], v[i][2]) - wall_velocity,
                     radius[i] * vec3(omega[i][0], omega[i][1], omega[i][2]));
-    lanes.share_i[l] = work != nullptr ? fix_->wall_share(atom->type[i]) : 0.0;
+    lanes.share_i[l] = work ? fix_->wall_share(atom->type[i]) : 0.0;
     lanes.share_j[l] = 0.0;
     lanes.load_history(l, dembreak_lammps::load_history(s, touching));
     atoms[l] = i;

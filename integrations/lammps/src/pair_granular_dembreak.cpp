@@ -213,10 +213,10 @@ void PairGranularDembreak::compute(int eflag, int vflag) {
   const bool setup = update->setupflag != 0;
   // This step's compression work per owned atom (SPEC §10), zeroed in fix dembreak's pre_force,
   // added to by this loop and fix dembreak/wall, handed to the model at the end of the step.
-  auto* work = fix_ != nullptr && !setup ? fix_->compression_work() : nullptr;
+  const bool work = fix_ != nullptr && !setup;
   // The signed work only when the model uses it (stroke_end unloading); the loaders' kinetic
   // energy is the model's question after the step, from the closing speeds (add_loaders).
-  auto* net = work != nullptr && fix_->uses_net_work() ? fix_->compression_net_work() : nullptr;
+  const bool net = work && fix_->uses_net_work();
   const bool siblings = fix_ != nullptr && fix_->siblings_exist(); // SPEC §9, fixed in a step
   using dembreak_lammps::force_sum;
   if (ordered_ && sums_.size() < static_cast<std::size_t>(nlocal))
@@ -262,15 +262,10 @@ void PairGranularDembreak::compute(int eflag, int vflag) {
       // SPEC §10: each owned side's work, summed per atom (fix dembreak hands the sums to the
       // model at the end of the step). A ghost's side is counted by its owner, where the pair is
       // computed too (newton off).
-      if (work != nullptr) {
-        fix_->add_work(work[i], lanes.work_i[l], i);
+      if (work) {
+        fix_->add_work(i, lanes.work_i[l], lanes.net_i[l], net);
         if (j < nlocal)
-          fix_->add_work(work[j], lanes.work_j[l], j);
-      }
-      if (net != nullptr) {
-        fix_->add_work(net[i], lanes.net_i[l], i);
-        if (j < nlocal)
-          fix_->add_work(net[j], lanes.net_j[l], j);
+          fix_->add_work(j, lanes.work_j[l], lanes.net_j[l], net);
       }
       // Force and lever on i (and, newton off, on j only when j is owned), each converted once:
       // j gets exactly the negated force and the same lever (d, v and the history are exactly
@@ -334,8 +329,7 @@ void PairGranularDembreak::compute(int eflag, int vflag) {
       lanes.load_pair(l, at(ti, tj), d, ri, rj, mi, rmass[j], vi - vec3(v[j][0], v[j][1], v[j][2]),
                       ri * wi + rj * vec3(omega[j][0], omega[j][1], omega[j][2]),
                       sibling ? fix_->sibling_scale(i, j) : 1.0);
-      const auto share =
-          work != nullptr ? compression_shares(i, j, ti, tj, sibling) : shares_type{};
+      const auto share = work ? compression_shares(i, j, ti, tj, sibling) : shares_type{};
       lanes.share_i[l] = share[0];
       lanes.share_j[l] = share[1];
       lanes.load_history(

@@ -1,9 +1,9 @@
 // pair_style granular/dembreak: Hertz–Mindlin no-slip (SPEC §13, the reference engine's law) with
 // per-contact normal and tangential dissipated energies kept in FixNeighHistory slots, contact
 // begins and ends reported to fix dembreak (SPEC §11), the sibling force scale (SPEC §9) and each
-// owned atom's compression work of the step, summed over its contacts (SPEC §10). Each owned
-// atom's works are sums in fixed point (fixed_sum.h), independent of the order of its contacts
-// (of the atom order and of the number of ranks); with `ordered` its force and torque too.
+// owned atom's compression work of the step, summed over its contacts (SPEC §10). With
+// `ordered` each owned atom's force, torque and works are sums in fixed point (fixed_sum.h),
+// independent of the order of its contacts (of the atom order and of the number of ranks).
 //
 //   pair_style granular/dembreak [ordered]
 //   pair_coeff I J Y nu e mu                # both types: Young's modulus, Poisson ratio
@@ -58,6 +58,8 @@ public:
   /// free loader closing at the step's closing speed. Sums in the order of the partners' order
   /// keys (FixDembreak::order_key), whatever the neighbour list's order.
   void add_loaders(dembreak::compression::approach* out);
+  /// Whether forces, torques and compression works are summed in fixed point (`ordered`).
+  [[nodiscard]] bool ordered() const { return ordered_; }
   /// Owned particle sides now overlapping another particle (independent of the history flags).
   [[nodiscard]] long count_overlaps() const;
 
