@@ -449,14 +449,22 @@ void FixDembreak::end_of_step() {
   try {
     const bool net = uses_net_work();
     using dembreak_lammps::work_sum;
-    for (int i = 0; i < atom->nlocal; i++) {
-      const auto k = static_cast<std::size_t>(i);
-      const double work = ordered_sums_ ? work_sum::to(fixed_works_[k].work) : works_[k].work;
-      const double signed_work = ordered_sums_ ? work_sum::to(fixed_works_[k].net) : works_[k].net;
+    const auto compress = [&](int i, double work, double signed_work) {
       model_->on_compression(
           store_, i, work, [this, i] { return loaders_energy(i); },
           net ? std::optional<double>(signed_work) : std::nullopt);
-    }
+    };
+    const int nlocal = atom->nlocal; // the model inserts and removes no atoms here
+    if (ordered_sums_)
+      for (int i = 0; i < nlocal; i++) {
+        const auto& q = fixed_works_[static_cast<std::size_t>(i)];
+        compress(i, work_sum::to(q.work), work_sum::to(q.net));
+      }
+    else
+      for (int i = 0; i < nlocal; i++) {
+        const auto& w = works_[static_cast<std::size_t>(i)];
+        compress(i, w.work, w.net);
+      }
   } catch (const std::exception& e) {
     error->one(FLERR, std::string("fix dembreak: ") + e.what());
   }

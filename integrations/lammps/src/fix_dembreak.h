@@ -131,28 +131,25 @@ public:
   /// A contact ended now, for the model's cascade: the counters, then `sink`.
   void report_end(const event& e, bool count_energy, const dembreak::contact_sink<int>& sink);
   /// SPEC §10, the per-contact part: each owned atom's compression work of this step,
-  /// compression::work(F_n, δ_i share · Δδ), and its signed work, compression::net_work (summed
+  /// compression::work(F_n, δ_i share · Δδ), and its signed work, compression::net_work (used
   /// only if uses_net_work()), summed over its contacts by pair granular/dembreak and fix
   /// dembreak/wall (zeroed in pre_force); end_of_step hands each atom's sums to the model once
-  /// (on_compression). Double sums in the order of the contacts, as the forces are; under
-  /// `pair_style granular/dembreak ordered` fixed-point sums (fixed_sum.h: work_sum), independent
-  /// of the order. Adds a contact's work w and, if `with_net`, its signed work n (J) to atom i's
-  /// sums; in fixed point, a term or a sum beyond work_sum's range is an error naming it and the
-  /// atom. Indices < nlocal only: a ghost's side is counted by its owner.
-  void add_work(int i, double w, double n, bool with_net) {
-    const auto k = static_cast<std::size_t>(i);
-    if (!ordered_sums_) {
-      works_[k].work += w;
-      if (with_net)
-        works_[k].net += n;
-      return;
-    }
+  /// (on_compression). Indices < nlocal only: a ghost's side is counted by its owner.
+  ///
+  /// Double sums in the order of the contacts, as the forces are: the callers add to
+  /// work_sums()[i]. Under `pair_style granular/dembreak ordered` work_sums() is null and they
+  /// call add_fixed_work, which sums in fixed point (fixed_sum.h: work_sum), independent of the
+  /// order; a term or a sum beyond work_sum's range is an error naming it and the atom.
+  struct step_work {
+    double work = 0.0, net = 0.0; // J
+  };
+  [[nodiscard]] step_work* work_sums() { return ordered_sums_ ? nullptr : works_.data(); }
+  void add_fixed_work(int i, double w, double n) {
     using dembreak_lammps::work_sum;
-    auto& q = fixed_works_[k];
+    auto& q = fixed_works_[static_cast<std::size_t>(i)];
     if (!work_sum::in_range(w) || !work_sum::add(q.work, work_sum::from(w))) [[unlikely]]
       work_out_of_range(w, i);
-    if (with_net && (!work_sum::in_range(n) || !work_sum::add(q.net, work_sum::from(n))))
-        [[unlikely]]
+    if (!work_sum::in_range(n) || !work_sum::add(q.net, work_sum::from(n))) [[unlikely]]
       work_out_of_range(n, i);
   }
   [[nodiscard]] bool uses_net_work() const { return model_->uses_net_work(); }
@@ -231,11 +228,8 @@ private:
   bool siblings_exist_ = false;
   bool inserted_at_setup_ = false; // this run's setup broke particles (placement_baseline)
   std::vector<model_type::pending_break> queued_; // per atom: its queued breakage, if pending
-  // Per atom, this step's compression and signed work (SPEC §10, add_work): in doubles, or in
+  // Per atom, this step's compression and signed work (SPEC §10, work_sums): in doubles, or in
   // fixed point under the pair style's `ordered` (ordered_sums_; the other vector stays empty).
-  struct step_work {
-    double work = 0.0, net = 0.0; // J
-  };
   struct fixed_work {
     dembreak_lammps::fixed work = 0, net = 0; // work_sum counts
   };

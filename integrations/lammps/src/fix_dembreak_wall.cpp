@@ -286,7 +286,7 @@ void FixDembreakWall::post_force(int) {
   const bool setup = update->setupflag != 0;
   // This step's compression work per atom (SPEC §10), summed with the pair style's; none in setup.
   const bool work = fix_ != nullptr && !setup;
-  const bool net = work && fix_->uses_net_work();
+  auto* const sums = work ? fix_->work_sums() : nullptr; // null: fixed point (ordered)
   load_.fill(0.0);
   reduced_step_ = -1; // compute_vector reduces the new loads
 
@@ -325,7 +325,12 @@ void FixDembreakWall::post_force(int) {
         dembreak_lammps::store_lane(lanes, l, s);
       s[slot_size - 1] = 1.0;
       if (work && lanes.share_i[l] > 0.0) { // SPEC §10: the whole overlap
-        fix_->add_work(i, lanes.work_i[l], lanes.net_i[l], net);
+        if (sums != nullptr) {
+          sums[i].work += lanes.work_i[l];
+          sums[i].net += lanes.net_i[l];
+        } else {
+          fix_->add_fixed_work(i, lanes.work_i[l], lanes.net_i[l]);
+        }
       }
       // Force and torque: added after the pair style's sums, one contact per atom and wall, the
       // walls in the order of the fixes, so independent of the atom order too.

@@ -180,9 +180,9 @@ void PairGranularDembreak::transfer_history(double* source, double* target) {
 }
 
 inline PairGranularDembreak::shares_type
-PairGranularDembreak::compression_shares(int i, int j, int ti, int tj, bool sibling) {
+PairGranularDembreak::compression_shares(int i, int j, int ti, int tj, bool sibling,
+                                         const double* shares) {
   if (!sibling) { // fixed per pair of types (the stiffnesses are the materials')
-    const double* shares = fix_->overlap_shares();
     const int n = ntypes_ + 1;
     return {shares[ti * n + tj], shares[tj * n + ti]};
   }
@@ -211,12 +211,13 @@ void PairGranularDembreak::compute(int eflag, int vflag) {
   double** firsthistory = fix_history_->firstvalue;
   using event = dembreak::contact_event<int>;
   const bool setup = update->setupflag != 0;
-  // This step's compression work per owned atom (SPEC §10), zeroed in fix dembreak's pre_force,
-  // added to by this loop and fix dembreak/wall, handed to the model at the end of the step.
-  const bool work = fix_ != nullptr && !setup;
-  // The signed work only when the model uses it (stroke_end unloading); the loaders' kinetic
+  // This step's compression and signed work per owned atom (SPEC §10), zeroed in fix dembreak's
+  // pre_force, added to by this loop and fix dembreak/wall, handed to the model at the end of
+  // the step: double sums, or fixed-point ones under `ordered` (sums null). The loaders' kinetic
   // energy is the model's question after the step, from the closing speeds (add_loaders).
-  const bool net = work && fix_->uses_net_work();
+  const bool work = fix_ != nullptr && !setup;
+  auto* const sums = work ? fix_->work_sums() : nullptr;
+  const double* const type_shares = work ? fix_->overlap_shares() : nullptr;
   const bool siblings = fix_ != nullptr && fix_->siblings_exist(); // SPEC §9, fixed in a step
   using dembreak_lammps::force_sum;
   if (ordered_ && sums_.size() < static_cast<std::size_t>(nlocal))
@@ -262,10 +263,17 @@ void PairGranularDembreak::compute(int eflag, int vflag) {
       // SPEC §10: each owned side's work, summed per atom (fix dembreak hands the sums to the
       // model at the end of the step). A ghost's side is counted by its owner, where the pair is
       // computed too (newton off).
-      if (work) {
-        fix_->add_work(i, lanes.work_i[l], lanes.net_i[l], net);
+      if (sums != nullptr) {
+        sums[i].work += lanes.work_i[l];
+        sums[i].net += lanes.net_i[l];
+        if (j < nlocal) {
+          sums[j].work += lanes.work_j[l];
+          sums[j].net += lanes.net_j[l];
+        }
+      } else if (work) {
+        fix_->add_fixed_work(i, lanes.work_i[l], lanes.net_i[l]);
         if (j < nlocal)
-          fix_->add_work(j, lanes.work_j[l], lanes.net_j[l], net);
+          fix_->add_fixed_work(j, lanes.work_j[l], lanes.net_j[l]);
       }
       // Force and lever on i (and, newton off, on j only when j is owned), each converted once:
       // j gets exactly the negated force and the same lever (d, v and the history are exactly
@@ -329,7 +337,8 @@ void PairGranularDembreak::compute(int eflag, int vflag) {
       lanes.load_pair(l, at(ti, tj), d, ri, rj, mi, rmass[j], vi - vec3(v[j][0], v[j][1], v[j][2]),
                       ri * wi + rj * vec3(omega[j][0], omega[j][1], omega[j][2]),
                       sibling ? fix_->sibling_scale(i, j) : 1.0);
-      const auto share = work ? compression_shares(i, j, ti, tj, sibling) : shares_type{};
+      const auto share =
+          work ? compression_shares(i, j, ti, tj, sibling, type_shares) : shares_type{};
       lanes.share_i[l] = share[0];
       lanes.share_j[l] = share[1];
       lanes.load_history(
@@ -387,7 +396,8 @@ void PairGranularDembreak::add_loaders(dembreak::compression::approach* out) {
       const int j = list->firstneigh[i][jj] & NEIGHMASK;
       const double a = values[history_size * jj + dembreak_lammps::closing_slot];
       const auto share =
-          compression_shares(i, j, type[i], type[j], siblings && fix_->is_sibling_contact(i, j));
+          compression_shares(i, j, type[i], type[j], siblings && fix_->is_sibling_contact(i, j),
+                             fix_->overlap_shares());
       if (share[0] > 0.0)
         loaders.push_back({i, fix_->order_key(j), rmass[j], a});
       if (j < nlocal && share[1] > 0.0)

@@ -66,8 +66,9 @@ public:
 private:
   using shares_type = std::array<double, 2>;
   /// Each side's share δ_i/δ of the overlap change in its compression work (SPEC §10): by the
-  /// pair of types, or the model's answer for siblings (fix dembreak).
-  [[nodiscard]] shares_type compression_shares(int i, int j, int ti, int tj, bool sibling);
+  /// pair of types (`shares`: fix dembreak's overlap_shares), or the model's answer for siblings.
+  [[nodiscard]] shares_type compression_shares(int i, int j, int ti, int tj, bool sibling,
+                                               const double* shares);
   using coefficients =
       dembreak::host::hertz_mindlin::pair_constants; // made by pair_constants::make
   void allocate();
