@@ -446,10 +446,12 @@ void FixDembreak::end_of_step() {
   // ≥ 2 contacts at the start of the step: the contact counts are still those here, since the
   // step's events wait for process_events and fix dembreak/discharge, which removes atoms, must
   // come after this fix.
+  int at = -1; // the atom handed to the model, for an error (a NaN work names the atom)
   try {
     const bool net = uses_net_work();
     using dembreak_lammps::work_sum;
     const auto compress = [&](int i, double work, double signed_work) {
+      at = i;
       model_->on_compression(
           store_, i, work, [this, i] { return loaders_energy(i); },
           net ? std::optional<double>(signed_work) : std::nullopt);
@@ -466,7 +468,8 @@ void FixDembreak::end_of_step() {
         compress(i, w.work, w.net);
       }
   } catch (const std::exception& e) {
-    error->one(FLERR, std::string("fix dembreak: ") + e.what());
+    error->one(FLERR, at < 0 ? std::string("fix dembreak: ") + e.what()
+                             : fmt::format("fix dembreak: atom {}: {}", atom->tag[at], e.what()));
   }
   process_events();
   stash_queue();

@@ -191,7 +191,7 @@ public:
   std::vector<int> type_material; // per type: index into the model's materials, −1: NULL
 
 private:
-  void work_out_of_range(double w, int i); // add_work's error
+  void work_out_of_range(double w, int i); // add_fixed_work's error
   void ghost_state_error();                // the state of a ghost asked for: error->one
   void initialise_new_atoms();
   void size_works(int nmax); // works_ or fixed_works_ to nmax atoms, the other empty
