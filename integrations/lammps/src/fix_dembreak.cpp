@@ -321,12 +321,12 @@ void FixDembreak::ghost_state_error() {
   error->one(FLERR, "fix dembreak: the model asked for the state of a ghost atom");
 }
 
-void FixDembreak::work_out_of_range(double w, int i) {
+void FixDembreak::work_out_of_range(const char* what, double w, int i) {
   using dembreak_lammps::work_sum;
-  error->one(FLERR, fmt::format("fix dembreak: the compression work of atom {} in one step "
-                                "(a contact's {} J, or its sum) is beyond the range of the "
-                                "order-independent sums (|w| < {} J)",
-                                atom->tag[i], w, work_sum::limit));
+  error->one(FLERR, fmt::format("fix dembreak: the {} of atom {} in one step (a contact's {} J, "
+                                "or its sum) is beyond the range of the order-independent sums "
+                                "(|w| < {} J)",
+                                what, atom->tag[i], w, work_sum::limit));
 }
 
 void FixDembreak::begin(const event& e, const contact_key& key) {

@@ -137,20 +137,22 @@ public:
   /// (on_compression). Indices < nlocal only: a ghost's side is counted by its owner.
   ///
   /// Double sums in the order of the contacts, as the forces are: the callers add to
-  /// work_sums()[i]. Under `pair_style granular/dembreak ordered` work_sums() is null and they
-  /// call add_fixed_work, which sums in fixed point (fixed_sum.h: work_sum), independent of the
-  /// order; a term or a sum beyond work_sum's range is an error naming it and the atom.
+  /// work_sums()[i]. Under `pair_style granular/dembreak ordered` (ordered_sums()) they call
+  /// add_fixed_work instead, which sums in fixed point (fixed_sum.h: work_sum), independent of
+  /// the order; a term or a sum beyond work_sum's range is an error naming it and the atom.
   struct step_work {
     double work = 0.0, net = 0.0; // J
   };
-  [[nodiscard]] step_work* work_sums() { return ordered_sums_ ? nullptr : works_.data(); }
+  [[nodiscard]] bool ordered_sums() const { return ordered_sums_; }
+  [[nodiscard]] step_work* work_sums() { return works_.data(); } // unless ordered_sums()
   void add_fixed_work(int i, double w, double n) {
     using dembreak_lammps::work_sum;
     auto& q = fixed_works_[static_cast<std::size_t>(i)];
     if (!work_sum::in_range(w) || !work_sum::add(q.work, work_sum::from(w))) [[unlikely]]
-      work_out_of_range(w, i);
-    if (!work_sum::in_range(n) || !work_sum::add(q.net, work_sum::from(n))) [[unlikely]]
-      work_out_of_range(n, i);
+      work_out_of_range("compression work", w, i);
+    if (uses_net_work() && (!work_sum::in_range(n) || !work_sum::add(q.net, work_sum::from(n))))
+        [[unlikely]]
+      work_out_of_range("signed work", n, i);
   }
   [[nodiscard]] bool uses_net_work() const { return model_->uses_net_work(); }
   /// δ_i/δ of an atom of type ti against one of type tj (SPEC §10, the library's compliance
@@ -191,8 +193,8 @@ public:
   std::vector<int> type_material; // per type: index into the model's materials, −1: NULL
 
 private:
-  void work_out_of_range(double w, int i); // add_fixed_work's error
-  void ghost_state_error();                // the state of a ghost asked for: error->one
+  void work_out_of_range(const char* what, double w, int i); // add_fixed_work's error
+  void ghost_state_error(); // the state of a ghost asked for: error->one
   void initialise_new_atoms();
   void size_works(int nmax); // works_ or fixed_works_ to nmax atoms, the other empty
   /// Per atom, the model's queued breakages (they move with their atoms: sort, exchange,

@@ -286,7 +286,9 @@ void FixDembreakWall::post_force(int) {
   const bool setup = update->setupflag != 0;
   // This step's compression work per atom (SPEC §10), summed with the pair style's; none in setup.
   const bool work = fix_ != nullptr && !setup;
-  auto* const sums = work ? fix_->work_sums() : nullptr; // null: fixed point (ordered)
+  const bool fixed = work && fix_->ordered_sums(); // fixed point (`ordered`)
+  const bool doubles = work && !fixed;
+  auto* const sums = doubles ? fix_->work_sums() : nullptr;
   load_.fill(0.0);
   reduced_step_ = -1; // compute_vector reduces the new loads
 
@@ -325,10 +327,10 @@ void FixDembreakWall::post_force(int) {
         dembreak_lammps::store_lane(lanes, l, s);
       s[slot_size - 1] = 1.0;
       if (work && lanes.share_i[l] > 0.0) { // SPEC §10: the whole overlap
-        if (sums != nullptr) {
+        if (doubles) {
           sums[i].work += lanes.work_i[l];
           sums[i].net += lanes.net_i[l];
-        } else {
+        } else if (fixed) {
           fix_->add_fixed_work(i, lanes.work_i[l], lanes.net_i[l]);
         }
       }

@@ -216,7 +216,9 @@ void PairGranularDembreak::compute(int eflag, int vflag) {
   // the step: double sums, or fixed-point ones under `ordered` (sums null). The loaders' kinetic
   // energy is the model's question after the step, from the closing speeds (add_loaders).
   const bool work = fix_ != nullptr && !setup;
-  auto* const sums = work ? fix_->work_sums() : nullptr;
+  const bool fixed = work && fix_->ordered_sums();
+  const bool doubles = work && !fixed;
+  auto* const sums = doubles ? fix_->work_sums() : nullptr;
   const double* const type_shares = work ? fix_->overlap_shares() : nullptr;
   const bool siblings = fix_ != nullptr && fix_->siblings_exist(); // SPEC §9, fixed in a step
   using dembreak_lammps::force_sum;
@@ -263,14 +265,14 @@ void PairGranularDembreak::compute(int eflag, int vflag) {
       // SPEC §10: each owned side's work, summed per atom (fix dembreak hands the sums to the
       // model at the end of the step). A ghost's side is counted by its owner, where the pair is
       // computed too (newton off).
-      if (sums != nullptr) {
+      if (doubles) {
         sums[i].work += lanes.work_i[l];
         sums[i].net += lanes.net_i[l];
         if (j < nlocal) {
           sums[j].work += lanes.work_j[l];
           sums[j].net += lanes.net_j[l];
         }
-      } else if (work) {
+      } else if (fixed) {
         fix_->add_fixed_work(i, lanes.work_i[l], lanes.net_i[l]);
         if (j < nlocal)
           fix_->add_fixed_work(j, lanes.work_j[l], lanes.net_j[l]);
