@@ -401,6 +401,7 @@ void FixDembreak::initialise_new_atoms() {
 
 void FixDembreak::setup_pre_force(int) {
   initialise_new_atoms();
+  clear_works(atom->nmax); // then zero between steps (end_of_step)
   int any = 0, mine = 0;
   for (int i = 0; i < atom->nlocal && mine == 0; i++)
     mine = states[static_cast<std::size_t>(i)].sibling_group != 0 ? 1 : 0;
@@ -425,13 +426,7 @@ void FixDembreak::pre_force(int) {
   if (rebuilt)
     initialise_new_atoms(); // atoms other fixes inserted at this reneighbouring
   process_events();         // any left from the setup (a wall's, computed after setup())
-  // SPEC §10 for this step: no work yet.
-  const int nlocal = atom->nlocal;
-  if (ordered_sums_)
-    std::fill(fixed_works_.begin(), fixed_works_.begin() + nlocal, fixed_work{});
-  else
-    std::fill(works_.begin(), works_.begin() + nlocal, step_work{});
-  approach_step_ = -1; // the loaders of this step are summed when asked (loaders_energy)
+  approach_step_ = -1;      // the loaders of this step are summed when asked (loaders_energy)
   // Ghosts' sibling groups for the model's answers (SPEC §9) and, for new ghosts, their uids
   // (order_key: a ghost keeps its atom and uid until the next reneighbouring).
   forward_uids_ = rebuilt;
@@ -457,14 +452,15 @@ void FixDembreak::end_of_step() {
           net ? std::optional<double>(signed_work) : std::nullopt);
     };
     const int nlocal = atom->nlocal; // the model inserts and removes no atoms here
+    // Each sum is read once and zeroed for the next step.
     if (ordered_sums_)
       for (int i = 0; i < nlocal; i++) {
-        const auto& q = fixed_works_[static_cast<std::size_t>(i)];
+        const auto q = std::exchange(fixed_works_[static_cast<std::size_t>(i)], fixed_work{});
         compress(i, work_sum::to(q.work), work_sum::to(q.net));
       }
     else
       for (int i = 0; i < nlocal; i++) {
-        const auto& w = works_[static_cast<std::size_t>(i)];
+        const auto w = std::exchange(works_[static_cast<std::size_t>(i)], step_work{});
         compress(i, w.work, w.net);
       }
   } catch (const std::exception& e) {
@@ -851,6 +847,14 @@ void FixDembreak::size_works(int nmax) {
   const auto n = static_cast<std::size_t>(nmax);
   works_.resize(ordered_sums_ ? 0 : n);
   fixed_works_.resize(ordered_sums_ ? n : 0);
+}
+
+void FixDembreak::clear_works(int n) {
+  const auto end = static_cast<std::ptrdiff_t>(n);
+  if (ordered_sums_)
+    std::fill(fixed_works_.begin(), fixed_works_.begin() + end, fixed_work{});
+  else
+    std::fill(works_.begin(), works_.begin() + end, step_work{});
 }
 
 void FixDembreak::copy_arrays(int i, int j, int) {

@@ -133,7 +133,7 @@ public:
   /// SPEC §10, the per-contact part: each owned atom's compression work of this step,
   /// compression::work(F_n, δ_i share · Δδ), and its signed work, compression::net_work (used
   /// only if uses_net_work()), summed over its contacts by pair granular/dembreak and fix
-  /// dembreak/wall (zeroed in pre_force); end_of_step hands each atom's sums to the model once
+  /// dembreak/wall (zero between steps); end_of_step hands each atom's sums to the model once
   /// (on_compression). Indices < nlocal only: a ghost's side is counted by its owner.
   ///
   /// Double sums in the order of the contacts, as the forces are: the callers add to
@@ -197,6 +197,7 @@ private:
   void ghost_state_error(); // the state of a ghost asked for: error->one
   void initialise_new_atoms();
   void size_works(int nmax); // works_ or fixed_works_ to nmax atoms, the other empty
+  void clear_works(int n);   // the first n sums of works_ or fixed_works_ to zero
   /// Per atom, the model's queued breakages (they move with their atoms: sort, exchange,
   /// restart), and the model's queue from them, with the atoms' indices now.
   void stash_queue();

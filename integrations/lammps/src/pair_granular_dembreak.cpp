@@ -192,11 +192,21 @@ PairGranularDembreak::compression_shares(int i, int j, int ti, int tj, bool sibl
 
 void PairGranularDembreak::compute(int eflag, int vflag) {
   ev_init(eflag, vflag);
-  double** x = atom->x;
-  double** v = atom->v;
-  double** f = atom->f;
-  double** omega = atom->omega;
-  double** torque = atom->torque;
+  // Each per-atom vector is one block, row j at 3j (as LAMMPS allocates them and its OPENMP
+  // styles read them): one load per value, not two.
+  const auto block = [this](double** a) { return atom->nmax > 0 && a != nullptr ? a[0] : nullptr; };
+  const double* const x = block(atom->x);
+  const double* const v = block(atom->v);
+  const double* const omega = block(atom->omega);
+  double* const f = block(atom->f);
+  double* const torque = block(atom->torque);
+  const auto row = [](const double* a, int j) {
+    return vec3(a[3 * j], a[3 * j + 1], a[3 * j + 2]);
+  };
+  const auto add_row = [](double* a, int j, const vec3& value) {
+    for (int k = 0; k < 3; k++)
+      a[3 * j + k] += value[k];
+  };
   const double* radius = atom->radius;
   const double* rmass = atom->rmass;
   const int* type = atom->type;
@@ -211,8 +221,8 @@ void PairGranularDembreak::compute(int eflag, int vflag) {
   double** firsthistory = fix_history_->firstvalue;
   using event = dembreak::contact_event<int>;
   const bool setup = update->setupflag != 0;
-  // This step's compression and signed work per owned atom (SPEC §10), zeroed in fix dembreak's
-  // pre_force, added to by this loop and fix dembreak/wall, handed to the model at the end of
+  // This step's compression and signed work per owned atom (SPEC §10), zero between steps,
+  // added to by this loop and fix dembreak/wall, handed to the model (and zeroed) at the end of
   // the step: double sums, or fixed-point ones under `ordered` (sums null). The loaders' kinetic
   // energy is the model's question after the step, from the closing speeds (add_loaders).
   const bool work = fix_ != nullptr && !setup;
@@ -281,13 +291,13 @@ void PairGranularDembreak::compute(int eflag, int vflag) {
       // j gets exactly the negated force and the same lever (d, v and the history are exactly
       // antisymmetric under i ↔ j, so is the pair's result whichever atom is i).
       if (!ordered_) { // double sums, in the neighbour list's order
-        for (int k = 0; k < 3; k++) {
-          f[i][k] += lanes.force[k][l];
-          torque[i][k] -= radius[i] * lanes.lever[k][l];
-          if (j < nlocal) {
-            f[j][k] -= lanes.force[k][l];
-            torque[j][k] -= radius[j] * lanes.lever[k][l];
-          }
+        // The lane's values first: the stores below could alias them for the compiler.
+        const vec3 fl = law::batch::at(lanes.force, l), ll = law::batch::at(lanes.lever, l);
+        add_row(f, i, fl);
+        add_row(torque, i, -radius[i] * ll);
+        if (j < nlocal) {
+          add_row(f, j, -fl);
+          add_row(torque, j, -radius[j] * ll);
         }
       }
       for (int k = 0; ordered_ && k < 3; k++) {
@@ -317,15 +327,13 @@ void PairGranularDembreak::compute(int eflag, int vflag) {
     const int* touch = firsttouch[i];
     const double* allhistory = firsthistory[i];
     // i's values, read once (the stores to f, torque and the history could alias them).
-    const vec3 xi(x[i][0], x[i][1], x[i][2]);
-    const vec3 vi(v[i][0], v[i][1], v[i][2]);
-    const vec3 wi(omega[i][0], omega[i][1], omega[i][2]);
+    const vec3 xi = row(x, i), vi = row(v, i), wi = row(omega, i);
     const double ri = radius[i], mi = rmass[i];
     const int ti = type[i];
     const int jnum = numneigh[i];
     for (int jj = 0; jj < jnum; jj++) {
       const int j = jlist[jj] & NEIGHMASK;
-      const vec3 d = xi - vec3(x[j][0], x[j][1], x[j][2]);
+      const vec3 d = xi - row(x, j);
       const double rj = radius[j];
       const double radsum = ri + rj;
       if (d.squaredNorm() >= radsum * radsum && touch[jj] == 0)
@@ -336,9 +344,8 @@ void PairGranularDembreak::compute(int eflag, int vflag) {
       // the overlap change in its compression work. Contacts that begin overlapped (fragments)
       // start from that overlap (the placement baseline).
       const bool sibling = siblings && fix_->is_sibling_contact(i, j);
-      lanes.load_pair(l, at(ti, tj), d, ri, rj, mi, rmass[j], vi - vec3(v[j][0], v[j][1], v[j][2]),
-                      ri * wi + rj * vec3(omega[j][0], omega[j][1], omega[j][2]),
-                      sibling ? fix_->sibling_scale(i, j) : 1.0);
+      lanes.load_pair(l, at(ti, tj), d, ri, rj, mi, rmass[j], vi - row(v, j),
+                      ri * wi + rj * row(omega, j), sibling ? fix_->sibling_scale(i, j) : 1.0);
       const auto share =
           work ? compression_shares(i, j, ti, tj, sibling, type_shares) : shares_type{};
       lanes.share_i[l] = share[0];
@@ -358,8 +365,8 @@ void PairGranularDembreak::compute(int eflag, int vflag) {
   for (int i = 0; ordered_ && i < nlocal; i++) {
     atom_sums& s = sums_[static_cast<std::size_t>(i)];
     for (int k = 0; k < 3; k++) {
-      f[i][k] += force_sum::to(s.force[k]);
-      torque[i][k] -= radius[i] * force_sum::to(s.lever[k]);
+      f[3 * i + k] += force_sum::to(s.force[k]);
+      torque[3 * i + k] -= radius[i] * force_sum::to(s.lever[k]);
     }
     s = {};
   }
