@@ -159,4 +159,7 @@ list(APPEND LAMMPS_TESTS lammps.flow_chute lammps.flow_restart lammps.jaw_short.
 # positions (order-independent sums and the canonical order of the contact events).
 add_test(NAME lammps.jaw_orders COMMAND "${DEMBREAK_PYTHON3}" "${TESTS}/flow.py" orders ${COMMON})
 list(APPEND LAMMPS_TESTS lammps.jaw_orders)
+# integrations/lammps/compare-jaw on made-up runs: its errors, a jammed run, Welch's t.
+add_test(NAME lammps.compare_jaw COMMAND "${DEMBREAK_PYTHON3}" "${TESTS}/compare_jaw.py")
+list(APPEND LAMMPS_TESTS lammps.compare_jaw)
 set_tests_properties(${LAMMPS_TESTS} PROPERTIES LABELS lammps TIMEOUT 300)
