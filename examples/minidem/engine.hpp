@@ -788,6 +788,11 @@ private:
       active.resize(block_pairs_[b + 1] - block_pairs_[b]);
     std::size_t count = 0;
     for (std::uint32_t c = block_pairs_[b]; c < block_pairs_[b + 1]; ++c) {
+      if (c + 16 < block_pairs_[b + 1]) { // j's position and radius ahead, as below
+        const std::uint32_t j = p.pairs[c + 16].j;
+        __builtin_prefetch(p.position + j);
+        __builtin_prefetch(p.radius + j);
+      }
       active[count] = c;
       count += evaluated(c, p);
     }
@@ -795,12 +800,23 @@ private:
     auto& x = out.lanes;
     int loaded = 0;
     for (std::size_t a = 0; a < count; ++a) {
-      // The history two batches ahead: on a large bed it comes from memory, with gaps the
-      // hardware prefetcher does not follow (40k bed: 11–21 % less CPU time, measured).
+      // The history and j's particle data two batches ahead: on a large bed they come from
+      // memory, with gaps the hardware prefetcher does not follow (bench/README.md, "Speed at
+      // scale").
       if (a + 16 < count) {
         const char* h = reinterpret_cast<const char*>(p.history + active[a + 16]);
         __builtin_prefetch(h);
         __builtin_prefetch(h + sizeof(contact_law::history) - 1);
+        const auto& e = p.pairs[active[a + 16]];
+        __builtin_prefetch(p.velocity + e.j);
+        __builtin_prefetch(p.angular_velocity + e.j);
+        __builtin_prefetch(p.mass + e.j);
+        __builtin_prefetch(p.force + e.j, 1);
+        __builtin_prefetch(p.torque + e.j, 1);
+        if (work)
+          __builtin_prefetch(work + e.j, 1);
+        if constexpr (Net)
+          __builtin_prefetch(net + e.j, 1);
       }
       if (load(active[a], loaded, p, x))
         out.lane_pairs[loaded++] = active[a];
