@@ -401,7 +401,7 @@ void FixDembreak::initialise_new_atoms() {
 
 void FixDembreak::setup_pre_force(int) {
   initialise_new_atoms();
-  clear_works(atom->nmax); // then zero between steps (end_of_step)
+  clear_works(); // then zero between steps (end_of_step)
   int any = 0, mine = 0;
   for (int i = 0; i < atom->nlocal && mine == 0; i++)
     mine = states[static_cast<std::size_t>(i)].sibling_group != 0 ? 1 : 0;
@@ -849,12 +849,9 @@ void FixDembreak::size_works(int nmax) {
   fixed_works_.resize(ordered_sums_ ? n : 0);
 }
 
-void FixDembreak::clear_works(int n) {
-  const auto end = static_cast<std::ptrdiff_t>(n);
-  if (ordered_sums_)
-    std::fill(fixed_works_.begin(), fixed_works_.begin() + end, fixed_work{});
-  else
-    std::fill(works_.begin(), works_.begin() + end, step_work{});
+void FixDembreak::clear_works() {
+  std::fill(fixed_works_.begin(), fixed_works_.end(), fixed_work{});
+  std::fill(works_.begin(), works_.end(), step_work{});
 }
 
 void FixDembreak::copy_arrays(int i, int j, int) {

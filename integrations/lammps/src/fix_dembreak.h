@@ -197,7 +197,7 @@ private:
   void ghost_state_error(); // the state of a ghost asked for: error->one
   void initialise_new_atoms();
   void size_works(int nmax); // works_ or fixed_works_ to nmax atoms, the other empty
-  void clear_works(int n);   // the first n sums of works_ or fixed_works_ to zero
+  void clear_works();        // every sum of works_ and fixed_works_ to zero
   /// Per atom, the model's queued breakages (they move with their atoms: sort, exchange,
   /// restart), and the model's queue from them, with the atoms' indices now.
   void stash_queue();
