@@ -380,17 +380,23 @@ def report(jaw_res, bed_res, cg):
     if bed_res:
         small = min(bed_res)
         print("\n### Settled beds, 1 thread CPU time and 2 threads wall time\n")
+        # Over the small bed's: median over median; best over best (a shared machine's noise
+        # only adds time); and each repeat's ratio (a repeat runs the beds one after the other).
         print("| spheres | case | CPU ns per particle-step, 1 thread (median; repeats) | "
-              f"over the {small} bed's | wall ns per particle-step, 1 thread | M particle-steps/s "
+              f"over the {small} bed's: median / median | best / best | per repeat: median "
+              "(min–max) | wall ns per particle-step, 1 thread | M particle-steps/s "
               "2 threads (load average) | peak RSS per sphere (B) | neighbour builds |")
-        print("|---|---|---|---|---|---|---|---|")
+        print("|---|---|---|---|---|---|---|---|---|---|")
         for n, cases in bed_res.items():
             for name, reps in cases.items():
                 cpu = [e["cpu_ns"] for e in reps.values()]
-                ref = median([e["cpu_ns"] for e in bed_res[small].get(name, bed_res[small].get(
-                    "plain", reps)).values()])
+                base = bed_res[small].get(name, bed_res[small].get("plain", reps))
+                ref = median([e["cpu_ns"] for e in base.values()])
+                paired = [e["cpu_ns"] / base[r]["cpu_ns"] for r, e in reps.items() if r in base]
                 print(f"| {n} | {name} | {median(cpu):.0f} ("
                       + " ".join(f"{x:.0f}" for x in cpu) + f") | {median(cpu) / ref:.2f} | "
+                      f"{min(cpu) / min(e['cpu_ns'] for e in base.values()):.2f} | "
+                      f"{median(paired):.2f} ({min(paired):.2f}–{max(paired):.2f}) | "
                       f"{median([e['wall1_ns'] for e in reps.values()]):.0f} | "
                       + (" ".join(f"{e['rate2'] / 1e6:.2f} ({e['load']:.1f})"
                                   for e in reps.values() if e["rate2"]) or "–") + " | "

@@ -426,6 +426,7 @@ private:
   void advance(double dt, bool baseline) {
     const double half = 0.5 * dt;
     const std::size_t n = particles_.slots();
+    constexpr std::size_t chunk = 128; // particles per pass of the first kick and the drift
     // Kick and drift take the blocks of the last rebuild (one before the first); the force loop
     // those after this step's rebuild, if any. One block: one thread.
     const std::size_t before = std::max<std::size_t>(1, block_start_.size() - 1);
@@ -453,9 +454,16 @@ private:
       const auto edge = [&](std::size_t k) { return k == before ? n : block_start_[k]; };
       const auto [kick_first, kick_last] = share(before);
       const std::size_t b = edge(kick_first), e = edge(kick_last);
-      integrator::kick(particles_, half, b, e);
-      integrator::drift(particles_, dt, b, e);
-      s.displacement2 = structure_changed_ ? 0.0 : list_.displacement2(particles_, b, e);
+      // Kick, drift and the move since the rebuild, a chunk at a time: each chunk's velocities
+      // and positions are still in L1 for the second and third pass.
+      s.displacement2 = 0.0;
+      for (std::size_t c = b; c < e; c += chunk) {
+        const std::size_t ce = std::min(e, c + chunk);
+        integrator::kick(particles_, half, c, ce);
+        integrator::drift(particles_, dt, c, ce);
+        if (!structure_changed_)
+          s.displacement2 = std::max(s.displacement2, list_.displacement2(particles_, c, ce));
+      }
       schedule::barrier(nt);
       if (t == 0)
         s.guard(schedule::serial, [&] {
