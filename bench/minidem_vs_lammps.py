@@ -108,12 +108,15 @@ def settled_bed(build, n, work):
     return data, side
 
 
-def peer(program, data, side, ranks, work):
-    """LAMMPS ("lmp") or LIGGGHTS ("liggghts") on the bed; both print LAMMPS's "Loop time"."""
+def peer(program, data, side, ranks, work, **variables):
+    """LAMMPS ("lmp") or LIGGGHTS ("liggghts") on the bed; both print LAMMPS's "Loop time".
+    `variables`: more of the input's variables (lammps_bed.in: xside, yside, warmup, timed)."""
     name = "lammps" if program == "lmp" else program
     log = os.path.join(work, f"{name}_{ranks}.log")
     cmd = [program, "-in", os.path.join(PEERS, f"{name}_bed.in"), "-var", "data", data,
            "-var", "side", str(side), "-log", log, "-screen", "none"]
+    for key, value in variables.items():
+        cmd += ["-var", key, str(value)]
     if ranks > 1:
         cmd = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", str(ranks)] + cmd
     subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,

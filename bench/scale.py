@@ -2,7 +2,7 @@
 """minidem's speed at scale (issue 19 item 4, bench/README.md "Speed at scale").
 
     bench/scale.py [--build build] [--out out/scale] [--repeats 2] [--beds 1e4 1e5 1e6]
-                   [--cases plain hooks morton] [--no-beds] [--no-jaw] [--no-callgrind]
+                   [--cases plain hooks morton lammps] [--no-beds] [--no-jaw] [--no-callgrind]
                    [--no-lammps]
     bench/scale.py --from-log LOG        # the tables again, from a run's log (its stderr)
 
@@ -22,6 +22,9 @@
    from os.wait4, less a 1-step run's, over the timed particle-steps), its ratio to the 10⁴
    bed's (bound 1.3), the wall rate on 2 threads without the hooks with the load average beside
    it, and the memory per sphere: the peak RSS (GNU time's %M) less a 1-sphere run's, over N.
+   The case "lammps" runs the peer (bench/peers/lammps_bed.in, LAMMPS on 1 rank) on the same
+   beds with the same steps: its "Loop time" (wall) per particle-step, and its ratio to its own
+   10⁴ bed's.
 3. callgrind on engine::advance (inclusive), 10 steps from the start, 1 thread: instructions and
    simulated L1 / last-level (32 MB) data misses per particle-step of the 10⁴ and 10⁵ beds and of
    the 10⁵ bed renumbered in Morton order (load-independent).
@@ -201,6 +204,8 @@ def bed_case(build, work, n, threads, hooks, steps, warmup, data, sx, sy, single
 
 
 def beds(args, log):
+    if "lammps" in args.cases:
+        bench.ensure("lmp", "lammps")
     work = os.path.join(args.out, "beds")
     os.makedirs(work, exist_ok=True)
     results = {}
@@ -219,6 +224,15 @@ def beds(args, log):
                         continue
                     case_data = morton_bed(data, data.replace(".data", "_morton.data"))
                 res = results.setdefault(n, {}).setdefault(name, {})
+                if name == "lammps":  # the peer on the same bed: its "Loop time", wall on 1 rank
+                    run = os.path.join(work, "run", f"lammps_{os.getpid()}")
+                    os.makedirs(run, exist_ok=True)
+                    rate, _ = bench.peer("lmp", case_data, sx, 1, run, xside=sx, yside=sy,
+                                         warmup=warmup, timed=timed)
+                    res[r + 1] = {"cpu_ns": 1e9 / rate, "wall1_ns": 1e9 / rate, "rate2": None,
+                                  "load": load_average()}
+                    log(f"bed {n} repeat {r + 1} {name}: " + json.dumps(res[r + 1]))
+                    continue
                 empty = bed_case(args.build, work, n, 1, hooks, 1, 0, case_data, sx, sy, single=True)
                 base = bed_case(args.build, work, n, 1, hooks, 1, warmup, case_data, sx, sy)
                 one = bed_case(args.build, work, n, 1, hooks, timed, warmup, case_data, sx, sy)
@@ -400,8 +414,10 @@ def report(jaw_res, bed_res, cg):
                       f"{median([e['wall1_ns'] for e in reps.values()]):.0f} | "
                       + (" ".join(f"{e['rate2'] / 1e6:.2f} ({e['load']:.1f})"
                                   for e in reps.values() if e["rate2"]) or "–") + " | "
-                      f"{median([e['hwm_B'] for e in reps.values()]):.0f} | "
-                      + " ".join(str(e["neighbour_builds"]) for e in reps.values()) + " |")
+                      + (f"{median([e['hwm_B'] for e in reps.values()]):.0f}"
+                         if all("hwm_B" in e for e in reps.values()) else "–") + " | "
+                      + (" ".join(str(e.get("neighbour_builds", "–")) for e in reps.values()))
+                      + " |")
     if cg:
         print(f"\n### callgrind: engine::advance per particle-step, {CALLGRIND_STEPS} steps from "
               "the start, 1 thread, no hooks, simulated caches\n")
@@ -440,10 +456,10 @@ def main():
     ap.add_argument("--out", default=os.path.join(ROOT, "out", "scale"))
     ap.add_argument("--repeats", type=int, default=2)
     ap.add_argument("--beds", type=float, nargs="+", default=[1e4, 1e5, 1e6])
-    ap.add_argument("--cases", nargs="+", choices=["plain", "hooks", "morton"],
+    ap.add_argument("--cases", nargs="+", choices=["plain", "hooks", "morton", "lammps"],
                     default=["plain", "hooks"],
-                    help="the beds without and with the breakage hooks, and without them "
-                    "renumbered in Morton order (not the smallest bed)")
+                    help="the beds without and with the breakage hooks, without them "
+                    "renumbered in Morton order (not the smallest bed), and LAMMPS on them")
     ap.add_argument("--no-jaw", action="store_true")
     ap.add_argument("--no-beds", action="store_true")
     ap.add_argument("--no-callgrind", action="store_true")
