@@ -114,11 +114,14 @@ if(DEMBREAK_BUILD_TOOLS OR TARGET dembreak-calc)
   set_tests_properties(tools.dembreak_calc PROPERTIES LABELS tools)
 endif()
 
-# --- the benchmark script's tables (bench/minidem_vs_lammps.py --from-log), label "tools" ------
+# --- the benchmark scripts' tables (bench/minidem_vs_lammps.py and bench/scale.py --from-log),
+# label "tools" ---------------------------------------------------------------------------------
 if(DEMBREAK_PYTHON3)
   add_test(NAME tools.bench_tables
     COMMAND "${DEMBREAK_PYTHON3}" "${CMAKE_CURRENT_SOURCE_DIR}/bench_tables.py")
-  set_tests_properties(tools.bench_tables PROPERTIES LABELS tools)
+  add_test(NAME tools.scale_tables
+    COMMAND "${DEMBREAK_PYTHON3}" "${CMAKE_CURRENT_SOURCE_DIR}/scale_tables.py")
+  set_tests_properties(tools.bench_tables tools.scale_tables PROPERTIES LABELS tools)
 endif()
 
 # --- minidem physics tests: tests/minidem/<name>.cpp, label "minidem" (Release ctest only) ----
