@@ -407,17 +407,20 @@ def report(jaw_res, bed_res, cg):
                 base = bed_res[small].get(name, bed_res[small].get("plain", reps))
                 ref = median([e["cpu_ns"] for e in base.values()])
                 paired = [e["cpu_ns"] / base[r]["cpu_ns"] for r, e in reps.items() if r in base]
-                print(f"| {n} | {name} | {median(cpu):.0f} ("
-                      + " ".join(f"{x:.0f}" for x in cpu) + f") | {median(cpu) / ref:.2f} | "
-                      f"{min(cpu) / min(e['cpu_ns'] for e in base.values()):.2f} | "
-                      f"{median(paired):.2f} ({min(paired):.2f}–{max(paired):.2f}) | "
-                      f"{median([e['wall1_ns'] for e in reps.values()]):.0f} | "
-                      + (" ".join(f"{e['rate2'] / 1e6:.2f} ({e['load']:.1f})"
-                                  for e in reps.values() if e["rate2"]) or "–") + " | "
-                      + (f"{median([e['hwm_B'] for e in reps.values()]):.0f}"
-                         if all("hwm_B" in e for e in reps.values()) else "–") + " | "
-                      + (" ".join(str(e.get("neighbour_builds", "–")) for e in reps.values()))
-                      + " |")
+                cells = [
+                    str(n), name,
+                    f"{median(cpu):.0f} (" + " ".join(f"{x:.0f}" for x in cpu) + ")",
+                    f"{median(cpu) / ref:.2f}",
+                    f"{min(cpu) / min(e['cpu_ns'] for e in base.values()):.2f}",
+                    f"{median(paired):.2f} ({min(paired):.2f}–{max(paired):.2f})" if paired
+                    else "–",
+                    f"{median([e['wall1_ns'] for e in reps.values()]):.0f}",
+                    " ".join(f"{e['rate2'] / 1e6:.2f} ({e['load']:.1f})"
+                             for e in reps.values() if e["rate2"]) or "–",
+                    f"{median([e['hwm_B'] for e in reps.values()]):.0f}"
+                    if all("hwm_B" in e for e in reps.values()) else "–",
+                    " ".join(str(e.get("neighbour_builds", "–")) for e in reps.values())]
+                print("| " + " | ".join(cells) + " |")
     if cg:
         print(f"\n### callgrind: engine::advance per particle-step, {CALLGRIND_STEPS} steps from "
               "the start, 1 thread, no hooks, simulated caches\n")
